@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the toolkit needs to build, test and package.
+# Idempotent: packages already present are left alone; safe to run any number of times.
+#   cmake/install-deps.sh            everything (core, biofab, devfab, tests, benchmarks)
+#   cmake/install-deps.sh core       only what core needs
+#   cmake/install-deps.sh biofab     core + biofab
+#   cmake/install-deps.sh devfab     core + devfab
+set -euo pipefail
+
+base=(build-essential cmake ninja-build pkg-config dpkg-dev file
+      libeigen3-dev libsuitesparse-dev)
+tests=(libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev)
+biofab=(nlohmann-json3-dev libopenvdb-dev libboost-iostreams-dev libtbb-dev)
+devfab=(libcgal-dev libgmp-dev libmpfr-dev)
+
+case "${1:-all}" in
+  core)   want=("${base[@]}" "${tests[@]}") ;;
+  biofab) want=("${base[@]}" "${tests[@]}" "${biofab[@]}") ;;
+  devfab) want=("${base[@]}" "${tests[@]}" "${devfab[@]}") ;;
+  all)    want=("${base[@]}" "${tests[@]}" "${biofab[@]}" "${devfab[@]}") ;;
+  *) echo "install-deps.sh: unknown part '$1' (use core, biofab, devfab or all)" >&2; exit 2 ;;
+esac
+
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$' || missing+=("$p")
+done
+((${#missing[@]})) || exit 0
+
+sudo=""
+[[ $(id -u) -eq 0 ]] || sudo="sudo"
+echo "install-deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y --no-install-recommends "${missing[@]}"

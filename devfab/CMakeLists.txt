@@ -1,0 +1,39 @@
+# devfab: ruling patches: developable strips that approximate a triangle mesh
+# (thesis sections 3.2 and 4.2). Depends on fabcore and CGAL (private); never on OpenVDB.
+cmake_minimum_required(VERSION 3.22)
+project(devfab VERSION 0.1.0 LANGUAGES CXX)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/../cmake")
+include(FabCommon)
+
+if(NOT TARGET fabcore::fabcore)
+  find_package(fabcore 0.1 CONFIG REQUIRED)
+endif()
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+file(GLOB devfab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+file(GLOB devfab_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/devfab/*.h")
+add_library(devfab ${devfab_sources} ${devfab_headers})
+add_library(devfab::devfab ALIAS devfab)
+target_include_directories(devfab PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_link_libraries(devfab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX)
+fab_set_warnings(devfab)
+fab_library_properties(devfab)
+
+add_executable(devfab-command app/main.cpp)
+set_target_properties(devfab-command PROPERTIES OUTPUT_NAME devfab)
+target_link_libraries(devfab-command PRIVATE devfab)
+fab_set_warnings(devfab-command)
+
+fab_install_library(devfab
+  RUNTIME_COMPONENT libdevfab0
+  DEV_COMPONENT libdevfab-dev
+  HEADER_DIR "${CMAKE_CURRENT_SOURCE_DIR}/include/devfab"
+  CONFIG_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/devfabConfig.cmake.in")
+install(TARGETS devfab-command RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT devfab-tools)
+
+if(PROJECT_IS_TOP_LEVEL)
+  include(FabPackaging)
+endif()

@@ -1,0 +1,6 @@
+// Version of the devfab library.
+#pragma once
+#include <string>
+namespace devfab {
+std::string version();
+}  // namespace devfab

@@ -1,0 +1,4 @@
+#include "devfab/version.h"
+namespace devfab {
+std::string version() { return "0.1.0"; }
+}  // namespace devfab

@@ -1,0 +1,23 @@
+# GoogleTest suites, one executable per part; each part's folder holds *_test.cpp files.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+function(fab_add_test_suite name folder)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/${folder}")
+  fab_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+    PROPERTIES ENVIRONMENT "FAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+fab_add_test_suite(fabcore-tests core fabcore::fabcore)
+if(TARGET biofab::biofab)
+  fab_add_test_suite(biofab-tests biofab biofab::biofab)
+endif()
+if(TARGET devfab::devfab)
+  fab_add_test_suite(devfab-tests devfab devfab::devfab)
+endif()
+
+add_subdirectory(install)
