@@ -31,6 +31,37 @@ fab_install_library(fabcore
   CONFIG_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/fabcoreConfig.cmake.in"
   EXTRA_CMAKE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/../cmake/FindCHOLMOD.cmake")
 
+
+# fabcore-bench: Google Benchmark of the KD-tree against nanoflann and of the Cholesky
+# solver; installed with the tools (package fabcore-tools).
+find_package(benchmark CONFIG QUIET)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+option(FABCORE_BUILD_BENCHMARK "Build fabcore-bench (needs libbenchmark-dev, libnanoflann-dev)"
+       ${benchmark_FOUND})
+if(FABCORE_BUILD_BENCHMARK)
+  if(NOT benchmark_FOUND OR NOT NANOFLANN_INCLUDE_DIR)
+    message(FATAL_ERROR "fabcore-bench needs Google Benchmark and nanoflann: run cmake/install-deps.sh, "
+                        "or configure with -DFABCORE_BUILD_BENCHMARK=OFF")
+  endif()
+  file(GLOB fabcore_bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
+endif()
+if(FABCORE_BUILD_BENCHMARK AND fabcore_bench_sources)
+  add_executable(fabcore-bench ${fabcore_bench_sources})
+  target_include_directories(fabcore-bench PRIVATE "${NANOFLANN_INCLUDE_DIR}")
+  target_link_libraries(fabcore-bench PRIVATE fabcore benchmark::benchmark_main OpenMP::OpenMP_CXX)
+  fab_set_warnings(fabcore-bench)
+  install(TARGETS fabcore-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT fabcore-tools)
+endif()
+
+# fabcore-info: the core demo; reads a mesh, prints its validation report and measures.
+file(GLOB fabcore_app_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp")
+if(fabcore_app_sources)
+  add_executable(fabcore-info ${fabcore_app_sources})
+  target_link_libraries(fabcore-info PRIVATE fabcore)
+  fab_set_warnings(fabcore-info)
+  install(TARGETS fabcore-info RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT fabcore-tools)
+endif()
+
 if(PROJECT_IS_TOP_LEVEL)
   include(FabPackaging)
 endif()
