@@ -1,1 +1,27 @@
-# placeholder
+# Installation and packaging checks, run by ctest like every other test:
+#  install.downstream   cmake --install into a scratch prefix, then build and run examples/downstream
+#  install.packages     cpack -G DEB, unpack the .deb files, build the downstream project against them
+#  install.standalone   core, biofab and devfab configured, built and installed one by one,
+#                       biofab without CGAL and devfab without OpenVDB
+set(fab_with_biofab OFF)
+set(fab_with_devfab OFF)
+if(TARGET biofab::biofab)
+  set(fab_with_biofab ON)
+endif()
+if(TARGET devfab::devfab)
+  set(fab_with_devfab ON)
+endif()
+set(fab_install_args
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+  -DWITH_BIOFAB=${fab_with_biofab} -DWITH_DEVFAB=${fab_with_devfab}
+  -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER})
+
+foreach(mode downstream packages standalone)
+  add_test(NAME install.${mode}
+    COMMAND ${CMAKE_COMMAND} ${fab_install_args} -DMODE=${mode}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${mode}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+endforeach()
+set_tests_properties(install.standalone PROPERTIES TIMEOUT 1500)
+# cpack and cmake --install both install from the build tree: keep them from running together.
+set_tests_properties(install.downstream install.packages PROPERTIES RESOURCE_LOCK build_tree_install)

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Builds everything (core, biofab, devfab) in Release with warnings as errors and runs the
+# whole test suite, including the install, packaging and stand-alone build checks.
+# Installs the Debian packages it needs first (cmake/install-deps.sh, idempotent).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake/install-deps.sh
+cmake --workflow --preset release
