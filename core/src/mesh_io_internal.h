@@ -85,6 +85,14 @@ inline bool parse_double(std::string_view token, double& value) {
   return result.ec == std::errc() && result.ptr == end;
 }
 
+inline bool parse_float(std::string_view token, float& value) {
+  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+  if (token.empty()) return false;
+  const char* end = token.data() + token.size();
+  const auto result = std::from_chars(token.data(), end, value);
+  return result.ec == std::errc() && result.ptr == end;
+}
+
 inline bool parse_integer(std::string_view token, long long& value) {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   if (token.empty()) return false;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,7 @@ struct MeshData {
   std::vector<Index> face_vertices;
 
   // Optional texture coordinates (OBJ `vt`): when non-empty, face_texcoords is parallel
-  // to face_vertices and indexes texcoords.
+  // to face_vertices and indexes texcoords (invalid_index for a corner without one).
   std::vector<Eigen::Vector2d> texcoords;
   std::vector<Index> face_texcoords;
 
