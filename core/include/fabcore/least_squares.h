@@ -17,34 +17,48 @@ namespace fabcore {
 class LeastSquares {
 public:
   // n unknowns, each with `columns` components (solved independently, same matrix).
+  // Throws InputError for a negative count or zero columns.
   LeastSquares(Eigen::Index unknowns, Eigen::Index columns);
 
   // Adds the residual sqrt(weight) * (sum_j coeff_j x_{index_j} - rhs). rhs has `columns`
-  // entries. Returns the row index.
+  // entries; repeated indices in one row are summed; weight >= 0. Returns the row index.
+  // Throws InputError for an index out of range, a wrong rhs size, a negative or
+  // non-finite weight or a non-finite coefficient.
   Eigen::Index add_row(const std::vector<std::pair<Eigen::Index, double>>& coefficients,
                        const Eigen::RowVectorXd& rhs, double weight = 1.0);
-  // Fixes x_index = value (hard constraint, eliminated, not penalised).
+  // Fixes x_index = value (hard constraint, eliminated, not penalised). Fixing a free
+  // unknown changes the structure (a new analysis at the next solve); changing the value
+  // of an unknown that is already fixed changes only the right-hand side.
   void fix(Eigen::Index index, const Eigen::RowVectorXd& value);
 
   // Changes the weight or right-hand side of an existing row; the pattern is unchanged,
-  // so the next solve() refactorises without a new analysis.
+  // so the next solve() refactorises without a new analysis (set_rhs alone needs no
+  // refactorisation at all).
   void set_weight(Eigen::Index row, double weight);
   void set_rhs(Eigen::Index row, const Eigen::RowVectorXd& rhs);
 
   // Minimiser (unknowns x columns), including fixed rows at their values. Throws
   // NumericalError if the free unknowns are not determined (singular normal equations),
-  // InputError if a row names an unknown out of range.
+  // naming the unknown when it can tell.
   Eigen::MatrixXd solve();
 
-  // Sum of weighted squared residuals at x.
+  // Sum of weighted squared residuals at x (unknowns x columns, all columns summed).
   double energy(const Eigen::MatrixXd& x) const;
 
   Eigen::Index unknowns() const { return unknowns_; }
   Eigen::Index columns() const { return columns_; }
   Eigen::Index rows() const { return static_cast<Eigen::Index>(weights_.size()); }
+  bool is_fixed(Eigen::Index index) const;
   const SparseCholesky& solver() const { return solver_; }
 
 private:
+  void require_unknown(Eigen::Index index, const char* caller) const;
+  void require_row(Eigen::Index row, const char* caller) const;
+  void require_rhs(const Eigen::RowVectorXd& rhs, const char* caller) const;
+  void build_structure();
+  void assemble_matrix();
+  Eigen::MatrixXd assemble_rhs() const;
+
   Eigen::Index unknowns_;
   Eigen::Index columns_;
   std::vector<std::vector<std::pair<Eigen::Index, double>>> row_coefficients_;
@@ -53,6 +67,14 @@ private:
   std::vector<bool> fixed_;
   Eigen::MatrixXd fixed_values_;
   bool structure_changed_ = true;
+  bool weights_changed_ = true;
+  // Position of each unknown among the free ones, -1 for a fixed unknown.
+  std::vector<Eigen::Index> free_position_;
+  std::vector<Eigen::Index> free_unknowns_;
+  // Lower triangle of A^T W A over the free unknowns, and for every row the slots of
+  // valuePtr() that its products coeff_p * coeff_q (p >= q, both free) add into.
+  SparseMatrix normal_matrix_;
+  std::vector<std::vector<int>> row_slots_;
   SparseCholesky solver_;
 };
 

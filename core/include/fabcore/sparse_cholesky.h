@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <memory>
 
 namespace fabcore {
@@ -41,6 +42,15 @@ public:
   // if nothing is factorised, the row count differs from the matrix's, or b is not finite.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
+  // Any other dense expression: a vector result for a one-column type, else a matrix.
+  template <typename Derived>
+  auto solve(const Eigen::MatrixBase<Derived>& rhs) const {
+    if constexpr (Derived::ColsAtCompileTime == 1) {
+      return solve(Eigen::VectorXd(rhs));
+    } else {
+      return solve(Eigen::MatrixXd(rhs));
+    }
+  }
 
   bool analysed() const;
   bool factorised() const;
@@ -56,7 +66,8 @@ public:
   // CHOLMOD's cheap estimate of the reciprocal condition number, from the diagonal of
   // the factor: (min diag L / max diag L)^2. 0 if nothing is factorised.
   double reciprocal_condition_estimate() const;
-  // Nonzeros of the factor L (fill-in included); 0 if nothing is factorised.
+  // Nonzeros of the factor L (fill-in included) predicted by the analysis; 0 if nothing
+  // is analysed.
   std::int64_t factor_nonzeros() const;
 
 private:
