@@ -1,5 +1,10 @@
 # Settings and helpers shared by the three projects (core, biofab, devfab).
 include_guard(GLOBAL)
+# Debian's multiarch library folder (lib/x86_64-linux-gnu) for every prefix, as Debian's
+# packages and /usr/local use it; GNUInstallDirs would pick it only for the /usr prefix.
+if(NOT DEFINED CMAKE_INSTALL_LIBDIR AND CMAKE_LIBRARY_ARCHITECTURE AND EXISTS /etc/debian_version)
+  set(CMAKE_INSTALL_LIBDIR "lib/${CMAKE_LIBRARY_ARCHITECTURE}" CACHE PATH "Object code libraries")
+endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(FabWarnings)
