@@ -21,7 +21,7 @@ struct Neighbour {
 class KdTree {
 public:
   KdTree() = default;
-  // Keeps a copy of the points. leaf_size: points per leaf.
+  // Keeps a copy of the points. leaf_size: the most points a leaf holds.
   // Throws InputError for a non-finite point (naming its index), leaf_size < 1, or more
   // points than Index can number.
   explicit KdTree(const std::vector<Eigen::Vector3d>& points, int leaf_size = 12);
@@ -37,7 +37,7 @@ public:
   void knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbour>& result) const;
   std::vector<Neighbour> knn(const Eigen::Vector3d& query, std::size_t k) const;
 
-  // Every point with squared distance <= radius^2, sorted by distance.
+  // Every point with squared distance <= radius^2, sorted by distance, then by index.
   // Throws InputError for a non-finite query or a radius that is negative or not finite.
   void radius_search(const Eigen::Vector3d& query, double radius, std::vector<Neighbour>& result) const;
   std::vector<Neighbour> radius_search(const Eigen::Vector3d& query, double radius) const;
