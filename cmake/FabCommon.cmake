@@ -9,9 +9,8 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(FabWarnings)
 
-if(NOT DEFINED BUILD_SHARED_LIBS)
-  set(BUILD_SHARED_LIBS ON)
-endif()
+# A cache option, so it holds in every project's directory scope when built together.
+option(BUILD_SHARED_LIBS "Build shared libraries (with SONAME) instead of static ones" ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

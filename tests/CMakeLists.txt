@@ -1,11 +1,12 @@
 # GoogleTest suites, one executable per part; each part's folder holds *_test.cpp files.
 find_package(GTest CONFIG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 include(GoogleTest)
 
 function(fab_add_test_suite name folder)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock OpenMP::OpenMP_CXX)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/${folder}")
   fab_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
@@ -14,7 +15,8 @@ endfunction()
 
 fab_add_test_suite(fabcore-tests core fabcore::fabcore)
 if(TARGET biofab::biofab)
-  fab_add_test_suite(biofab-tests biofab biofab::biofab)
+  find_package(nlohmann_json 3 REQUIRED)
+  fab_add_test_suite(biofab-tests biofab biofab::biofab nlohmann_json::nlohmann_json)
 endif()
 if(TARGET devfab::devfab)
   fab_add_test_suite(devfab-tests devfab devfab::devfab)
