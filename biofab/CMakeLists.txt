@@ -10,6 +10,8 @@ if(NOT TARGET fabcore::fabcore)
   find_package(fabcore 0.1 CONFIG REQUIRED)
 endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Scene files are JSON; nlohmann-json stays private (no public header includes it).
+find_package(nlohmann_json 3 REQUIRED)
 
 file(GLOB biofab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB biofab_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/biofab/*.h")
@@ -18,15 +20,23 @@ add_library(biofab::biofab ALIAS biofab)
 target_include_directories(biofab PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_link_libraries(biofab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(biofab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 fab_set_warnings(biofab)
 fab_library_properties(biofab)
 
+# The `biofab` command; its logic lives in the library (command.h) so tests can drive it.
 add_executable(biofab-command app/main.cpp)
 set_target_properties(biofab-command PROPERTIES OUTPUT_NAME biofab)
 target_link_libraries(biofab-command PRIVATE biofab)
 fab_set_warnings(biofab-command)
 
+# A static libbiofab carries its private dependencies into the package config.
+get_target_property(biofab_library_type biofab TYPE)
+if(biofab_library_type STREQUAL "STATIC_LIBRARY")
+  set(BIOFAB_STATIC_LIBRARY ON)
+else()
+  set(BIOFAB_STATIC_LIBRARY OFF)
+endif()
 fab_install_library(biofab
   RUNTIME_COMPONENT libbiofab0
   DEV_COMPONENT libbiofab-dev

@@ -1,0 +1,41 @@
+// The `biofab` command: `biofab run`, `biofab check`, --help and --version. The logic
+// lives here, not in main(), so tests drive the command exactly as a user does.
+#pragma once
+
+#include "biofab/output.h"
+#include "biofab/scene.h"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace biofab {
+
+struct RunOptions {
+  std::string out_dir = "biofab-output";  // --out DIR
+  int threads = 0;                        // --threads N; 0 = the OpenMP default
+  int frames = 0;                         // --frames N overrides time.frames; 0 = the scene's
+  bool quiet = false;                     // --quiet: no progress
+  bool terminal = false;                  // progress as a bar (stderr is a terminal) or as lines
+};
+
+// Runs a validated scene and writes its outputs under options.out_dir (created here, only
+// after the particles and the engine were set up, so a scene the engine refuses leaves
+// nothing behind). fabcore::InputError before anything is written; on a
+// fabcore::NumericalError the frames so far, metrics.csv and report.json (status
+// "numerical failure") are kept and the error is rethrown with the output folder named.
+RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress);
+
+// What `biofab check` prints: particles per spheroid and the stable time step against the
+// scene's dt. Builds the particles and the engine but runs no step.
+std::string check_scene(const Scene& scene);
+
+// The whole command line (arguments without the program name). Returns the exit status:
+// 0 done, 2 bad input (one line on `err`), 3 numerical failure (one line on `err`).
+// `terminal`: stderr is a terminal, so progress is drawn as a bar.
+int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err,
+                bool terminal = false);
+
+std::string usage();
+
+}  // namespace biofab

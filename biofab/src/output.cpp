@@ -1,0 +1,114 @@
+// Writers of run outputs (see output.h).
+#include "biofab/output.h"
+
+#include "fabcore/mesh_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+namespace biofab {
+
+namespace {
+
+std::string number(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.12g", x);
+  return buffer;
+}
+
+}  // namespace
+
+fabcore::MeshData particle_cloud(const ParticleSystem& particles) {
+  fabcore::MeshData cloud;
+  cloud.positions = particles.positions;
+  const std::size_t n = particles.size();
+  const char* names[3] = {"vx", "vy", "vz"};
+  for (int k = 0; k < 3; ++k) {
+    fabcore::VertexProperty property;
+    property.name = names[k];
+    property.type = fabcore::VertexProperty::Type::Float32;
+    property.values.resize(n, 0.0);
+    if (particles.velocities.size() == n)
+      for (std::size_t i = 0; i < n; ++i) property.values[i] = particles.velocities[i][k];
+    cloud.vertex_properties.push_back(std::move(property));
+  }
+  fabcore::VertexProperty spheroid;
+  spheroid.name = "spheroid";
+  spheroid.type = fabcore::VertexProperty::Type::Int32;
+  spheroid.values.assign(particles.spheroid.begin(), particles.spheroid.end());
+  cloud.vertex_properties.push_back(std::move(spheroid));
+  return cloud;
+}
+
+std::string frame_file_name(int frame) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "frame_%05d.ply", frame);
+  return buffer;
+}
+
+void write_particle_frame(const std::string& path, const ParticleSystem& particles) {
+  fabcore::write_mesh(path, particle_cloud(particles), fabcore::MeshFormat::PlyBinary);
+}
+
+std::string metrics_csv(const std::vector<MetricsRow>& rows) {
+  std::string text = std::string(metrics_header) + "\n";
+  for (const MetricsRow& row : rows) {
+    text += std::to_string(row.frame) + "," + number(row.time);
+    if (row.pairs.empty()) {
+      text += ",,,,";
+    } else {
+      const DoubletMorphology& d = row.pairs.front();
+      text += "," + number(d.length) + "," + number(d.width) + "," + number(d.contact_length) + "," +
+              number(d.sin2theta);
+    }
+    text += "," + number(row.mean_density) + "," + number(row.kinetic_energy) + "," + number(row.total_volume) +
+            "," + number(row.momentum.x()) + "," + number(row.momentum.y()) + "," + number(row.momentum.z()) + "\n";
+  }
+  return text;
+}
+
+std::string pairs_csv(const std::vector<MetricsRow>& rows) {
+  std::string text = std::string(pairs_header) + "\n";
+  for (const MetricsRow& row : rows)
+    for (const DoubletMorphology& d : row.pairs)
+      text += std::to_string(row.frame) + "," + number(row.time) + "," + std::to_string(d.first) + "," +
+              std::to_string(d.second) + "," + number(d.length) + "," + number(d.width) + "," +
+              number(d.contact_length) + "," + number(d.sin2theta) + "\n";
+  return text;
+}
+
+std::string report_json(const RunReport& report) {
+  nlohmann::ordered_json json;
+  json["status"] = report.status;
+  if (!report.error.empty()) json["error"] = report.error;
+  json["scene"] = report.scene;
+  json["description"] = report.description;
+  json["model"] = report.model;
+  json["units"] = {{"length", report.length_unit}};
+  json["particles"] = report.particles;
+  json["spheroids"] = report.spheroids;
+  json["frames"] = report.frames;
+  json["steps"] = report.steps;
+  if (report.automatic_dt) {
+    json["dt"] = report.dt;
+    json["dt_mode"] = "auto";
+    json["dt_min"] = report.dt_min;
+    json["dt_max"] = report.dt_max;
+  } else {
+    json["dt"] = report.dt;
+    json["dt_mode"] = "fixed";
+  }
+  json["stable_dt"] = report.stable_dt;
+  json["simulated_time"] = report.simulated_time;
+  json["wall_seconds"] = report.wall_seconds;
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+  for (const auto& [name, seconds] : report.stages) stages[name] = seconds;
+  json["stages"] = stages;
+  json["threads"] = report.threads;
+  json["warnings"] = report.warnings;
+  json["outputs"] = report.outputs;
+  return json.dump(2) + "\n";
+}
+
+}  // namespace biofab

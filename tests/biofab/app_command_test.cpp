@@ -1,0 +1,256 @@
+// The `biofab` command end to end: files and headers written, bad scenes write nothing,
+// exit statuses, output switches, thread-count independence, and the shipped fusion pair.
+#include "biofab/command.h"
+
+#include "fabcore/mesh_io.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string source_dir() {
+  if (const char* root = std::getenv("FAB_SOURCE_DIR")) return root;
+  const std::string file = __FILE__;
+  return file.substr(0, file.rfind("/tests/"));
+}
+
+// A fresh scratch folder per test, removed afterwards.
+class AppCommand : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    folder_ = fs::temp_directory_path() / ("biofab_app_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(folder_);
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+
+  std::string path(const std::string& name) const { return (folder_ / name).string(); }
+  std::string write_scene(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  struct Result {
+    int status;
+    std::string out, err;
+  };
+  static Result run(const std::vector<std::string>& arguments) {
+    std::ostringstream out, err;
+    const int status = biofab::biofab_main(arguments, out, err);
+    return {status, out.str(), err.str()};
+  }
+
+  fs::path folder_;
+};
+
+std::string read(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) result.push_back(line);
+  return result;
+}
+
+// Two small spheroids pulled together: 2 x 20 particles, a handful of frames.
+std::string tiny_scene(int frames, const std::string& output = R"({"particles": true, "metrics": true})") {
+  return R"({"description": "tiny", "model": "solid",
+    "spheroids": [{"center": [-1, 0, 0], "radius": 1, "particles": 20},
+                  {"center": [1, 0, 0], "radius": 1, "particles": 20}],
+    "interactions": {"lennard_jones": true, "attraction": {"strength": 0.5}, "adhesion": true},
+    "time": {"dt": 0.01, "frames": )" + std::to_string(frames) + R"(}, "output": )" + output + "}";
+}
+
+TEST_F(AppCommand, RunWritesFramesMetricsAndReport) {
+  const std::string scene = write_scene("tiny.json", tiny_scene(4));
+  const std::string out = path("out");
+  const Result result = run({"run", scene, "--out", out, "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_EQ(result.err, "");  // --quiet: no progress
+  for (int frame = 0; frame <= 4; ++frame) {
+    const std::string file = out + "/particles/" + biofab::frame_file_name(frame);
+    ASSERT_TRUE(fs::exists(file)) << file;
+    const fabcore::MeshData cloud = fabcore::read_mesh(file);
+    ASSERT_EQ(cloud.num_vertices(), 40u);
+    EXPECT_EQ(cloud.num_faces(), 0u);
+    for (const char* name : {"vx", "vy", "vz", "spheroid"}) ASSERT_NE(cloud.find_property(name), nullptr) << name;
+    const auto* spheroid = cloud.find_property("spheroid");
+    EXPECT_EQ(spheroid->type, fabcore::VertexProperty::Type::Int32);
+    EXPECT_EQ(cloud.find_property("vx")->type, fabcore::VertexProperty::Type::Float32);
+    EXPECT_EQ(spheroid->values.front(), 0.0);
+    EXPECT_EQ(spheroid->values.back(), 1.0);
+  }
+  EXPECT_FALSE(fs::exists(out + "/particles/" + biofab::frame_file_name(5)));
+  const std::string ply = read(out + "/particles/frame_00000.ply");
+  EXPECT_EQ(ply.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+
+  const auto metrics = lines(read(out + "/metrics.csv"));
+  ASSERT_EQ(metrics.size(), 6u);  // header and frames 0..4
+  EXPECT_EQ(metrics[0].rfind("frame,time,doublet_length,doublet_width,contact_length,sin2theta,mean_density,kinetic_energy", 0), 0u);
+  EXPECT_EQ(metrics[0], biofab::metrics_header);
+  EXPECT_EQ(metrics[1].rfind("0,0,", 0), 0u);
+  EXPECT_EQ(metrics[5].rfind("4,0.04,", 0), 0u);
+  EXPECT_FALSE(fs::exists(out + "/pairs.csv"));  // two spheroids: metrics.csv only
+
+  const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
+  EXPECT_EQ(report["status"], "completed");
+  EXPECT_EQ(report["particles"], 40);
+  EXPECT_EQ(report["steps"], 4);
+  EXPECT_EQ(report["dt"], 0.01);
+  EXPECT_GE(report["wall_seconds"].get<double>(), 0.0);
+  ASSERT_TRUE(report["stages"].is_object());
+  EXPECT_TRUE(report["stages"].contains("elasticity"));
+  EXPECT_TRUE(report["stages"].contains("sampling"));
+  EXPECT_GE(report["threads"].get<int>(), 1);
+  EXPECT_TRUE(report["warnings"].is_array());
+  EXPECT_NEAR(report["simulated_time"].get<double>(), 0.04, 1e-12);
+}
+
+TEST_F(AppCommand, BadSceneWritesNothing) {
+  const std::string out = path("never");
+  const std::string scene = write_scene("bad.json", R"({"spheroids": [{"center": [-1, 0, 0], "radius": -2, "particles": 20},
+                  {"center": [1, 0, 0], "radius": 1, "particles": 20}], "time": {"frames": 3}})");
+  const Result result = run({"run", scene, "--out", out});
+  EXPECT_EQ(result.status, 2);
+  EXPECT_EQ(lines(result.err).size(), 1u) << result.err;
+  EXPECT_NE(result.err.find("spheroids[0].radius"), std::string::npos) << result.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  const Result syntax = run({"run", write_scene("syntax.json", "{\"model\": \"solid\",,}"), "--out", out});
+  EXPECT_EQ(syntax.status, 2);
+  EXPECT_NE(syntax.err.find("syntax.json:1:"), std::string::npos) << syntax.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  const Result missing = run({"run", path("missing.json"), "--out", out});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(AppCommand, NumericalFailureKeepsTheFramesSoFar) {
+  // Two overlapping stiff spheroids stepped far beyond their stable time step diverge.
+  const std::string scene = write_scene("wild.json", R"({"material": {"young_modulus": 50, "poisson_ratio": 0.49},
+    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 30}, {"center": [0.8, 0, 0], "radius": 1, "particles": 30}],
+    "interactions": {"lennard_jones": true}, "time": {"dt": 1, "frames": 50}})");
+  const std::string out = path("out");
+  const Result result = run({"run", scene, "--out", out, "--quiet"});
+  ASSERT_EQ(result.status, 3) << result.err;
+  EXPECT_EQ(lines(result.err).size(), 1u) << result.err;
+  EXPECT_NE(result.err.find("numerical failure"), std::string::npos) << result.err;
+  EXPECT_TRUE(fs::exists(out + "/particles/frame_00000.ply"));
+  const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
+  EXPECT_EQ(report["status"], "numerical failure");
+  EXPECT_FALSE(report["error"].get<std::string>().empty());
+  const int frames = report["frames"];
+  EXPECT_LT(frames, 50);
+  EXPECT_TRUE(fs::exists(out + "/particles/" + biofab::frame_file_name(frames)));
+  EXPECT_FALSE(fs::exists(out + "/particles/" + biofab::frame_file_name(frames + 1)));
+  EXPECT_EQ(lines(read(out + "/metrics.csv")).size(), static_cast<std::size_t>(frames + 2));
+}
+
+TEST_F(AppCommand, SwitchedOffOutputsAreNotWritten) {
+  const std::string out = path("out");
+  const std::string scene = write_scene("quiet.json", tiny_scene(2, R"({"particles": false, "metrics": false})"));
+  ASSERT_EQ(run({"run", scene, "--out", out, "--quiet"}).status, 0);
+  EXPECT_FALSE(fs::exists(out + "/particles"));
+  EXPECT_FALSE(fs::exists(out + "/metrics.csv"));
+  EXPECT_TRUE(fs::exists(out + "/report.json"));
+}
+
+TEST_F(AppCommand, SameOutputWithOneAndTwoThreads) {
+  const std::string scene = write_scene("tiny.json", tiny_scene(6));
+  ASSERT_EQ(run({"run", scene, "--out", path("one"), "--threads", "1", "--quiet"}).status, 0);
+  ASSERT_EQ(run({"run", scene, "--out", path("two"), "--threads", "2", "--quiet"}).status, 0);
+  for (int frame = 0; frame <= 6; ++frame) {
+    const std::string name = "/particles/" + biofab::frame_file_name(frame);
+    EXPECT_EQ(read(path("one") + name), read(path("two") + name)) << name;
+  }
+  EXPECT_EQ(read(path("one") + "/metrics.csv"), read(path("two") + "/metrics.csv"));
+  const nlohmann::json one = nlohmann::json::parse(read(path("one") + "/report.json"));
+  const nlohmann::json two = nlohmann::json::parse(read(path("two") + "/report.json"));
+  EXPECT_EQ(one["threads"], 1);
+  EXPECT_EQ(two["threads"], 2);
+}
+
+TEST_F(AppCommand, ThreeSpheroidsGetPairsCsv) {
+  const std::string scene = write_scene("three.json", R"({
+    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 20}, {"center": [2.05, 0, 0], "radius": 1, "particles": 20},
+                  {"center": [5, 0, 0], "radius": 1, "particles": 20}], "time": {"frames": 2}})");
+  ASSERT_EQ(run({"run", scene, "--out", path("out"), "--quiet"}).status, 0);
+  const auto pairs = lines(read(path("out") + "/pairs.csv"));
+  ASSERT_EQ(pairs.size(), 1u + 3u * 2u);  // frames 0..2, two pairs each
+  EXPECT_EQ(pairs[0], biofab::pairs_header);
+  EXPECT_EQ(pairs[1].rfind("0,0,0,1,", 0), 0u);
+  EXPECT_EQ(pairs[2].rfind("0,0,1,2,", 0), 0u);
+}
+
+TEST_F(AppCommand, CheckHelpVersionAndArguments) {
+  const std::string scene = write_scene("tiny.json", tiny_scene(3));
+  const Result check = run({"check", scene});
+  EXPECT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("40 particles (20, 20)"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("stable time step: "), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("dt: 0.01"), std::string::npos) << check.out;
+  EXPECT_FALSE(fs::exists(path("biofab-output")));
+
+  EXPECT_EQ(run({"--help"}).status, 0);
+  EXPECT_NE(run({"--help"}).out.find("biofab run"), std::string::npos);
+  EXPECT_EQ(run({"--version"}).out, "biofab 0.1.0\n");
+  EXPECT_EQ(run({}).status, 2);
+  EXPECT_EQ(run({"simulate"}).status, 2);
+  EXPECT_EQ(run({"run", scene, "--threads", "zero"}).status, 2);
+  EXPECT_EQ(run({"run", scene, "--frames", "0"}).status, 2);
+  EXPECT_EQ(run({"run", scene, "--colour"}).status, 2);
+  EXPECT_EQ(run({"check"}).status, 2);
+
+  const Result frames = run({"run", scene, "--out", path("out"), "--frames", "2", "--quiet"});
+  ASSERT_EQ(frames.status, 0);
+  EXPECT_EQ(lines(read(path("out") + "/metrics.csv")).size(), 4u);
+
+  const Result progress = run({"run", scene, "--out", path("out2")});
+  ASSERT_EQ(progress.status, 0);
+  EXPECT_NE(progress.err.find("frame 3/3"), std::string::npos) << progress.err;
+}
+
+TEST_F(AppCommand, ShippedFusionPairFuses) {
+  // The README's example on a reduced frame count: the contact grows from nothing, the
+  // doublet shortens, and the total volume stays within 5 %.
+  const std::string scene = source_dir() + "/examples/scenes/fusion_pair.json";
+  const std::string out = path("fusion");
+  const Result result = run({"run", scene, "--out", out, "--frames", "80", "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto rows = lines(read(out + "/metrics.csv"));
+  ASSERT_EQ(rows.size(), 82u);
+  auto field = [](const std::string& row, int column) {
+    std::istringstream in(row);
+    std::string value;
+    for (int c = 0; c <= column; ++c) std::getline(in, value, ',');
+    return std::stod(value);
+  };
+  const std::string& first = rows[1];
+  const std::string& last = rows.back();
+  std::printf("fusion_pair frame 0: length %.4f contact %.4f volume %.5f; frame 80: length %.4f contact %.4f "
+              "sin2theta %.4f volume %.5f\n",
+              field(first, 2), field(first, 4), field(first, 8), field(last, 2), field(last, 4), field(last, 5),
+              field(last, 8));
+  EXPECT_LT(field(first, 4), 0.05);                    // no contact at the start
+  EXPECT_GT(field(last, 4), field(first, 4) + 0.3);    // contact grows
+  EXPECT_LT(field(last, 2), field(first, 2) - 0.02);   // doublet shortens
+  EXPECT_NEAR(field(last, 8) / field(first, 8), 1.0, 0.05);
+}
+
+}  // namespace
