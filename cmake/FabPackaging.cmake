@@ -25,7 +25,7 @@ set(fab_ldconfig_dir "${CMAKE_BINARY_DIR}/cpack-triggers")
 file(WRITE "${fab_ldconfig_dir}/triggers" "activate-noawait ldconfig\n")
 
 set(fab_dev_depends_fabcore "libeigen3-dev, libsuitesparse-dev")
-set(fab_dev_depends_biofab "libfabcore-dev, libopenvdb-dev, libtbb-dev")
+set(fab_dev_depends_biofab "libfabcore-dev")
 set(fab_dev_depends_devfab "libfabcore-dev")
 
 foreach(lib fabcore biofab devfab)
