@@ -1,0 +1,212 @@
+// Time stepping of spheroid fusion by SPH (thesis 3.1 and 4.1): the elastic-plastic solid
+// of Müller et al. 2004 (plasticity of O'Brien et al. 2002), optionally with the fluid terms
+// of Müller et al. 2003, plus the inter-spheroid interactions a scene asks for.
+//
+// Conventions (thesis eqs. 3.1-3.6 with the errata of DESIGN.md section 7):
+// - Support radius: h_i is the distance from particle i to its `neighbours`-th nearest
+//   particle of the same spheroid (the particle itself counted as the first), in the rest
+//   shape; kernels are Müller's, zero at r >= h (h is the support radius, not a smoothing
+//   length). Rest neighbours (fixed for the whole run) are the particles within h_i.
+// - Strain: F_i = I + grad u_i from the moving-least-squares gradient, Green-Saint-Venant
+//   strain eps = 1/2 (F^T F - I) (with the 1/2, unlike the text of eq. 3.1), elastic strain
+//   eps_e = eps - eps_p, stress sigma = lambda tr(eps_e) I + 2 mu eps_e with the Lame
+//   constants of E and nu. Energy of particle i: v_i (1/2 eps_e : sigma) +
+//   v_i 1/2 k_v (det F_i - 1)^2. Forces are the exact negative gradient of the sum.
+// - Plasticity (thesis algorithm 2): with eps' the deviatoric part of eps_e, if
+//   |eps'| > gamma1 then eps_p += creep (|eps'| - gamma1) / |eps'| eps', and eps_p is scaled
+//   back to |eps_p| <= gamma2. Plastic strain lives in the fixed rest frame and is bounded,
+//   so the rest neighbours are never refreshed.
+// - Fluid model: the same elastic-plastic and volume force (thesis 5.1.2 varies VolC in
+//   fluid runs, although 4.1 says the volume term is dropped) plus poly6 density, pressure
+//   p = k (rho - rho0) with the symmetric spiky-gradient force (eq. 4.6) and the
+//   viscosity-kernel Laplacian (eq. 4.8) over all particles within the pair support
+//   radius (h_i + h_j) / 2, neighbours searched every step.
+// - Optional hourglass control: see EngineSettings::hourglass_control.
+// - Integration: symplectic Euler (v += dt a, then x += dt v) as in algorithm 1.
+// Results do not depend on the number of threads.
+#pragma once
+
+#include "biofab/particle_system.h"
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace biofab {
+
+enum class Model { Solid, Fluid };
+
+// Lennard-Jones potential between particles of different spheroids (eq. 4.1),
+// V(r) = 4 epsilon ((sigma / r)^12 - (sigma / r)^6), shifted to zero at `cutoff` and zero
+// beyond. The minimum is at 2^(1/6) sigma (the thesis calls sigma the minimum; eq. 4.1
+// puts it at 2^(1/6) sigma). Below lennard_jones_cap_ratio * sigma the potential is
+// continued linearly, so the repulsion of overlapping particles is bounded by
+// |V'(lennard_jones_cap_ratio * sigma)| instead of growing to infinity.
+struct LennardJones {
+  double epsilon = 0.0;
+  double sigma = 0.0;
+  double cutoff = 0.0;
+};
+inline constexpr double lennard_jones_cap_ratio = 0.8;
+
+// Pull of each spheroid toward the centre of mass of each other spheroid (the
+// "gravitational" force of thesis 5.1.2). For a pair of spheroids s, t with masses M_s, M_t
+// and gap g = |c_s - c_t| - R_s - R_t (R: largest particle distance from the centre of
+// mass), the pair force has magnitude strength * M_s M_t / (M_s + M_t) (strength is an
+// acceleration) along the line of centres while g <= range, and is zero beyond: spheroids
+// that are not close do not fuse (thesis 6.1). It is spread over the particles of each
+// spheroid in proportion to their masses, equal and opposite, so linear and angular
+// momentum are conserved.
+struct Attraction {
+  double strength = 0.0;
+  double range = 0.0;
+};
+
+// Adhesion links (thesis 4.1): when particles of different spheroids come closer than
+// contact_distance they are linked by a spring of energy 1/2 stiffness (r - L)^2 with rest
+// length L = the distance at contact. The spring is elastic-plastic: when |r - L| / L
+// exceeds yield_strain, L creeps to keep the strain at yield_strain. A link breaks when its
+// strain exceeds break_strain; otherwise it persists for the rest of the run.
+struct Adhesion {
+  double stiffness = 0.0;
+  double contact_distance = 0.0;
+  double break_strain = 1.0;
+  double yield_strain = 0.1;
+};
+
+// Elastic collisions between particles of different spheroids (eq. 4.4, with the contact
+// normal the text omits): approaching pairs closer than contact_distance exchange the
+// impulse of a collision with coefficient of restitution `restitution` (1 = elastic),
+// computed from the velocities before any collision of the step, so the result does not
+// depend on the order of the pairs.
+struct ElasticCollisions {
+  double restitution = 1.0;
+  double contact_distance = 0.0;
+};
+
+struct Interactions {  // an absent term is not built and costs nothing
+  std::optional<LennardJones> lennard_jones;
+  std::optional<Attraction> attraction;
+  std::optional<Adhesion> adhesion;
+  std::optional<ElasticCollisions> elastic_collisions;
+};
+
+// The hydrogel around the spheroids. Damping removes the fraction `damping` of every
+// velocity per 0.01 time units (the thesis step): v *= (1 - damping)^(dt / 0.01).
+// Resistance is a drag force -resistance * v_i on every particle (integrated implicitly).
+struct Medium {
+  double damping = 0.01;
+  double resistance = 0.0;
+};
+
+// Defaults for a scene that says `true` for a term, given the particle spacing s:
+// Lennard-Jones: sigma = s / 2^(1/6) (minimum at s), epsilon = 0.05 s^3, cutoff 2.5 sigma.
+LennardJones default_lennard_jones(double particle_spacing);
+// Attraction: strength 0.1, range 2 s.
+Attraction default_attraction(double particle_spacing);
+// Adhesion: stiffness 1.0 s, contact distance s, yield strain 0.1, break strain 1.
+Adhesion default_adhesion(double particle_spacing);
+// Elastic collisions: restitution 1, contact distance 0.5 s (a particle radius).
+ElasticCollisions default_elastic_collisions(double particle_spacing);
+// Medium: damping 0.01 (thesis 4.1), resistance 0.
+Medium default_medium();
+
+struct EngineSettings {
+  Model model = Model::Solid;
+  Interactions interactions;
+  Medium medium;
+  int neighbours = 15;  // nearest neighbours fixing each support radius (thesis 4.1), >= 4
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // uniform acceleration
+  // The kernel-density rest volumes v_i = m_i / rho_i (Müller et al. 2004) of surface
+  // particles are inflated by the truncated kernel, so they sum to more than the sampled
+  // volume. Left as they are (default), a bar under end loads shows the scene's E within a
+  // few percent; rescaled per spheroid to sum to mass / density (true), the total is right
+  // but the interior is softer (15-20 % on 6 x 6 and 4 x 4 bars). The diagnostics total_volume()
+  // and particle_densities() are scaled to the sampled volume either way.
+  bool normalise_rest_volumes = false;
+  // Penalty c >= 0 on the zero-energy (hourglass) modes of the nodal MLS integration
+  // (Ganzenmüller 2015): energy 1/2 k_i sum_j w_ij |x_j - x_i - F_i (x0_j - x0_i)|^2 with
+  // k_i = c E_i v_i / sum_j w_ij |x0_j - x0_i|^2. Zero for every affine motion, so it leaves
+  // the continuum response (and the patch, rigid and uniaxial behaviour) unchanged.
+  // 0 (default) is the thesis model; 0.05-0.2 damps particle-scale zig-zag modes.
+  double hourglass_control = 0.0;
+  int threads = 0;  // OpenMP threads; 0 = the OpenMP default from 2000 particles on, else 1
+};
+
+class Simulation {
+public:
+  // Fixes support radii, rest neighbours, rest volumes and MLS weights from the rest
+  // positions. Throws fabcore::InputError on bad settings or particles (naming the field),
+  // and when a spheroid has fewer particles than `neighbours`.
+  Simulation(ParticleSystem particles, EngineSettings settings);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // One symplectic Euler step. Throws fabcore::NumericalError naming the quantity, the
+  // particle and the step when a position, velocity or force is not finite; the state is
+  // then that of the failed step. Throws fabcore::InputError when dt is not positive.
+  void step(double dt);
+  // Advances by `duration` in sub-steps no longer than max_dt nor than
+  // safety * stable_time_step(), re-estimated before each sub-step (what is left is split
+  // evenly). Returns the number of sub-steps.
+  std::size_t advance(double duration, double max_dt, double safety = 1.0);
+
+  double time() const;
+  std::size_t steps() const;
+  // Explicit stability limit: the minimum of the acoustic limit 0.25 hs / (c + |v|max),
+  // the viscous limit 0.125 hs^2 / nu_kin (fluid) and the force limit 0.25 sqrt(hs / |a|max)
+  // over all particles, with hs = h_i / 2 the smoothing length of the support radius h_i,
+  // c the P-wave speed sqrt((lambda + 2 mu + k_v) / rho) (and sqrt(k) for the fluid), and
+  // |a| from the last force evaluation.
+  double stable_time_step() const;
+
+  const ParticleSystem& particles() const;
+  const EngineSettings& settings() const;
+  void set_positions(const std::vector<Eigen::Vector3d>& positions);    // InputError on size
+  void set_velocities(const std::vector<Eigen::Vector3d>& velocities);  // InputError on size
+
+  // Diagnostics for metrics.csv / report.json (fixed-order sums).
+  double kinetic_energy() const;
+  // Solid: s_k sum v_i |det F_i|, with s_k per spheroid such that the rest shape has the
+  // sampled volume sum m_i / density; fluid: sum m_i / rho_i.
+  double total_volume() const;
+  double mean_density() const;  // total mass / total_volume()
+  Eigen::Vector3d linear_momentum() const;
+  Eigen::Vector3d angular_momentum() const;  // about the origin
+  // Wall seconds spent per stage: neighbours, elasticity, fluid, interactions, integrate.
+  std::vector<std::pair<std::string, double>> stage_seconds() const;
+
+  // Per-particle fields for outputs.
+  const std::vector<double>& support_radii() const;
+  std::vector<double> particle_densities() const;  // m_i / (s_k v_i |det F_i|) (solid), rho_i (fluid)
+  std::vector<double> volume_ratios() const;       // det F_i
+  std::vector<Eigen::Matrix3d> deformation_gradients() const;  // F_i = I + grad u_i
+  std::vector<double> plastic_strain_norms() const;
+  std::size_t adhesion_links() const;
+  // Particles whose moment matrix stayed ill-conditioned with twice the neighbours; their
+  // gradient uses the pseudo-inverse (rank-deficient directions get no stiffness).
+  std::size_t ill_conditioned_particles() const;
+
+  // Const queries reuse internal scratch space: do not call them concurrently on one
+  // Simulation.
+  //
+  // The conservative part of the model at the current positions with the current plastic
+  // strain: elastic, volume, Lennard-Jones and adhesion energy, and its exact negative
+  // gradient. Pressure, viscosity, attraction, collisions, gravity and the medium are not
+  // included.
+  double potential_energy() const;
+  std::vector<Eigen::Vector3d> conservative_forces() const;
+
+private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace biofab

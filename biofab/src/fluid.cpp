@@ -1,0 +1,70 @@
+// Fluid terms of Müller et al. 2003 (thesis eqs. 4.2-4.9): poly6 density, the equation of
+// state p = k (rho - rho0), the symmetric pressure force with the spiky gradient (eq. 4.6)
+// and viscosity with the Laplacian of the viscosity kernel (eq. 4.8). Each pair uses the
+// support radius (h_i + h_j) / 2, so both terms are antisymmetric in i and j and conserve
+// linear momentum.
+#include "engine_internal.h"
+
+#include "biofab/kernels.h"
+
+#include <cstdint>
+
+namespace biofab::detail {
+
+void fluid_densities(const ParticleSystem& particles, const std::vector<double>& support_radii,
+                     const NeighbourTable& pairs, int threads, std::vector<double>& densities) {
+  const auto n = static_cast<std::int64_t>(particles.size());
+  densities.resize(particles.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    const Eigen::Vector3d& xi = particles.positions[i];
+    double density = particles.masses[i] * poly6(0.0, support_radii[i]);
+    for (Index slot = pairs.offsets[i]; slot < pairs.offsets[i + 1]; ++slot) {
+      const Index j = pairs.indices[slot];
+      const double h = 0.5 * (support_radii[i] + support_radii[j]);
+      density += particles.masses[j] * poly6((particles.positions[j] - xi).squaredNorm(), h);
+    }
+    densities[i] = density;
+  }
+}
+
+void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>& support_radii,
+                      const NeighbourTable& pairs, const std::vector<double>& densities, int threads,
+                      Vectors& forces) {
+  const std::size_t count = particles.size();
+  std::vector<double> pressure_over_density2(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Material& material = particles.materials[particles.spheroid[i]];
+    const double pressure = material.stiffness * (densities[i] - material.rest_density);
+    pressure_over_density2[i] = pressure / (densities[i] * densities[i]);
+  }
+  const auto n = static_cast<std::int64_t>(count);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    const Eigen::Vector3d& xi = particles.positions[i];
+    const double mi = particles.masses[i];
+    const double viscosity_i = particles.materials[particles.spheroid[i]].viscosity;
+    Eigen::Vector3d pressure_force = Eigen::Vector3d::Zero();
+    Eigen::Vector3d viscous_force = Eigen::Vector3d::Zero();
+    for (Index slot = pairs.offsets[i]; slot < pairs.offsets[i + 1]; ++slot) {
+      const Index j = pairs.indices[slot];
+      const double h = 0.5 * (support_radii[i] + support_radii[j]);
+      const Eigen::Vector3d offset = xi - particles.positions[j];
+      const double r = offset.norm();
+      if (r >= h) continue;
+      const double mj = particles.masses[j];
+      // m_i * (-grad p / rho)_i, eq. 4.6.
+      pressure_force -= (mi * mj * (pressure_over_density2[i] + pressure_over_density2[j])) *
+                        spiky_gradient(offset, h);
+      // m_i * (mu / rho_i) laplacian v, eq. 4.8, with the pair viscosity (mu_i + mu_j) / 2.
+      const double viscosity = 0.5 * (viscosity_i + particles.materials[particles.spheroid[j]].viscosity);
+      viscous_force += (viscosity * mi * mj / (densities[i] * densities[j]) * viscosity_laplacian(r, h)) *
+                       (particles.velocities[j] - particles.velocities[i]);
+    }
+    forces[i] += pressure_force + viscous_force;
+  }
+}
+
+}  // namespace biofab::detail

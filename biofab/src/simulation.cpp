@@ -1,0 +1,443 @@
+// Simulation: composes the force terms a scene asks for and advances them by symplectic
+// Euler (thesis algorithms 1 and 2), with NaN/Inf detection, a stable time step estimate
+// and fixed-order diagnostics.
+#include "biofab/simulation.h"
+
+#include "engine_internal.h"
+
+#include "fabcore/error.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace biofab {
+
+LennardJones default_lennard_jones(double particle_spacing) {
+  LennardJones result;
+  result.sigma = particle_spacing / std::pow(2.0, 1.0 / 6.0);
+  result.epsilon = 0.05 * particle_spacing * particle_spacing * particle_spacing;
+  result.cutoff = 2.5 * result.sigma;
+  return result;
+}
+
+Attraction default_attraction(double particle_spacing) {
+  return Attraction{0.1, 2.0 * particle_spacing};
+}
+
+Adhesion default_adhesion(double particle_spacing) {
+  Adhesion result;
+  result.stiffness = 1.0 * particle_spacing;
+  result.contact_distance = particle_spacing;
+  result.yield_strain = 0.1;
+  result.break_strain = 1.0;
+  return result;
+}
+
+ElasticCollisions default_elastic_collisions(double particle_spacing) {
+  return ElasticCollisions{1.0, 0.5 * particle_spacing};
+}
+
+Medium default_medium() { return Medium{}; }
+
+namespace {
+
+using detail::Index;
+using detail::Vectors;
+using Clock = std::chrono::steady_clock;
+
+enum Stage { Neighbours, Elasticity, Fluid, InteractionStage, Integrate, StageCount };
+constexpr std::array<const char*, StageCount> stage_names = {"neighbours", "elasticity", "fluid",
+                                                             "interactions", "integrate"};
+// The thesis' time step, the reference of Medium::damping.
+constexpr double damping_reference_step = 0.01;
+
+void require(bool condition, const std::string& field, const std::string& rule) {
+  if (!condition) throw fabcore::InputError(field + ": " + rule);
+}
+
+bool finite_nonnegative(double value) { return std::isfinite(value) && value >= 0.0; }
+bool finite_positive(double value) { return std::isfinite(value) && value > 0.0; }
+
+void validate(const EngineSettings& settings) {
+  require(settings.neighbours >= 4 && settings.neighbours <= 1000, "engine.neighbours",
+          "must lie between 4 and 1000 (the thesis uses 15)");
+  require(finite_nonnegative(settings.hourglass_control), "engine.hourglass_control",
+          "must be a finite number >= 0 (0 = off)");
+  require(settings.threads >= 0, "engine.threads", "must be >= 0 (0 = the OpenMP default)");
+  require(settings.gravity.allFinite(), "engine.gravity", "must be finite");
+  require(std::isfinite(settings.medium.damping) && settings.medium.damping >= 0.0 &&
+              settings.medium.damping < 1.0,
+          "medium.damping", "must lie in [0, 1) (the thesis uses 0.01)");
+  require(finite_nonnegative(settings.medium.resistance), "medium.resistance", "must be a finite number >= 0");
+  const Interactions& terms = settings.interactions;
+  if (terms.lennard_jones) {
+    const LennardJones& lj = *terms.lennard_jones;
+    require(finite_nonnegative(lj.epsilon), "interactions.lennard_jones.epsilon", "must be a finite number >= 0");
+    require(finite_positive(lj.sigma), "interactions.lennard_jones.sigma", "must be a finite number > 0");
+    require(std::isfinite(lj.cutoff) && lj.cutoff > lennard_jones_cap_ratio * lj.sigma,
+            "interactions.lennard_jones.cutoff", "must be finite and larger than 0.8 sigma (2.5 sigma is usual)");
+  }
+  if (terms.attraction) {
+    require(finite_nonnegative(terms.attraction->strength), "interactions.attraction.strength",
+            "must be a finite number >= 0");
+    require(!std::isnan(terms.attraction->range) && terms.attraction->range >= 0.0,
+            "interactions.attraction.range", "must be >= 0");
+  }
+  if (terms.adhesion) {
+    const Adhesion& adhesion = *terms.adhesion;
+    require(finite_nonnegative(adhesion.stiffness), "interactions.adhesion.stiffness", "must be a finite number >= 0");
+    require(finite_positive(adhesion.contact_distance), "interactions.adhesion.contact_distance",
+            "must be a finite number > 0");
+    require(finite_positive(adhesion.break_strain), "interactions.adhesion.break_strain", "must be a finite number > 0");
+    require(finite_nonnegative(adhesion.yield_strain) && adhesion.yield_strain < 1.0,
+            "interactions.adhesion.yield_strain", "must lie in [0, 1)");
+  }
+  if (terms.elastic_collisions) {
+    const ElasticCollisions& collisions = *terms.elastic_collisions;
+    require(std::isfinite(collisions.restitution) && collisions.restitution >= 0.0 && collisions.restitution <= 1.0,
+            "interactions.elastic_collisions.restitution", "must lie in [0, 1] (1 = elastic)");
+    require(finite_positive(collisions.contact_distance), "interactions.elastic_collisions.contact_distance",
+            "must be a finite number > 0");
+  }
+}
+
+std::string where(std::size_t particle, std::size_t step, double time) {
+  std::ostringstream text;
+  text << "particle " << particle << " at step " << step << " (time " << time << ")";
+  return text.str();
+}
+
+}  // namespace
+
+struct Simulation::State {
+  ParticleSystem particles;
+  EngineSettings settings;
+  int threads = 1;
+  double time = 0.0;
+  std::size_t steps = 0;
+  detail::SolidElasticity solid;
+  double largest_support = 0.0;
+  std::vector<double> diagnostic_volumes;  // rest volumes scaled to the sampled volume
+  double pair_radius = 0.0;  // search radius of the per-step pairs, 0 = none needed
+  detail::NeighbourTable pairs;
+  std::vector<double> fluid_density;
+  detail::AdhesionLinks links;
+  Vectors forces;
+  double largest_acceleration = 0.0;
+  std::array<double, StageCount> seconds{};
+
+  bool fluid() const { return settings.model == Model::Fluid; }
+
+  // The conservative terms: elastic-plastic solid, Lennard-Jones, adhesion.
+  double conservative(const Vectors& positions, const detail::NeighbourTable* pair_table, bool update_plasticity,
+                      Vectors* out_forces, bool want_energy) {
+    std::vector<double> energies;
+    auto start = Clock::now();
+    solid.compute_stresses(positions, true, update_plasticity, threads, want_energy ? &energies : nullptr);
+    if (out_forces != nullptr) solid.add_forces(*out_forces, threads);
+    seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
+    double energy = 0.0;
+    for (double e : energies) energy += e;
+    start = Clock::now();
+    const Interactions& terms = settings.interactions;
+    if (terms.lennard_jones) {
+      energy += detail::add_lennard_jones(*terms.lennard_jones, particles, positions, *pair_table, threads,
+                                          out_forces, want_energy);
+    }
+    if (terms.adhesion) energy += links.add_forces(*terms.adhesion, positions, threads, out_forces, want_energy);
+    seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
+    return energy;
+  }
+
+  detail::NeighbourTable pairs_at(const Vectors& positions, double radius) {
+    const auto start = Clock::now();
+    detail::NeighbourTable table = detail::find_pairs(positions, radius, threads);
+    seconds[Neighbours] += std::chrono::duration<double>(Clock::now() - start).count();
+    return table;
+  }
+
+  std::vector<double> current_fluid_density() {
+    const detail::NeighbourTable table = pairs_at(particles.positions, largest_support);
+    std::vector<double> densities;
+    detail::fluid_densities(particles, solid.support_radii(), table, threads, densities);
+    return densities;
+  }
+};
+
+Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : state_(std::make_unique<State>()) {
+  validate(settings);
+  particles.validate_and_complete();
+  State& s = *state_;
+  s.particles = std::move(particles);
+  s.settings = std::move(settings);
+  // Small scenes (the thesis uses about 100 particles per spheroid) run faster on one
+  // thread than with a fork and join per loop; results are the same either way.
+  constexpr std::size_t parallel_from = 2000;
+  s.threads = s.settings.threads > 0 ? s.settings.threads
+              : s.particles.size() >= parallel_from ? std::max(1, omp_get_max_threads())
+                                                    : 1;
+  s.solid.build(s.particles, s.settings.neighbours, s.settings.normalise_rest_volumes,
+                s.settings.hourglass_control);
+  s.particles.rest_volumes = s.solid.rest_volumes();
+  {
+    std::vector<double> kernel(s.particles.num_spheroids(), 0.0), sampled(s.particles.num_spheroids(), 0.0);
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+      const std::uint32_t k = s.particles.spheroid[i];
+      kernel[k] += s.particles.rest_volumes[i];
+      sampled[k] += s.particles.masses[i] / s.particles.materials[k].density;
+    }
+    s.diagnostic_volumes.resize(s.particles.size());
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+      const std::uint32_t k = s.particles.spheroid[i];
+      s.diagnostic_volumes[i] = s.particles.rest_volumes[i] * sampled[k] / kernel[k];
+    }
+  }
+  for (double h : s.solid.support_radii()) s.largest_support = std::max(s.largest_support, h);
+  const Interactions& terms = s.settings.interactions;
+  if (s.fluid()) s.pair_radius = s.largest_support;
+  if (terms.lennard_jones) s.pair_radius = std::max(s.pair_radius, terms.lennard_jones->cutoff);
+  if (terms.adhesion) s.pair_radius = std::max(s.pair_radius, terms.adhesion->contact_distance);
+  if (terms.elastic_collisions) s.pair_radius = std::max(s.pair_radius, terms.elastic_collisions->contact_distance);
+  s.forces.assign(s.particles.size(), Eigen::Vector3d::Zero());
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::step(double dt) {
+  if (!(std::isfinite(dt) && dt > 0.0)) throw fabcore::InputError("time step: must be a finite number > 0");
+  State& s = *state_;
+  ParticleSystem& p = s.particles;
+  const std::size_t n = p.size();
+  const Interactions& terms = s.settings.interactions;
+
+  if (s.pair_radius > 0.0) s.pairs = s.pairs_at(p.positions, s.pair_radius);
+  s.forces.assign(n, Eigen::Vector3d::Zero());
+  s.conservative(p.positions, &s.pairs, true, &s.forces, false);
+
+  if (s.fluid()) {
+    const auto start = Clock::now();
+    detail::fluid_densities(p, s.solid.support_radii(), s.pairs, s.threads, s.fluid_density);
+    detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.threads, s.forces);
+    s.seconds[Fluid] += std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  auto start = Clock::now();
+  if (terms.attraction) detail::add_attraction(*terms.attraction, p, s.forces);
+  if (terms.adhesion) s.links.update(*terms.adhesion, p, s.pairs);
+  s.seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
+
+  start = Clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s.forces[i].allFinite()) {
+      throw fabcore::NumericalError("force of " + where(i, s.steps, s.time) +
+                                    " is not finite; lower the time step (stable_time_step()) or stiffness");
+    }
+  }
+  const Medium& medium = s.settings.medium;
+  double largest_acceleration = 0.0;
+  const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) num_threads(s.threads)
+  for (std::int64_t q = 0; q < count; ++q) {
+    const auto i = static_cast<std::size_t>(q);
+    const Eigen::Vector3d acceleration = s.forces[i] / p.masses[i] + s.settings.gravity;
+    p.velocities[i] += dt * acceleration;
+    if (medium.resistance > 0.0) p.velocities[i] /= 1.0 + dt * medium.resistance / p.masses[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    largest_acceleration = std::max(largest_acceleration, (s.forces[i] / p.masses[i] + s.settings.gravity).norm());
+  }
+  s.largest_acceleration = largest_acceleration;
+  if (terms.elastic_collisions) detail::apply_collisions(*terms.elastic_collisions, p, s.pairs, s.threads);
+  const double keep = medium.damping > 0.0 ? std::pow(1.0 - medium.damping, dt / damping_reference_step) : 1.0;
+#pragma omp parallel for schedule(static) num_threads(s.threads)
+  for (std::int64_t q = 0; q < count; ++q) {
+    const auto i = static_cast<std::size_t>(q);
+    p.velocities[i] *= keep;
+    p.positions[i] += dt * p.velocities[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.velocities[i].allFinite()) {
+      throw fabcore::NumericalError("velocity of " + where(i, s.steps, s.time) + " is not finite");
+    }
+    if (!p.positions[i].allFinite()) {
+      throw fabcore::NumericalError("position of " + where(i, s.steps, s.time) + " is not finite");
+    }
+  }
+  s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
+  s.time += dt;
+  ++s.steps;
+}
+
+std::size_t Simulation::advance(double duration, double max_dt, double safety) {
+  if (!(std::isfinite(duration) && duration >= 0.0)) throw fabcore::InputError("duration: must be a finite number >= 0");
+  if (!(std::isfinite(max_dt) && max_dt > 0.0)) throw fabcore::InputError("max_dt: must be a finite number > 0");
+  if (!(std::isfinite(safety) && safety > 0.0)) throw fabcore::InputError("safety: must be a finite number > 0");
+  std::size_t taken = 0;
+  double remaining = duration;
+  while (remaining > 1e-12 * duration) {
+    const double limit = std::min(max_dt, safety * stable_time_step());
+    // Equal sub-steps over what is left, so the last one is not a sliver.
+    const double pieces = std::ceil(remaining / limit * (1.0 - 1e-12));
+    const double dt = remaining / std::max(1.0, pieces);
+    step(dt);
+    remaining -= dt;
+    ++taken;
+  }
+  return taken;
+}
+
+double Simulation::time() const { return state_->time; }
+std::size_t Simulation::steps() const { return state_->steps; }
+const ParticleSystem& Simulation::particles() const { return state_->particles; }
+const EngineSettings& Simulation::settings() const { return state_->settings; }
+
+void Simulation::set_positions(const std::vector<Eigen::Vector3d>& positions) {
+  if (positions.size() != state_->particles.size()) {
+    throw fabcore::InputError("set_positions: needs one position per particle");
+  }
+  state_->particles.positions = positions;
+}
+
+void Simulation::set_velocities(const std::vector<Eigen::Vector3d>& velocities) {
+  if (velocities.size() != state_->particles.size()) {
+    throw fabcore::InputError("set_velocities: needs one velocity per particle");
+  }
+  state_->particles.velocities = velocities;
+}
+
+double Simulation::stable_time_step() const {
+  const State& s = *state_;
+  const ParticleSystem& p = s.particles;
+  double fastest = 0.0;
+  for (const Eigen::Vector3d& v : p.velocities) fastest = std::max(fastest, v.norm());
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Material& material = p.materials[p.spheroid[i]];
+    const double smoothing = 0.5 * s.solid.support_radii()[i];
+    double speed = pressure_wave_speed(material);
+    if (s.fluid()) {
+      speed = std::max(speed, std::sqrt(material.stiffness));
+      const double kinematic = material.viscosity / material.rest_density;
+      if (kinematic > 0.0) limit = std::min(limit, 0.125 * smoothing * smoothing / kinematic);
+    }
+    limit = std::min(limit, 0.25 * smoothing / (speed + fastest));
+    if (s.largest_acceleration > 0.0) limit = std::min(limit, 0.25 * std::sqrt(smoothing / s.largest_acceleration));
+  }
+  return limit;
+}
+
+double Simulation::kinetic_energy() const {
+  const ParticleSystem& p = state_->particles;
+  double energy = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) energy += 0.5 * p.masses[i] * p.velocities[i].squaredNorm();
+  return energy;
+}
+
+std::vector<double> Simulation::volume_ratios() const {
+  const State& s = *state_;
+  std::vector<double> ratios(s.particles.size());
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    ratios[i] = s.solid.deformation_gradient(i, s.particles.positions).determinant();
+  }
+  return ratios;
+}
+
+std::vector<Eigen::Matrix3d> Simulation::deformation_gradients() const {
+  const State& s = *state_;
+  std::vector<Eigen::Matrix3d> gradients(s.particles.size());
+  for (std::size_t i = 0; i < gradients.size(); ++i) {
+    gradients[i] = s.solid.deformation_gradient(i, s.particles.positions);
+  }
+  return gradients;
+}
+
+std::vector<double> Simulation::particle_densities() const {
+  State& s = *state_;
+  if (s.fluid()) return s.current_fluid_density();
+  std::vector<double> densities = volume_ratios();
+  for (std::size_t i = 0; i < densities.size(); ++i) {
+    densities[i] = s.particles.masses[i] / (s.diagnostic_volumes[i] * std::abs(densities[i]));
+  }
+  return densities;
+}
+
+double Simulation::total_volume() const {
+  State& s = *state_;
+  double volume = 0.0;
+  if (s.fluid()) {
+    const std::vector<double> densities = s.current_fluid_density();
+    for (std::size_t i = 0; i < densities.size(); ++i) volume += s.particles.masses[i] / densities[i];
+    return volume;
+  }
+  const std::vector<double> ratios = volume_ratios();
+  for (std::size_t i = 0; i < ratios.size(); ++i) volume += s.diagnostic_volumes[i] * std::abs(ratios[i]);
+  return volume;
+}
+
+double Simulation::mean_density() const {
+  const ParticleSystem& p = state_->particles;
+  double mass = 0.0;
+  for (double m : p.masses) mass += m;
+  return mass / total_volume();
+}
+
+Eigen::Vector3d Simulation::linear_momentum() const {
+  const ParticleSystem& p = state_->particles;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) momentum += p.masses[i] * p.velocities[i];
+  return momentum;
+}
+
+Eigen::Vector3d Simulation::angular_momentum() const {
+  const ParticleSystem& p = state_->particles;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) momentum += p.masses[i] * p.positions[i].cross(p.velocities[i]);
+  return momentum;
+}
+
+std::vector<std::pair<std::string, double>> Simulation::stage_seconds() const {
+  std::vector<std::pair<std::string, double>> result;
+  for (std::size_t k = 0; k < StageCount; ++k) result.emplace_back(stage_names[k], state_->seconds[k]);
+  return result;
+}
+
+const std::vector<double>& Simulation::support_radii() const { return state_->solid.support_radii(); }
+
+std::vector<double> Simulation::plastic_strain_norms() const {
+  const auto& strains = state_->solid.plastic_strains();
+  std::vector<double> norms(strains.size());
+  for (std::size_t i = 0; i < norms.size(); ++i) norms[i] = strains[i].norm();
+  return norms;
+}
+
+std::size_t Simulation::adhesion_links() const { return state_->links.size(); }
+std::size_t Simulation::ill_conditioned_particles() const { return state_->solid.ill_conditioned(); }
+
+double Simulation::potential_energy() const {
+  State& s = *state_;
+  const Vectors& x = s.particles.positions;
+  detail::NeighbourTable table;
+  if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
+  return s.conservative(x, &table, false, nullptr, true);
+}
+
+std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {
+  State& s = *state_;
+  const Vectors& x = s.particles.positions;
+  detail::NeighbourTable table;
+  if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
+  Vectors forces(x.size(), Eigen::Vector3d::Zero());
+  s.conservative(x, &table, false, &forces, false);
+  return forces;
+}
+
+}  // namespace biofab

@@ -1,0 +1,283 @@
+// MLS elastic-plastic solid of Müller et al. 2004: support radii, rest neighbours, rest
+// volumes, MLS weights, and stresses and forces as the exact gradient of the strain and
+// volume energy (DESIGN.md section 7: eq. 3.3 of the thesis is replaced by the derivation).
+#include "engine_internal.h"
+
+#include "biofab/kernels.h"
+#include "fabcore/error.h"
+#include "fabcore/kd_tree.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace biofab::detail {
+
+namespace {
+
+// Eigenvalue ratio below which the moment matrix counts as singular: the neighbours are
+// (nearly) coplanar or collinear and the MLS gradient is undetermined in some direction.
+constexpr double ill_conditioned_ratio = 1e-6;
+
+struct MomentInverse {
+  Eigen::Matrix3d inverse;
+  bool well_conditioned;
+};
+
+MomentInverse invert_moment(const Eigen::Matrix3d& moment) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(moment);
+  const Eigen::Vector3d values = solver.eigenvalues();  // ascending
+  const double largest = values(2);
+  MomentInverse result{Eigen::Matrix3d::Zero(), largest > 0.0 && values(0) > ill_conditioned_ratio * largest};
+  if (largest <= 0.0) return result;
+  // Pseudo-inverse: directions without support get no gradient (and no stiffness).
+  Eigen::Vector3d inverse_values = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (values(k) > ill_conditioned_ratio * largest) inverse_values(k) = 1.0 / values(k);
+  }
+  result.inverse = solver.eigenvectors() * inverse_values.asDiagonal() * solver.eigenvectors().transpose();
+  return result;
+}
+
+}  // namespace
+
+Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f) {
+  Eigen::Matrix3d result;
+  result.col(0) = f.col(1).cross(f.col(2));
+  result.col(1) = f.col(2).cross(f.col(0));
+  result.col(2) = f.col(0).cross(f.col(1));
+  return result;
+}
+
+void SolidElasticity::build(const ParticleSystem& particles, int neighbours, bool normalise_rest_volumes,
+                            double hourglass) {
+  const std::size_t n = particles.size();
+  const std::size_t spheroids = particles.num_spheroids();
+  std::vector<std::vector<Index>> members(spheroids);
+  for (std::size_t i = 0; i < n; ++i) members[particles.spheroid[i]].push_back(static_cast<Index>(i));
+
+  support_radii_.assign(n, 0.0);
+  std::vector<std::vector<Index>> lists(n);
+  std::vector<Vectors> list_weights(n);
+  ill_conditioned_ = 0;
+  const auto k = static_cast<std::size_t>(neighbours);
+
+  for (std::size_t s = 0; s < spheroids; ++s) {
+    const std::vector<Index>& member = members[s];
+    if (member.empty()) continue;
+    if (member.size() < k) {
+      throw fabcore::InputError("spheroid " + std::to_string(s) + ": has " + std::to_string(member.size()) +
+                                " particles but each support radius needs " + std::to_string(k) +
+                                " nearest neighbours; sample it more finely or lower `neighbours`");
+    }
+    Vectors points(member.size());
+    for (std::size_t a = 0; a < member.size(); ++a) points[a] = particles.rest_positions[member[a]];
+    const fabcore::KdTree tree(points);
+    std::vector<fabcore::Neighbour> found;
+    for (std::size_t a = 0; a < member.size(); ++a) {
+      const Index i = member[a];
+      const Eigen::Vector3d& centre = points[a];
+      bool well_conditioned = false;
+      Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
+      // First the thesis' k nearest; if they are (nearly) coplanar, twice as many.
+      for (std::size_t attempt = 0; attempt < 2 && !well_conditioned; ++attempt) {
+        const std::size_t count = std::min(member.size(), attempt == 0 ? k : 2 * k);
+        tree.knn(centre, count, found);
+        const double radius = std::sqrt(found.back().squared_distance);
+        if (!(radius > 0.0)) {
+          throw fabcore::InputError("spheroid " + std::to_string(s) + ": particle " + std::to_string(i) +
+                                    " coincides with its " + std::to_string(count - 1) +
+                                    " nearest neighbours; remove duplicate points");
+        }
+        support_radii_[i] = radius;
+        tree.radius_search(centre, radius, found);
+        lists[i].clear();
+        Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+        for (const fabcore::Neighbour& neighbour : found) {
+          const Index j = member[neighbour.index];
+          if (j == i || neighbour.squared_distance >= radius * radius) continue;
+          const Eigen::Vector3d offset = particles.rest_positions[j] - particles.rest_positions[i];
+          moment += poly6(neighbour.squared_distance, radius) * offset * offset.transpose();
+          lists[i].push_back(j);
+        }
+        const MomentInverse result = invert_moment(moment);
+        inverse = result.inverse;
+        well_conditioned = result.well_conditioned;
+      }
+      if (!well_conditioned) ++ill_conditioned_;
+      list_weights[i].clear();
+      for (Index j : lists[i]) {
+        const Eigen::Vector3d offset = particles.rest_positions[j] - particles.rest_positions[i];
+        const double w = poly6(offset.squaredNorm(), support_radii_[i]);
+        list_weights[i].push_back(w * (inverse * offset));
+      }
+    }
+  }
+
+  // Neighbour table, MLS weight vectors and their sums.
+  neighbours_.offsets.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) neighbours_.offsets[i + 1] = neighbours_.offsets[i] + static_cast<Index>(lists[i].size());
+  neighbours_.indices.resize(neighbours_.offsets[n]);
+  weights_.resize(neighbours_.offsets[n]);
+  kernel_weights_.resize(neighbours_.offsets[n]);
+  slot_owner_.resize(neighbours_.offsets[n]);
+  weight_sums_.assign(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t a = 0; a < lists[i].size(); ++a) {
+      const Index slot = neighbours_.offsets[i] + static_cast<Index>(a);
+      neighbours_.indices[slot] = lists[i][a];
+      weights_[slot] = list_weights[i][a];
+      kernel_weights_[slot] = poly6((particles.rest_positions[lists[i][a]] - particles.rest_positions[i]).squaredNorm(),
+                                    support_radii_[i]);
+      slot_owner_[slot] = static_cast<Index>(i);
+      weight_sums_[i] += list_weights[i][a];
+    }
+  }
+  // Reverse table by counting sort, slots in increasing owner order.
+  reverse_offsets_.assign(n + 1, 0);
+  for (Index j : neighbours_.indices) ++reverse_offsets_[j + 1];
+  for (std::size_t k2 = 0; k2 < n; ++k2) reverse_offsets_[k2 + 1] += reverse_offsets_[k2];
+  reverse_slots_.resize(neighbours_.indices.size());
+  std::vector<Index> fill(reverse_offsets_.begin(), reverse_offsets_.end() - 1);
+  for (Index slot = 0; slot < neighbours_.indices.size(); ++slot) {
+    reverse_slots_[fill[neighbours_.indices[slot]]++] = slot;
+  }
+
+  // Rest volumes from the kernel density rho_i = sum_j m_j w_ij (self included).
+  rest_volumes_.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double h = support_radii_[i];
+    double density = particles.masses[i] * poly6(0.0, h);
+    for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+      const Index j = neighbours_.indices[slot];
+      density += particles.masses[j] * poly6((particles.rest_positions[j] - particles.rest_positions[i]).squaredNorm(), h);
+    }
+    rest_volumes_[i] = particles.masses[i] / density;
+  }
+  if (normalise_rest_volumes) {
+    std::vector<double> kernel_volume(spheroids, 0.0), target_volume(spheroids, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t s = particles.spheroid[i];
+      kernel_volume[s] += rest_volumes_[i];
+      target_volume[s] += particles.masses[i] / particles.materials[s].density;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t s = particles.spheroid[i];
+      rest_volumes_[i] *= target_volume[s] / kernel_volume[s];
+    }
+  }
+
+  lambda_.resize(n);
+  mu_.resize(n);
+  volume_constant_.resize(n);
+  yield_.resize(n);
+  plastic_max_.resize(n);
+  creep_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& material = particles.materials[particles.spheroid[i]];
+    lambda_[i] = lame_lambda(material);
+    mu_[i] = lame_mu(material);
+    volume_constant_[i] = material.volume_constant;
+    yield_[i] = material.plastic_limit;
+    plastic_max_[i] = material.plastic_max;
+    creep_[i] = material.plastic_creep;
+  }
+  // Hourglass stiffness k_i = c E_i v_i / sum_j w_ij |x0_ij|^2, so that the penalty
+  // energy 1/2 k_i sum_j w_ij |residual_ij|^2 is c times E v (residual / length)^2.
+  hourglass_stiffness_.assign(n, 0.0);
+  if (hourglass > 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double moment_trace = 0.0;
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Index j = neighbours_.indices[slot];
+        moment_trace += kernel_weights_[slot] * (particles.rest_positions[j] - particles.rest_positions[i]).squaredNorm();
+      }
+      const double modulus = particles.materials[particles.spheroid[i]].young_modulus;
+      if (moment_trace > 0.0) hourglass_stiffness_[i] = hourglass * modulus * rest_volumes_[i] / moment_trace;
+    }
+  }
+  residuals_.assign(neighbours_.indices.size(), Eigen::Vector3d::Zero());
+  has_hourglass_ = hourglass > 0.0;
+  rest_positions_ = particles.rest_positions;
+  plastic_strains_.assign(n, Eigen::Matrix3d::Zero());
+  stresses_.assign(n, Eigen::Matrix3d::Zero());
+}
+
+Eigen::Matrix3d SolidElasticity::deformation_gradient(std::size_t i, const Vectors& positions) const {
+  // F = I + grad u from displacements rather than sum (x_j - x_i) c_ij^T: the two agree
+  // when A_i is invertible, and with a pseudo-inverse the rest shape still has F = I.
+  Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d ui = positions[i] - rest_positions_[i];
+  for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+    const Index j = neighbours_.indices[slot];
+    f.noalias() += (positions[j] - rest_positions_[j] - ui) * weights_[slot].transpose();
+  }
+  return f;
+}
+
+void SolidElasticity::compute_stresses(const Vectors& positions, bool include_volume_term,
+                                       bool update_plasticity, int threads, std::vector<double>* energies) {
+  const auto n = static_cast<std::int64_t>(size());
+  if (energies != nullptr) energies->assign(size(), 0.0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    const Eigen::Matrix3d f = deformation_gradient(i, positions);
+    const Eigen::Matrix3d strain = 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d elastic = strain - plastic_strains_[i];
+    const Eigen::Matrix3d sigma =
+        lambda_[i] * elastic.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * elastic;
+    Eigen::Matrix3d piola = f * sigma;
+    double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
+    if (include_volume_term && volume_constant_[i] > 0.0) {
+      const double excess = f.determinant() - 1.0;
+      piola += volume_constant_[i] * excess * cofactor(f);
+      energy += 0.5 * volume_constant_[i] * excess * excess;
+    }
+    // Zero-energy (hourglass) modes of nodal integration: penalise the part of each
+    // neighbour offset that F_i does not explain (Ganzenmüller 2015). F_i is the weighted
+    // least-squares fit of these offsets, so the derivative through F_i vanishes and the
+    // exact gradient needs only the residuals.
+    if (hourglass_stiffness_[i] > 0.0) {
+      const double stiffness = hourglass_stiffness_[i];
+      double penalty = 0.0;
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Index j = neighbours_.indices[slot];
+        const Eigen::Vector3d residual =
+            positions[j] - positions[i] - f * (rest_positions_[j] - rest_positions_[i]);
+        penalty += kernel_weights_[slot] * residual.squaredNorm();
+        residuals_[slot] = (stiffness * kernel_weights_[slot]) * residual;
+      }
+      energy += 0.5 * stiffness * penalty / rest_volumes_[i];
+    }
+    stresses_[i] = rest_volumes_[i] * piola;
+    if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
+    if (update_plasticity && creep_[i] > 0.0) {
+      plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
+    }
+  }
+}
+
+void SolidElasticity::add_forces(Vectors& forces, int threads) const {
+  const auto n = static_cast<std::int64_t>(size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto k = static_cast<std::size_t>(p);
+    Eigen::Vector3d force = stresses_[k] * weight_sums_[k];
+    for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) {
+      const Index slot = reverse_slots_[r];
+      force.noalias() -= stresses_[slot_owner_[slot]] * weights_[slot];
+    }
+    if (has_hourglass_) {
+      for (Index slot = neighbours_.offsets[k]; slot < neighbours_.offsets[k + 1]; ++slot) force += residuals_[slot];
+      for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) force -= residuals_[reverse_slots_[r]];
+    }
+    forces[k] += force;
+  }
+}
+
+}  // namespace biofab::detail
