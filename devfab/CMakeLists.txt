@@ -10,6 +10,9 @@ if(NOT TARGET fabcore::fabcore)
   find_package(fabcore 0.1 CONFIG REQUIRED)
 endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# CGAL stays private: its headers appear only in a few .cpp files (prepare, curvature,
+# projection), never in the public headers, and -frounding-math does not reach consumers.
+find_package(CGAL 5.5 CONFIG REQUIRED)
 
 file(GLOB devfab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB devfab_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/devfab/*.h")
@@ -18,7 +21,9 @@ add_library(devfab::devfab ALIAS devfab)
 target_include_directories(devfab PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_link_libraries(devfab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(devfab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL)
+# Monge_via_jet_fitting solves its fit with Eigen (which fabcore already provides).
+target_compile_definitions(devfab PRIVATE CGAL_EIGEN3_ENABLED)
 fab_set_warnings(devfab)
 fab_library_properties(devfab)
 

@@ -1,0 +1,96 @@
+// Field-aligned path tracing (thesis 4.2.4, after Nuvoli et al. 2019 and Pietroni et al.
+// 2021): a directed graph with four nodes per vertex (node 4 v + d follows the d-th quarter
+// turn of the vertex cross), arcs to the one-ring neighbours and to the far corners of the
+// diamonds around the vertex (two faces sharing an opposite edge) that lie ahead in that
+// direction, and costs that grow with the deviation from the field. Loops and border-to-border paths
+// are Dijkstra shortest paths; two paths cross tangentially when they share an edge or meet
+// at a vertex in non-orthogonal directions.
+#pragma once
+
+#include "devfab/cross_field.h"
+#include "devfab/surface.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace devfab {
+
+struct GraphOptions {
+  // An arc is made when the edge lies within this angle of the node's direction.
+  double maximum_angle_degrees = 50.0;
+  // Arc cost = length * (1 + deviation_penalty * (angle / maximum angle)^2).
+  double deviation_penalty = 4.0;
+};
+
+struct TracedPath {
+  std::vector<Index> nodes;  // node 4 v + d; a loop repeats its first node at the end
+  bool loop = false;
+  double cost = 0.0;
+  Index vertex(std::size_t i) const { return nodes[i] / 4; }
+};
+
+class FieldGraph {
+public:
+  FieldGraph(const TriangleSurface& surface, const CrossField& field, const GraphOptions& options = {});
+
+  std::size_t num_nodes() const { return direction_.size(); }
+  const Eigen::Vector3d& direction(Index node) const { return direction_[node]; }
+  // Arcs leaving `node`: targets and costs in [arc_offsets[node], arc_offsets[node + 1]).
+  const std::vector<Index>& arc_offsets() const { return arc_offsets_; }
+  const std::vector<Index>& arc_targets() const { return arc_targets_; }
+  const std::vector<double>& arc_costs() const { return arc_costs_; }
+  // Boundary nodes whose direction points into the surface / out of it.
+  bool enters(Index node) const { return role_[node] == 1; }
+  bool exits(Index node) const { return role_[node] == 2; }
+  const TriangleSurface& surface() const { return *surface_; }
+  // Straight-line distance from vertex v to the nearest boundary vertex (0 without boundary).
+  double boundary_distance(Index v) const { return boundary_distance_[v]; }
+
+private:
+  const TriangleSurface* surface_;
+  std::vector<Eigen::Vector3d> direction_;
+  std::vector<Index> arc_offsets_;
+  std::vector<Index> arc_targets_;
+  std::vector<double> arc_costs_;
+  std::vector<std::uint8_t> role_;
+  std::vector<double> boundary_distance_;
+};
+
+// Reusable Dijkstra buffers (one per thread).
+class TraceWorkspace {
+public:
+  explicit TraceWorkspace(std::size_t nodes = 0);
+  void reset(std::size_t nodes);
+
+private:
+  friend struct TraceAccess;
+  std::vector<double> distance_;
+  std::vector<Index> parent_;
+  std::vector<Index> stamp_;
+  Index current_ = 0;
+};
+
+// Shortest path from `source` back to itself. Empty nodes when there is none within
+// `maximum_cost` (0: no limit).
+TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost = 0.0);
+// Shortest path from an entering boundary node to any exiting boundary node of another vertex.
+TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace,
+                             double maximum_cost = 0.0);
+
+// `count` candidate paths from sources spread evenly over the surface: loops from interior
+// nodes and border paths from entering boundary nodes (in proportion to their numbers).
+// Runs in parallel; the result does not depend on the thread count.
+std::vector<TracedPath> trace_candidates(const FieldGraph& graph, std::size_t count, double maximum_cost = 0.0);
+
+// True when the two paths share an edge, or meet at a vertex in directions that are not
+// orthogonal (the same direction parity), which a patch layout cannot take.
+bool cross_tangentially(const TracedPath& a, const TracedPath& b);
+
+// Greedy selection in order: keeps each path that does not cross a kept one tangentially.
+std::vector<TracedPath> select_compatible_paths(std::vector<TracedPath> paths);
+
+// Points of the path on the surface: its vertices, and where a diamond step crosses the
+// edge between them.
+std::vector<Eigen::Vector3d> path_points(const TriangleSurface& surface, const TracedPath& path);
+
+}  // namespace devfab

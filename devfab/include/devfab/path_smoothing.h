@@ -1,0 +1,43 @@
+// Path smoothing (thesis 4.2.4): traced paths run along mesh edges and zig-zag; a few
+// steps of extrinsic Laplacian smoothing, each followed by re-projection onto the surface
+// (closest point through a CGAL AABB tree), straighten them while keeping them on it.
+#pragma once
+
+#include "devfab/field_graph.h"
+#include "devfab/surface.h"
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+namespace devfab {
+
+// Closest points on a triangle surface. Queries are const and may run in parallel.
+class SurfaceProjector {
+public:
+  explicit SurfaceProjector(const TriangleSurface& surface);
+  ~SurfaceProjector();
+  SurfaceProjector(SurfaceProjector&&) noexcept;
+  SurfaceProjector& operator=(SurfaceProjector&&) noexcept;
+
+  Eigen::Vector3d closest_point(const Eigen::Vector3d& point) const;
+  // The same, faster when `hint` is a point of the surface near the answer.
+  Eigen::Vector3d closest_point(const Eigen::Vector3d& point, const Eigen::Vector3d& hint) const;
+  double distance(const Eigen::Vector3d& point) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct SmoothingOptions {
+  int iterations = 10;
+  double step = 0.5;  // fraction of the move to the neighbours' midpoint per iteration
+};
+
+// The smoothed polyline (a loop repeats its first point at the end). The ends of an open
+// path stay where they are, on the boundary.
+std::vector<Eigen::Vector3d> smooth_path(const TriangleSurface& surface, const SurfaceProjector& projector,
+                                         const TracedPath& path, const SmoothingOptions& options = {});
+
+}  // namespace devfab

@@ -1,0 +1,97 @@
+// Input preparation (thesis 4.2.1): turns a polygon soup read by fabcore into a clean,
+// manifold, well-shaped triangle surface, repairing what can be repaired and refusing the
+// rest with an InputError that names the defect. The result is plain index arrays with the
+// connectivity the later stages need (edges, their faces, ordered vertex fans).
+#pragma once
+
+#include "fabcore/mesh_data.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace devfab {
+
+using fabcore::Index;
+using fabcore::invalid_index;
+
+// A manifold triangle surface (with or without boundary), compact indices, no garbage.
+struct TriangleSurface {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::array<Index, 3>> triangles;  // counter-clockwise seen from outside
+
+  // Edge e joins edge_vertices[e][0] -> [1]; edge_faces[e][0] is the face that traverses
+  // it in that direction, edge_faces[e][1] the other one (invalid_index on the boundary).
+  std::vector<std::array<Index, 2>> edge_vertices;
+  std::vector<std::array<Index, 2>> edge_faces;
+  // face_edges[f][i] is the edge from triangles[f][i] to triangles[f][(i + 1) % 3].
+  std::vector<std::array<Index, 3>> face_edges;
+
+  // Fan of vertex v, counter-clockwise: neighbours ring_vertices[k] for k in
+  // [ring_offsets[v], ring_offsets[v + 1]); ring_edges[k] is the edge to that neighbour and
+  // ring_faces[k] the face between neighbour k and neighbour k + 1 (cyclically). On a
+  // boundary vertex the fan starts and ends on the boundary and its last face is invalid_index.
+  std::vector<Index> ring_offsets;
+  std::vector<Index> ring_vertices;
+  std::vector<Index> ring_edges;
+  std::vector<Index> ring_faces;
+  std::vector<std::uint8_t> vertex_on_boundary;
+
+  std::size_t num_vertices() const { return positions.size(); }
+  std::size_t num_faces() const { return triangles.size(); }
+  std::size_t num_edges() const { return edge_vertices.size(); }
+  bool is_boundary_edge(Index e) const { return edge_faces[e][1] == invalid_index; }
+
+  double mean_edge_length() const;
+  double bounding_box_diagonal() const;
+  Eigen::Vector3d face_normal(Index f) const;  // unit
+  double face_area(Index f) const;
+  Eigen::Vector3d face_centroid(Index f) const;
+  long euler_characteristic() const;
+};
+
+struct PrepareOptions {
+  // A triangle is poor when its smallest angle is below poor_angle_degrees; the surface is
+  // remeshed when more than poor_fraction of its triangles are poor, or any is a needle.
+  double poor_angle_degrees = 15.0;
+  double poor_fraction = 0.05;
+  double needle_angle_degrees = 2.0;
+  // Target edge length of the isotropic remeshing, as a fraction of the bounding-box diagonal.
+  double target_edge_fraction = 0.01;
+  // Surfaces with fewer faces are remeshed too: too coarse for curvature at any scale.
+  std::size_t minimum_faces = 500;
+  int remesh_iterations = 3;
+  bool allow_remesh = true;
+  bool force_remesh = false;
+  // Several connected components are processed together (each gets its own field); with
+  // false they are refused with their count.
+  bool allow_components = true;
+};
+
+struct PrepareReport {
+  std::size_t input_vertices = 0;
+  std::size_t input_faces = 0;
+  std::size_t components = 0;
+  std::size_t poor_triangles = 0;  // before remeshing
+  bool remeshed = false;
+  double target_edge_length = 0.0;  // when remeshed
+  std::vector<std::string> repairs;  // one line per repair made
+  std::string summary() const;
+};
+
+// Builds the surface. `source` names the input (file name) in error messages. Throws
+// fabcore::InputError for empty input, non-finite coordinates, non-manifold edges, faces
+// that index missing vertices, or (if not allowed) several components; repairs duplicated
+// and degenerate faces, non-manifold vertices, inconsistent orientation and poor triangles,
+// listing each repair in the report.
+TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string& source,
+                                const PrepareOptions& options = {},
+                                PrepareReport* report = nullptr);
+
+// Back to plain mesh data (for writing or for core's tools).
+fabcore::MeshData to_mesh_data(const TriangleSurface& surface);
+
+}  // namespace devfab

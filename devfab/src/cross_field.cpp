@@ -1,0 +1,233 @@
+// Power-field cross-field (Knöppel et al. 2013, Diamanti et al. 2014): complex unknowns per
+// face in a local frame, the Levi-Civita transport across each interior edge, one Hermitian
+// positive definite system written as a real symmetric one and solved with fabcore's
+// SparseCholesky. Boundary faces are eliminated as hard constraints.
+#include "devfab/cross_field.h"
+
+#include "fabcore/error.h"
+#include "fabcore/sparse_cholesky.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace devfab {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double pi = 3.14159265358979323846;
+constexpr double quarter = pi / 2.0;
+
+struct FaceFrame {
+  Eigen::Vector3d e1, e2, normal;
+  double angle_of(const Eigen::Vector3d& v) const { return std::atan2(v.dot(e2), v.dot(e1)); }
+};
+
+// x reduced to [-pi/4, pi/4).
+double wrap_quarter(double x) { return x - quarter * std::floor(x / quarter + 0.5); }
+
+}  // namespace
+
+int CrossField::index_sum() const {
+  int sum = 0;
+  for (const Singularity& s : singularities) sum += s.index;
+  return sum;
+}
+
+double cross_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d pa = a - a.dot(normal) * normal;
+  const Eigen::Vector3d pb = b - b.dot(normal) * normal;
+  const double angle = std::atan2(normal.dot(pa.cross(pb)), pa.dot(pb));
+  return std::abs(wrap_quarter(angle));
+}
+
+Eigen::Vector3d closest_cross_direction(const Eigen::Vector3d& direction, const Eigen::Vector3d& normal,
+                                        const Eigen::Vector3d& target) {
+  const Eigen::Vector3d quarter_turn = normal.cross(direction);
+  const Eigen::Vector3d candidates[4] = {direction, quarter_turn, -direction, -quarter_turn};
+  int best = 0;
+  for (int d = 1; d < 4; ++d)
+    if (candidates[d].dot(target) > candidates[best].dot(target)) best = d;
+  return candidates[best];
+}
+
+CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& curvature, const FieldOptions& options) {
+  const std::size_t face_count = surface.num_faces();
+  const std::size_t vertex_count = surface.num_vertices();
+  if (curvature.face_anisotropy.size() != face_count)
+    throw fabcore::InputError("cross-field: the curvature has " + std::to_string(curvature.face_anisotropy.size()) +
+                              " faces but the surface has " + std::to_string(face_count));
+
+  std::vector<FaceFrame> frames(face_count);
+  std::vector<Eigen::Vector3d> centroids(face_count);
+  for (Index f = 0; f < face_count; ++f) {
+    const auto& t = surface.triangles[f];
+    frames[f].normal = surface.face_normal(f);
+    frames[f].e1 = (surface.positions[t[1]] - surface.positions[t[0]]).normalized();
+    frames[f].e2 = frames[f].normal.cross(frames[f].e1);
+    centroids[f] = surface.face_centroid(f);
+  }
+  // The alignment energy is weight / length^2 times the anisotropy-weighted area integral of
+  // |u - c|^2, while the Dirichlet energy is scale free: so the field trades curvature
+  // alignment for smoothness over distances of about `length`, whatever the resolution.
+  const double smoothing_length = options.smoothing_length * surface.bounding_box_diagonal();
+  const double alignment_scale = options.alignment_weight / std::max(smoothing_length * smoothing_length, 1e-300);
+
+  // Hard constraints: a boundary face follows its longest boundary edge.
+  std::vector<Complex> fixed_value(face_count, Complex(0.0, 0.0));
+  std::vector<std::uint8_t> fixed(face_count, 0);
+  if (options.align_boundary) {
+    std::vector<double> fixed_length(face_count, 0.0);
+    for (Index e = 0; e < surface.num_edges(); ++e) {
+      if (!surface.is_boundary_edge(e)) continue;
+      const Index f = surface.edge_faces[e][0];
+      const Eigen::Vector3d edge = surface.positions[surface.edge_vertices[e][1]] - surface.positions[surface.edge_vertices[e][0]];
+      if (edge.norm() <= fixed_length[f]) continue;
+      fixed_length[f] = edge.norm();
+      fixed[f] = 1;
+      fixed_value[f] = std::polar(1.0, 4.0 * frames[f].angle_of(edge));
+    }
+  }
+
+  std::vector<Index> unknown(face_count, invalid_index);
+  Index free_count = 0;
+  for (Index f = 0; f < face_count; ++f)
+    if (!fixed[f]) unknown[f] = free_count++;
+
+  // Hermitian system A u = b over the free faces, assembled as real 2x2 blocks
+  // [[re, -im], [im, re]] of each complex entry.
+  std::vector<Eigen::Triplet<double, int>> triplets;
+  triplets.reserve(static_cast<std::size_t>(free_count) * 4 + surface.num_edges() * 8);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * static_cast<Eigen::Index>(free_count));
+  auto add_complex = [&](Index row, Index column, Complex value) {
+    const int r = 2 * static_cast<int>(row), c = 2 * static_cast<int>(column);
+    triplets.emplace_back(r, c, value.real());
+    triplets.emplace_back(r, c + 1, -value.imag());
+    triplets.emplace_back(r + 1, c, value.imag());
+    triplets.emplace_back(r + 1, c + 1, value.real());
+  };
+  auto add_rhs = [&](Index row, Complex value) {
+    rhs(2 * row) += value.real();
+    rhs(2 * row + 1) += value.imag();
+  };
+
+  for (Index e = 0; e < surface.num_edges(); ++e) {
+    const Index f = surface.edge_faces[e][0];
+    const Index g = surface.edge_faces[e][1];
+    if (g == invalid_index) continue;
+    const Eigen::Vector3d edge = surface.positions[surface.edge_vertices[e][1]] - surface.positions[surface.edge_vertices[e][0]];
+    const double distance = (centroids[f] - centroids[g]).norm();
+    const double weight = edge.norm() / std::max(distance, 1e-300);
+    // u_g ~ u_f * transport for a field that does not turn across the edge.
+    const Complex transport = std::polar(1.0, 4.0 * (frames[g].angle_of(edge) - frames[f].angle_of(edge)));
+    // weight * |u_f transport - u_g|^2
+    if (!fixed[f]) add_complex(unknown[f], unknown[f], weight);
+    if (!fixed[g]) add_complex(unknown[g], unknown[g], weight);
+    if (!fixed[f] && !fixed[g]) {
+      add_complex(unknown[f], unknown[g], -weight * std::conj(transport));
+      add_complex(unknown[g], unknown[f], -weight * transport);
+    } else if (!fixed[g]) {
+      add_rhs(unknown[g], weight * fixed_value[f] * transport);
+    } else if (!fixed[f]) {
+      add_rhs(unknown[f], weight * fixed_value[g] * std::conj(transport));
+    }
+  }
+  for (Index f = 0; f < face_count; ++f) {
+    if (fixed[f]) continue;
+    const double anisotropy = curvature.face_anisotropy[f];
+    const double weight = alignment_scale * anisotropy * surface.face_area(f);
+    // A tiny pull towards zero keeps components without any constraint definite; it
+    // scales |u|, never its angle.
+    add_complex(unknown[f], unknown[f], weight + 1e-9);
+    if (weight > 0.0) {
+      const Complex target = std::polar(1.0, 4.0 * frames[f].angle_of(curvature.face_major_direction[f]));
+      add_rhs(unknown[f], weight * target);
+    }
+  }
+
+  std::vector<Complex> power(face_count);
+  if (free_count > 0) {
+    fabcore::SparseMatrix matrix(2 * static_cast<Eigen::Index>(free_count), 2 * static_cast<Eigen::Index>(free_count));
+    matrix.setFromTriplets(triplets.begin(), triplets.end());
+    fabcore::SparseCholesky solver;
+    try {
+      solver.compute(matrix);
+    } catch (const fabcore::NumericalError& error) {
+      throw fabcore::NumericalError(std::string("cross-field: the smoothness system is not positive definite (") +
+                                    error.what() + ")");
+    }
+    const Eigen::VectorXd solution = solver.solve(rhs);
+    if (!solution.allFinite()) throw fabcore::NumericalError("cross-field: the solve returned non-finite values");
+    for (Index f = 0; f < face_count; ++f)
+      if (!fixed[f]) power[f] = Complex(solution(2 * unknown[f]), solution(2 * unknown[f] + 1));
+  }
+
+  CrossField field;
+  field.face_direction.resize(face_count);
+  field.face_normal.resize(face_count);
+  field.face_fixed = fixed;
+  std::vector<double> theta(face_count);
+  for (Index f = 0; f < face_count; ++f) {
+    const Complex u = fixed[f] ? fixed_value[f] : power[f];
+    theta[f] = std::abs(u) > 0.0 ? std::arg(u) / 4.0 : 0.0;
+    field.face_direction[f] = std::cos(theta[f]) * frames[f].e1 + std::sin(theta[f]) * frames[f].e2;
+    field.face_normal[f] = frames[f].normal;
+  }
+
+  // Vertex crosses: corner-angle weighted mean of the fourth powers of the incident faces.
+  field.vertex_normal = vertex_normals(surface);
+  field.vertex_direction.resize(vertex_count);
+  for (Index v = 0; v < vertex_count; ++v) {
+    const Eigen::Vector3d& n = field.vertex_normal[v];
+    Eigen::Vector3d a = n.unitOrthogonal();
+    Eigen::Vector3d b = n.cross(a);
+    Complex sum(0.0, 0.0);
+    Eigen::Vector3d first = Eigen::Vector3d::Zero();
+    for (Index k = surface.ring_offsets[v]; k < surface.ring_offsets[v + 1]; ++k) {
+      const Index f = surface.ring_faces[k];
+      if (f == invalid_index) continue;
+      const Index next = k + 1 < surface.ring_offsets[v + 1] ? k + 1 : surface.ring_offsets[v];
+      const Eigen::Vector3d u = surface.positions[surface.ring_vertices[k]] - surface.positions[v];
+      const Eigen::Vector3d w = surface.positions[surface.ring_vertices[next]] - surface.positions[v];
+      const double corner = std::atan2(u.cross(w).norm(), u.dot(w));
+      const Eigen::Vector3d d = field.face_direction[f];
+      if (first.isZero()) first = d;
+      sum += corner * std::polar(1.0, 4.0 * std::atan2(d.dot(b), d.dot(a)));
+    }
+    Eigen::Vector3d direction;
+    if (std::abs(sum) > 1e-12) {
+      const double angle = std::arg(sum) / 4.0;
+      direction = std::cos(angle) * a + std::sin(angle) * b;
+    } else {
+      direction = (first - first.dot(n) * n);
+      direction = direction.norm() > 0.0 ? Eigen::Vector3d(direction.normalized()) : a;
+    }
+    field.vertex_direction[v] = direction;
+  }
+
+  // Index of each interior vertex: the turn of the field relative to the discrete
+  // Levi-Civita transport around its fan, plus the angle defect (the holonomy).
+  for (Index v = 0; v < vertex_count; ++v) {
+    if (surface.vertex_on_boundary[v]) continue;
+    const Index begin = surface.ring_offsets[v], end = surface.ring_offsets[v + 1];
+    double turn = 0.0;
+    double angle_sum = 0.0;
+    for (Index k = begin; k < end; ++k) {
+      const Index previous = k == begin ? end - 1 : k - 1;
+      const Index f = surface.ring_faces[previous];
+      const Index g = surface.ring_faces[k];
+      const Eigen::Vector3d edge = surface.positions[surface.ring_vertices[k]] - surface.positions[v];
+      const double transported = theta[f] - frames[f].angle_of(edge) + frames[g].angle_of(edge);
+      turn += wrap_quarter(theta[g] - transported);
+      const Index next = k + 1 < end ? k + 1 : begin;
+      const Eigen::Vector3d w = surface.positions[surface.ring_vertices[next]] - surface.positions[v];
+      angle_sum += std::atan2(edge.cross(w).norm(), edge.dot(w));
+    }
+    const double defect = 2.0 * pi - angle_sum;
+    const int index = static_cast<int>(std::lround((turn + defect) / quarter));
+    if (index != 0) field.singularities.push_back({v, index});
+  }
+  return field;
+}
+
+}  // namespace devfab

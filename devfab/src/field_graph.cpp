@@ -1,0 +1,361 @@
+// Field graph, Dijkstra tracing and the tangential-crossing test (see field_graph.h).
+#include "devfab/field_graph.h"
+
+#include "fabcore/error.h"
+#include "fabcore/kd_tree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace devfab {
+
+constexpr double pi = 3.14159265358979323846;
+
+struct TraceAccess {
+  static void start(TraceWorkspace& w, std::size_t nodes) {
+    if (w.distance_.size() != nodes) w.reset(nodes);
+    ++w.current_;
+    if (w.current_ == invalid_index) {
+      std::fill(w.stamp_.begin(), w.stamp_.end(), 0);
+      w.current_ = 1;
+    }
+  }
+  static double distance(const TraceWorkspace& w, Index node) {
+    return w.stamp_[node] == w.current_ ? w.distance_[node] : std::numeric_limits<double>::infinity();
+  }
+  static void set(TraceWorkspace& w, Index node, double distance, Index parent) {
+    w.stamp_[node] = w.current_;
+    w.distance_[node] = distance;
+    w.parent_[node] = parent;
+  }
+  static Index parent(const TraceWorkspace& w, Index node) { return w.parent_[node]; }
+};
+
+namespace {
+
+// The vertex of the face across edge (w, x) from face f, or invalid_index on the boundary.
+Index diamond_corner(const TriangleSurface& surface, Index f, Index w, Index x) {
+  for (int i = 0; i < 3; ++i) {
+    const Index e = surface.face_edges[f][i];
+    const auto& ends = surface.edge_vertices[e];
+    if (!((ends[0] == w && ends[1] == x) || (ends[0] == x && ends[1] == w))) continue;
+    const Index g = surface.edge_faces[e][0] == f ? surface.edge_faces[e][1] : surface.edge_faces[e][0];
+    if (g == invalid_index) return invalid_index;
+    for (Index corner : surface.triangles[g])
+      if (corner != w && corner != x) return corner;
+  }
+  return invalid_index;
+}
+
+// The edge of the diamond that a step between non-adjacent v and y crosses: the one that
+// joins their two common neighbours. Returns false when v and y are adjacent.
+bool diamond_edge(const TriangleSurface& surface, Index v, Index y, Index& w, Index& x) {
+  Index found[2];
+  int count = 0;
+  for (Index k = surface.ring_offsets[v]; k < surface.ring_offsets[v + 1]; ++k) {
+    const Index a = surface.ring_vertices[k];
+    if (a == y) return false;
+    for (Index j = surface.ring_offsets[y]; j < surface.ring_offsets[y + 1] && count < 2; ++j)
+      if (surface.ring_vertices[j] == a) found[count++] = a;
+  }
+  if (count < 2) return false;
+  w = found[0];
+  x = found[1];
+  return true;
+}
+
+}  // namespace
+
+TraceWorkspace::TraceWorkspace(std::size_t nodes) { reset(nodes); }
+
+void TraceWorkspace::reset(std::size_t nodes) {
+  distance_.assign(nodes, 0.0);
+  parent_.assign(nodes, invalid_index);
+  stamp_.assign(nodes, 0);
+  current_ = 0;
+}
+
+FieldGraph::FieldGraph(const TriangleSurface& surface, const CrossField& field, const GraphOptions& options)
+    : surface_(&surface) {
+  const std::size_t vertex_count = surface.num_vertices();
+  if (field.vertex_direction.size() != vertex_count)
+    throw fabcore::InputError("field graph: the cross-field does not belong to this surface");
+  direction_.resize(4 * vertex_count);
+  for (Index v = 0; v < vertex_count; ++v) {
+    const Eigen::Vector3d& d = field.vertex_direction[v];
+    const Eigen::Vector3d q = field.vertex_normal[v].cross(d);
+    direction_[4 * v] = d;
+    direction_[4 * v + 1] = q;
+    direction_[4 * v + 2] = -d;
+    direction_[4 * v + 3] = -q;
+  }
+  const double maximum_angle = options.maximum_angle_degrees * pi / 180.0;
+  const double cos_maximum = std::cos(maximum_angle);
+
+  // Candidate steps from each vertex: its one-ring neighbours, and the far corners of the
+  // diamonds across its opposite edges. The diamond steps give the graph directions between
+  // the edges, so a path can run straight where the mesh edges zig-zag.
+  std::vector<Index> step_offsets(vertex_count + 1, 0);
+  std::vector<Index> steps;
+  for (Index v = 0; v < vertex_count; ++v) {
+    for (Index k = surface.ring_offsets[v]; k < surface.ring_offsets[v + 1]; ++k) {
+      steps.push_back(surface.ring_vertices[k]);
+      const Index f = surface.ring_faces[k];
+      if (f == invalid_index) continue;
+      const Index next = k + 1 < surface.ring_offsets[v + 1] ? k + 1 : surface.ring_offsets[v];
+      const Index w = surface.ring_vertices[k], x = surface.ring_vertices[next];
+      const Index far = diamond_corner(surface, f, w, x);
+      if (far != invalid_index && far != v) steps.push_back(far);
+    }
+    step_offsets[v + 1] = static_cast<Index>(steps.size());
+  }
+
+  arc_offsets_.assign(4 * vertex_count + 1, 0);
+  for (Index v = 0; v < vertex_count; ++v) {
+    const Eigen::Vector3d& n = field.vertex_normal[v];
+    for (int d = 0; d < 4; ++d) {
+      const Index node = 4 * v + static_cast<Index>(d);
+      const Eigen::Vector3d& heading = direction_[node];
+      for (Index k = step_offsets[v]; k < step_offsets[v + 1]; ++k) {
+        const Index w = steps[k];
+        const Eigen::Vector3d edge = surface.positions[w] - surface.positions[v];
+        Eigen::Vector3d tangent = edge - edge.dot(n) * n;
+        const double tangent_length = tangent.norm();
+        if (tangent_length <= 0.0) continue;
+        tangent /= tangent_length;
+        const double cosine = std::clamp(tangent.dot(heading), -1.0, 1.0);
+        if (cosine < cos_maximum) continue;
+        const double angle = std::acos(cosine);
+        int best = 0;
+        for (int e = 1; e < 4; ++e)
+          if (direction_[4 * w + e].dot(heading) > direction_[4 * w + best].dot(heading)) best = e;
+        const double ratio = angle / maximum_angle;
+        arc_targets_.push_back(4 * w + static_cast<Index>(best));
+        arc_costs_.push_back(edge.norm() * (1.0 + options.deviation_penalty * ratio * ratio));
+      }
+      arc_offsets_[node + 1] = static_cast<Index>(arc_targets_.size());
+    }
+  }
+
+  // Straight-line distance to the boundary: a lower bound of what a border path still has
+  // to go, which lets its search aim at the boundary.
+  boundary_distance_.assign(vertex_count, 0.0);
+  std::vector<Eigen::Vector3d> boundary_points;
+  for (Index v = 0; v < vertex_count; ++v)
+    if (surface.vertex_on_boundary[v]) boundary_points.push_back(surface.positions[v]);
+  if (!boundary_points.empty()) {
+    const fabcore::KdTree tree(boundary_points);
+    const std::vector<Index> nearest = tree.knn_all(surface.positions, 1);
+    for (Index v = 0; v < vertex_count; ++v)
+      boundary_distance_[v] = (surface.positions[v] - boundary_points[nearest[v]]).norm();
+  }
+
+  role_.assign(4 * vertex_count, 0);
+  const double cos_role = std::cos(pi / 4.0);
+  for (Index v = 0; v < vertex_count; ++v) {
+    if (!surface.vertex_on_boundary[v]) continue;
+    const Index first = surface.ring_vertices[surface.ring_offsets[v]];
+    const Index last = surface.ring_vertices[surface.ring_offsets[v + 1] - 1];
+    const Eigen::Vector3d inward =
+        field.vertex_normal[v].cross(surface.positions[first] - surface.positions[last]).normalized();
+    for (int d = 0; d < 4; ++d) {
+      const double c = direction_[4 * v + d].dot(inward);
+      if (c > cos_role) role_[4 * v + d] = 1;
+      if (c < -cos_role) role_[4 * v + d] = 2;
+    }
+  }
+}
+
+namespace {
+
+struct Entry {
+  double priority;  // cost so far + lower bound of the rest
+  double cost;
+  Index node;
+  bool operator>(const Entry& other) const {
+    return priority > other.priority || (priority == other.priority && node > other.node);
+  }
+};
+using Heap = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
+
+// Shortest path from the arcs of `source` until `is_target` accepts a settled node, as A*
+// with the lower bound `remaining(node)` of the cost still to go (zero gives Dijkstra). A
+// bound that never exceeds the straight-line distance is consistent here, because no arc
+// costs less than its chord.
+template <class IsTarget, class Remaining>
+TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost,
+                      IsTarget is_target, Remaining remaining, bool loop) {
+  TracedPath path;
+  path.loop = loop;
+  if (source >= graph.num_nodes()) return path;
+  const double limit = maximum_cost > 0.0 ? maximum_cost : std::numeric_limits<double>::infinity();
+  TraceAccess::start(workspace, graph.num_nodes());
+  const auto& offsets = graph.arc_offsets();
+  const auto& targets = graph.arc_targets();
+  const auto& costs = graph.arc_costs();
+  Heap heap;
+  // The source is left unsettled so that a loop can arrive back at it.
+  for (Index a = offsets[source]; a < offsets[source + 1]; ++a) {
+    const Index t = targets[a];
+    if (t == source) continue;
+    if (costs[a] < TraceAccess::distance(workspace, t)) {
+      TraceAccess::set(workspace, t, costs[a], source);
+      heap.push({costs[a] + remaining(t), costs[a], t});
+    }
+  }
+  Index found = invalid_index;
+  while (!heap.empty()) {
+    const Entry entry = heap.top();
+    heap.pop();
+    if (entry.priority > limit) break;
+    if (entry.cost > TraceAccess::distance(workspace, entry.node)) continue;
+    if (is_target(entry.node)) {
+      found = entry.node;
+      break;
+    }
+    for (Index a = offsets[entry.node]; a < offsets[entry.node + 1]; ++a) {
+      const Index t = targets[a];
+      const double candidate = entry.cost + costs[a];
+      if (candidate < TraceAccess::distance(workspace, t)) {
+        TraceAccess::set(workspace, t, candidate, entry.node);
+        heap.push({candidate + remaining(t), candidate, t});
+      }
+    }
+  }
+  if (found == invalid_index) return path;
+  path.cost = TraceAccess::distance(workspace, found);
+  path.nodes.push_back(found);
+  Index current = TraceAccess::parent(workspace, found);
+  while (current != source) {
+    path.nodes.push_back(current);
+    current = TraceAccess::parent(workspace, current);
+  }
+  path.nodes.push_back(source);
+  std::reverse(path.nodes.begin(), path.nodes.end());
+  return path;
+}
+
+}  // namespace
+
+TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {
+  // The way back is at least the straight line to the source: the search then stays in the
+  // region a loop of the current length can reach and return from.
+  const TriangleSurface& surface = graph.surface();
+  const Eigen::Vector3d origin = surface.positions[source / 4];
+  return run_search(
+      graph, source, workspace, maximum_cost, [source](Index node) { return node == source; },
+      [&surface, &origin](Index node) { return (surface.positions[node / 4] - origin).norm(); }, true);
+}
+
+TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {
+  const Index source_vertex = source / 4;
+  return run_search(
+      graph, source, workspace, maximum_cost,
+      [&graph, source_vertex](Index node) { return graph.exits(node) && node / 4 != source_vertex; },
+      [&graph](Index node) { return graph.boundary_distance(node / 4); }, false);
+}
+
+std::vector<TracedPath> trace_candidates(const FieldGraph& graph, std::size_t count, double maximum_cost) {
+  const TriangleSurface& surface = graph.surface();
+  std::vector<Index> interior, entering;
+  for (Index v = 0; v < surface.num_vertices(); ++v) {
+    if (!surface.vertex_on_boundary[v]) interior.push_back(v);
+    for (Index d = 0; d < 4; ++d)
+      if (graph.enters(4 * v + d)) entering.push_back(4 * v + d);
+  }
+  std::size_t border_count = entering.empty() ? 0 : std::min(entering.size(), count / 2);
+  if (interior.empty()) border_count = std::min(entering.size(), count);
+  const std::size_t loop_count = interior.empty() ? 0 : count - border_count;
+
+  std::vector<Index> sources;
+  std::vector<std::uint8_t> is_loop;
+  for (std::size_t i = 0; i < loop_count; ++i) {
+    // Spread over the vertices; directions 0 and 1 (2 and 3 give the same loops reversed).
+    const std::size_t position = (i * interior.size()) / loop_count;
+    sources.push_back(4 * interior[position] + static_cast<Index>(i % 2));
+    is_loop.push_back(1);
+  }
+  for (std::size_t i = 0; i < border_count; ++i) {
+    sources.push_back(entering[(i * entering.size()) / border_count]);
+    is_loop.push_back(0);
+  }
+
+  std::vector<TracedPath> traced(sources.size());
+#pragma omp parallel
+  {
+    TraceWorkspace workspace(graph.num_nodes());
+#pragma omp for schedule(dynamic, 4)
+    for (long i = 0; i < static_cast<long>(sources.size()); ++i) {
+      traced[i] = is_loop[i] ? trace_loop(graph, sources[i], workspace, maximum_cost)
+                             : trace_border_path(graph, sources[i], workspace, maximum_cost);
+    }
+  }
+  std::vector<TracedPath> result;
+  for (auto& path : traced)
+    if (!path.nodes.empty()) result.push_back(std::move(path));
+  return result;
+}
+
+bool cross_tangentially(const TracedPath& a, const TracedPath& b) {
+  std::unordered_map<Index, unsigned> parities;  // vertex -> bit mask of direction parities used
+  std::unordered_set<std::uint64_t> edges;
+  auto edge_key = [](Index u, Index v) {
+    return (static_cast<std::uint64_t>(std::min(u, v)) << 32) | static_cast<std::uint64_t>(std::max(u, v));
+  };
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    parities[a.vertex(i)] |= 1u << (a.nodes[i] % 2);
+    if (i + 1 < a.nodes.size()) edges.insert(edge_key(a.vertex(i), a.vertex(i + 1)));
+  }
+  for (std::size_t i = 0; i < b.nodes.size(); ++i) {
+    const auto found = parities.find(b.vertex(i));
+    if (found != parities.end() && (found->second & (1u << (b.nodes[i] % 2))) != 0) return true;
+    if (i + 1 < b.nodes.size() && edges.count(edge_key(b.vertex(i), b.vertex(i + 1))) != 0) return true;
+  }
+  return false;
+}
+
+std::vector<TracedPath> select_compatible_paths(std::vector<TracedPath> paths) {
+  std::vector<TracedPath> kept;
+  for (auto& path : paths) {
+    bool crossing = false;
+    for (const auto& other : kept)
+      if (cross_tangentially(path, other)) {
+        crossing = true;
+        break;
+      }
+    if (!crossing) kept.push_back(std::move(path));
+  }
+  return kept;
+}
+
+std::vector<Eigen::Vector3d> path_points(const TriangleSurface& surface, const TracedPath& path) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(2 * path.nodes.size());
+  for (std::size_t i = 0; i < path.nodes.size(); ++i) {
+    const Index v = path.vertex(i);
+    if (i > 0) {
+      // A diamond step passes through the middle edge: add the point where it crosses it
+      // (the closest point of that edge to the chord), so the polyline stays on the surface.
+      Index w = invalid_index, x = invalid_index;
+      const Index u = path.vertex(i - 1);
+      if (diamond_edge(surface, u, v, w, x)) {
+        const Eigen::Vector3d a = surface.positions[u], b = surface.positions[v];
+        const Eigen::Vector3d p = surface.positions[w], q = surface.positions[x];
+        const Eigen::Vector3d chord = b - a, side = q - p, gap = p - a;
+        const double cc = chord.dot(chord), cs = chord.dot(side), ss = side.dot(side);
+        const double denominator = cc * ss - cs * cs;
+        double t = 0.5;
+        if (denominator > 1e-300) t = (cs * chord.dot(gap) - cc * side.dot(gap)) / denominator;
+        points.push_back(p + std::clamp(t, 0.0, 1.0) * side);
+      }
+    }
+    points.push_back(surface.positions[v]);
+  }
+  return points;
+}
+
+}  // namespace devfab

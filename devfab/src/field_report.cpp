@@ -1,0 +1,162 @@
+// Text outputs of the field stage (see field_report.h).
+#include "devfab/field_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace devfab {
+namespace {
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string pixel(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", value);
+  return buffer;
+}
+
+}  // namespace
+
+std::string cross_field_csv(const TriangleSurface& surface, const Curvature& curvature, const CrossField& field) {
+  std::string out = "face,cx,cy,cz,dx,dy,dz,anisotropy\n";
+  out.reserve(out.size() + surface.num_faces() * 90);
+  for (Index f = 0; f < surface.num_faces(); ++f) {
+    const Eigen::Vector3d c = surface.face_centroid(f);
+    const Eigen::Vector3d& d = field.face_direction[f];
+    out += std::to_string(f) + "," + number(c.x()) + "," + number(c.y()) + "," + number(c.z()) + "," + number(d.x()) +
+           "," + number(d.y()) + "," + number(d.z()) + "," + number(curvature.face_anisotropy[f]) + "\n";
+  }
+  return out;
+}
+
+std::string singularities_csv(const TriangleSurface& surface, const CrossField& field) {
+  std::string out = "vertex,x,y,z,index\n";
+  for (const Singularity& s : field.singularities) {
+    const Eigen::Vector3d& p = surface.positions[s.vertex];
+    out += std::to_string(s.vertex) + "," + number(p.x()) + "," + number(p.y()) + "," + number(p.z()) + "," +
+           std::to_string(s.index) + "\n";
+  }
+  return out;
+}
+
+std::string polylines_obj(const std::vector<Polyline>& polylines) {
+  std::string out = "# traced field-aligned paths, one polyline each\n";
+  std::size_t base = 1;
+  for (const Polyline& line : polylines) {
+    for (const auto& p : line) out += "v " + number(p.x()) + " " + number(p.y()) + " " + number(p.z()) + "\n";
+    if (line.size() >= 2) {
+      out += "l";
+      for (std::size_t i = 0; i < line.size(); ++i) out += " " + std::to_string(base + i);
+      out += "\n";
+    }
+    base += line.size();
+  }
+  return out;
+}
+
+std::string field_svg(const TriangleSurface& surface, const CrossField& field, const std::vector<Polyline>& paths,
+                      const PictureOptions& options) {
+  // Orthographic camera looking along view_direction, z up on the screen.
+  const Eigen::Vector3d view = options.view_direction.normalized();
+  Eigen::Vector3d right = view.cross(Eigen::Vector3d::UnitZ());
+  if (right.norm() < 1e-6) right = Eigen::Vector3d::UnitX();
+  right.normalize();
+  const Eigen::Vector3d up = right.cross(view).normalized();
+  auto screen = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.dot(right), -p.dot(up)); };
+
+  Eigen::Vector2d low(1e300, 1e300), high(-1e300, -1e300);
+  for (const auto& p : surface.positions) {
+    low = low.cwiseMin(screen(p));
+    high = high.cwiseMax(screen(p));
+  }
+  const double extent = std::max(high.x() - low.x(), 1e-300);
+  const double margin = 20.0;
+  const double scale = (options.width - 2 * margin) / extent;
+  const int height = static_cast<int>(std::ceil((high.y() - low.y()) * scale + 2 * margin + 40));
+  auto to_pixels = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d s = screen(p);
+    return Eigen::Vector2d(margin + (s.x() - low.x()) * scale, margin + (s.y() - low.y()) * scale);
+  };
+
+  double area = 0.0;
+  for (Index f = 0; f < surface.num_faces(); ++f) area += surface.face_area(f);
+  const std::size_t face_count = surface.num_faces();
+  const std::size_t crosses = std::min(options.maximum_crosses, face_count);
+  const std::size_t stride = std::max<std::size_t>(1, face_count / std::max<std::size_t>(crosses, 1));
+  const double arm = 0.3 * std::sqrt(area / std::max<double>(static_cast<double>(crosses), 1.0));
+  const bool shade = face_count <= options.maximum_faces;
+
+  struct Item {
+    double depth;
+    std::string text;
+  };
+  std::vector<Item> items;
+  for (Index f = 0; f < face_count; ++f) {
+    const Eigen::Vector3d& n = field.face_normal[f];
+    const double facing = -n.dot(view);
+    const bool sampled = f % stride == 0;
+    if (!shade && (!sampled || facing <= 0.0)) continue;
+    const Eigen::Vector3d c = surface.face_centroid(f);
+    std::string text;
+    if (shade) {
+      const int grey = static_cast<int>(90 + 150 * std::abs(facing));
+      const auto& t = surface.triangles[f];
+      text += "<polygon points=\"";
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector2d q = to_pixels(surface.positions[t[i]]);
+        text += pixel(q.x()) + "," + pixel(q.y()) + (i < 2 ? " " : "");
+      }
+      char fill[64];
+      std::snprintf(fill, sizeof fill, "\" fill=\"rgb(%d,%d,%d)\" stroke=\"none\"/>\n", grey, grey, grey + (grey < 245 ? 10 : 0));
+      text += fill;
+    }
+    if (sampled && facing > 0.0) {
+      const Eigen::Vector3d d = field.face_direction[f];
+      const Eigen::Vector3d q = n.cross(d);
+      const Eigen::Vector2d a = to_pixels(c - arm * d), b = to_pixels(c + arm * d);
+      const Eigen::Vector2d e = to_pixels(c - arm * q), g = to_pixels(c + arm * q);
+      text += "<path d=\"M" + pixel(a.x()) + " " + pixel(a.y()) + "L" + pixel(b.x()) + " " + pixel(b.y()) + "M" +
+              pixel(e.x()) + " " + pixel(e.y()) + "L" + pixel(g.x()) + " " + pixel(g.y()) +
+              "\" stroke=\"#8b1a1a\" stroke-width=\"1.2\"/>\n";
+    }
+    if (!text.empty()) items.push_back({c.dot(view), std::move(text)});
+  }
+  for (const Singularity& s : field.singularities) {
+    const Eigen::Vector3d& p = surface.positions[s.vertex];
+    if (field.vertex_normal[s.vertex].dot(view) > 0.0) continue;
+    const Eigen::Vector2d q = to_pixels(p);
+    const char* colour = s.index > 0 ? "#1f5fd1" : "#e07b00";
+    items.push_back({p.dot(view) - 1e-9, "<circle cx=\"" + pixel(q.x()) + "\" cy=\"" + pixel(q.y()) +
+                                               "\" r=\"5\" fill=\"" + colour + "\" stroke=\"black\"/>\n"});
+  }
+  // Far to near (painter's algorithm).
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth > b.depth; });
+
+  std::ostringstream out;
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << options.width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << options.width << " " << height << "\">\n";
+  out << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (const Item& item : items) out << item.text;
+  for (const Polyline& line : paths) {
+    if (line.size() < 2) continue;
+    out << "<polyline fill=\"none\" stroke=\"#1a9e3a\" stroke-opacity=\"0.7\" stroke-width=\"1.5\" points=\"";
+    for (const auto& p : line) {
+      const Eigen::Vector2d q = to_pixels(p);
+      out << pixel(q.x()) << "," << pixel(q.y()) << " ";
+    }
+    out << "\"/>\n";
+  }
+  out << "<text x=\"" << margin << "\" y=\"" << height - 12 << "\" font-family=\"sans-serif\" font-size=\"14\">"
+      << "cross-field (red crosses), singularities +1/4 blue, -1/4 orange, paths green; " << face_count
+      << " faces, " << field.singularities.size() << " singularities</text>\n";
+  out << "</svg>\n";
+  return out.str();
+}
+
+}  // namespace devfab

@@ -1,0 +1,312 @@
+// Input preparation (thesis 4.2.1) on CGAL's Surface_mesh: soup checks and repair, one
+// conversion, degenerate-face removal, and isotropic remeshing (CGAL Polygon Mesh
+// Processing) when the triangles are poor. This is the one translation unit that includes
+// the remeshing headers.
+#include "devfab/surface.h"
+
+#include "fabcore/error.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <sstream>
+
+namespace devfab {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using VertexHandle = Mesh::Vertex_index;
+using FaceHandle = Mesh::Face_index;
+using HalfedgeHandle = Mesh::Halfedge_index;
+using EdgeHandle = Mesh::Edge_index;
+
+constexpr double pi = 3.14159265358979323846;
+
+[[noreturn]] void refuse(const std::string& source, const std::string& defect) {
+  throw fabcore::InputError(source + ": " + defect);
+}
+
+double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d corners[3] = {a, b, c};
+  double smallest = pi;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d u = corners[(i + 1) % 3] - corners[i];
+    const Eigen::Vector3d v = corners[(i + 2) % 3] - corners[i];
+    const double angle = std::atan2(u.cross(v).norm(), u.dot(v));
+    smallest = std::min(smallest, angle);
+  }
+  return smallest;
+}
+
+Eigen::Vector3d to_eigen(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+// Exports the garbage-free mesh into the plain arrays of TriangleSurface.
+TriangleSurface export_surface(const Mesh& mesh) {
+  TriangleSurface surface;
+  const std::size_t vertex_count = mesh.number_of_vertices();
+  surface.positions.resize(vertex_count);
+  for (VertexHandle v : mesh.vertices()) surface.positions[v.idx()] = to_eigen(mesh.point(v));
+
+  surface.edge_vertices.resize(mesh.number_of_edges());
+  surface.edge_faces.resize(mesh.number_of_edges());
+  for (EdgeHandle e : mesh.edges()) {
+    HalfedgeHandle h = mesh.halfedge(e);
+    if (mesh.is_border(h)) h = mesh.opposite(h);
+    surface.edge_vertices[e.idx()] = {static_cast<Index>(mesh.source(h).idx()),
+                                      static_cast<Index>(mesh.target(h).idx())};
+    const HalfedgeHandle o = mesh.opposite(h);
+    surface.edge_faces[e.idx()] = {static_cast<Index>(mesh.face(h).idx()),
+                                   mesh.is_border(o) ? invalid_index : static_cast<Index>(mesh.face(o).idx())};
+  }
+
+  surface.triangles.resize(mesh.number_of_faces());
+  surface.face_edges.resize(mesh.number_of_faces());
+  for (FaceHandle f : mesh.faces()) {
+    HalfedgeHandle h = mesh.halfedge(f);
+    for (int i = 0; i < 3; ++i) {
+      surface.triangles[f.idx()][i] = static_cast<Index>(mesh.source(h).idx());
+      surface.face_edges[f.idx()][i] = static_cast<Index>(mesh.edge(h).idx());
+      h = mesh.next(h);
+    }
+  }
+
+  surface.ring_offsets.assign(vertex_count + 1, 0);
+  surface.vertex_on_boundary.assign(vertex_count, 0);
+  for (VertexHandle v : mesh.vertices()) {
+    // Start on the outgoing half-edge that has the boundary on its right, so that a
+    // boundary fan is one open sweep.
+    HalfedgeHandle start = mesh.opposite(mesh.halfedge(v));  // outgoing
+    for (HalfedgeHandle h : CGAL::halfedges_around_source(v, mesh)) {
+      if (mesh.is_border(mesh.opposite(h))) {
+        start = h;
+        surface.vertex_on_boundary[v.idx()] = 1;
+        break;
+      }
+    }
+    HalfedgeHandle h = start;
+    do {
+      surface.ring_vertices.push_back(static_cast<Index>(mesh.target(h).idx()));
+      surface.ring_edges.push_back(static_cast<Index>(mesh.edge(h).idx()));
+      if (mesh.is_border(h)) {
+        surface.ring_faces.push_back(invalid_index);
+        break;
+      }
+      surface.ring_faces.push_back(static_cast<Index>(mesh.face(h).idx()));
+      h = mesh.opposite(mesh.prev(h));
+    } while (h != start);
+    surface.ring_offsets[v.idx() + 1] = static_cast<Index>(surface.ring_vertices.size());
+  }
+  return surface;
+}
+
+}  // namespace
+
+std::string PrepareReport::summary() const {
+  std::ostringstream out;
+  out << "input " << input_vertices << " vertices, " << input_faces << " faces; " << components
+      << (components == 1 ? " component" : " components") << "; " << poor_triangles
+      << " poor triangles";
+  if (remeshed) out << "; remeshed with target edge length " << target_edge_length;
+  for (const std::string& repair : repairs) out << "; " << repair;
+  return out.str();
+}
+
+TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string& source,
+                                const PrepareOptions& options, PrepareReport* report_out) {
+  PrepareReport report;
+  report.input_vertices = data.num_vertices();
+  report.input_faces = data.num_faces();
+  if (data.num_faces() == 0 || data.positions.empty())
+    refuse(source, "the mesh is empty (no faces); give a triangle or polygon mesh");
+
+  for (std::size_t v = 0; v < data.positions.size(); ++v) {
+    if (!data.positions[v].allFinite()) {
+      std::ostringstream out;
+      out << "vertex " << v << " (counted from 0) has a non-finite coordinate (NaN or infinity); fix or remove it";
+      refuse(source, out.str());
+    }
+  }
+
+  // The soup, triangulated by fans; faces with a repeated vertex are degenerate.
+  std::vector<std::array<std::size_t, 3>> triangles;
+  std::size_t fanned = 0;
+  std::size_t repeated_vertex_faces = 0;
+  for (std::size_t f = 0; f < data.num_faces(); ++f) {
+    const std::size_t begin = data.face_offsets[f];
+    const std::size_t size = data.face_size(f);
+    for (std::size_t k = 0; k < size; ++k) {
+      if (data.face_vertices[begin + k] >= data.positions.size()) {
+        std::ostringstream out;
+        out << "face " << f << " uses vertex " << data.face_vertices[begin + k] << " but there are only "
+            << data.positions.size() << " vertices";
+        refuse(source, out.str());
+      }
+    }
+    std::vector<std::size_t> polygon(data.face_vertices.begin() + begin, data.face_vertices.begin() + begin + size);
+    std::vector<std::size_t> sorted = polygon;
+    std::sort(sorted.begin(), sorted.end());
+    if (size < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+      ++repeated_vertex_faces;
+      continue;
+    }
+    if (size > 3) ++fanned;
+    for (std::size_t k = 1; k + 1 < size; ++k) triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+  }
+  if (fanned > 0) report.repairs.push_back("triangulated " + std::to_string(fanned) + " polygons");
+  if (repeated_vertex_faces > 0)
+    report.repairs.push_back("removed " + std::to_string(repeated_vertex_faces) + " faces with a repeated vertex");
+
+  // Duplicate faces (same vertex set) are dropped; an edge shared by more than two of the
+  // remaining faces cannot be repaired without guessing which sheet is meant.
+  {
+    std::map<std::array<std::size_t, 3>, std::size_t> seen;
+    std::vector<std::array<std::size_t, 3>> unique;
+    for (const auto& t : triangles) {
+      std::array<std::size_t, 3> key = t;
+      std::sort(key.begin(), key.end());
+      if (seen.emplace(key, unique.size()).second) unique.push_back(t);
+    }
+    if (unique.size() != triangles.size())
+      report.repairs.push_back("removed " + std::to_string(triangles.size() - unique.size()) + " duplicate faces");
+    triangles.swap(unique);
+    std::map<std::pair<std::size_t, std::size_t>, int> edge_use;
+    for (const auto& t : triangles)
+      for (int i = 0; i < 3; ++i) {
+        const std::size_t a = t[i], b = t[(i + 1) % 3];
+        ++edge_use[{std::min(a, b), std::max(a, b)}];
+      }
+    std::size_t non_manifold = 0;
+    std::pair<std::size_t, std::size_t> first{0, 0};
+    int first_count = 0;
+    for (const auto& [edge, count] : edge_use)
+      if (count > 2) {
+        if (non_manifold == 0) {
+          first = edge;
+          first_count = count;
+        }
+        ++non_manifold;
+      }
+    if (non_manifold > 0) {
+      std::ostringstream out;
+      out << non_manifold << " non-manifold edge(s): the edge between vertices (counted from 0) " << first.first << " and "
+          << first.second << " is shared by " << first_count
+          << " faces; split the surface so every edge has at most two faces";
+      refuse(source, out.str());
+    }
+  }
+  if (triangles.empty()) refuse(source, "the mesh has no non-degenerate faces");
+
+  std::vector<Point> points;
+  points.reserve(data.positions.size());
+  for (const auto& p : data.positions) points.emplace_back(p.x(), p.y(), p.z());
+  std::vector<std::vector<std::size_t>> polygons;
+  polygons.reserve(triangles.size());
+  for (const auto& t : triangles) polygons.push_back({t[0], t[1], t[2]});
+
+  const std::size_t points_before = points.size();
+  const std::size_t polygons_before = polygons.size();
+  PMP::repair_polygon_soup(points, polygons);
+  if (polygons.size() != polygons_before)
+    report.repairs.push_back("soup repair removed " + std::to_string(polygons_before - polygons.size()) + " faces");
+  if (points.size() != points_before)
+    report.repairs.push_back("soup repair merged or dropped " + std::to_string(points_before - points.size()) +
+                             " duplicate or unused points");
+  if (polygons.empty()) refuse(source, "the mesh has no faces left after removing degenerate ones");
+  const std::size_t points_before_orient = points.size();
+  if (!PMP::orient_polygon_soup(points, polygons)) {
+    report.repairs.push_back("duplicated " + std::to_string(points.size() - points_before_orient) +
+                             " non-manifold vertices (or vertices of non-orientable parts) while orienting");
+  }
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    refuse(source, "the faces do not form an orientable manifold surface even after repair");
+
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  const std::size_t duplicated = PMP::duplicate_non_manifold_vertices(mesh);
+  if (duplicated > 0)
+    report.repairs.push_back("duplicated " + std::to_string(duplicated) + " non-manifold vertices");
+  PMP::remove_isolated_vertices(mesh);
+
+  const std::size_t faces_before_degenerate = mesh.number_of_faces();
+  PMP::remove_degenerate_faces(mesh);
+  mesh.collect_garbage();
+  if (mesh.number_of_faces() != faces_before_degenerate)
+    report.repairs.push_back("removed " + std::to_string(faces_before_degenerate - mesh.number_of_faces()) +
+                             " degenerate (zero-area) faces");
+  if (mesh.is_empty() || mesh.number_of_faces() == 0)
+    refuse(source, "the mesh has no faces left after removing degenerate ones");
+
+  {
+    auto component = mesh.add_property_map<FaceHandle, std::size_t>("f:devfab_component", 0).first;
+    report.components = PMP::connected_components(mesh, component);
+    mesh.remove_property_map(component);
+  }
+  if (report.components > 1 && !options.allow_components) {
+    refuse(source, "the mesh has " + std::to_string(report.components) +
+                       " connected components; give one component per file");
+  }
+
+  // Triangle quality decides whether to remesh.
+  std::size_t needles = 0;
+  for (FaceHandle f : mesh.faces()) {
+    HalfedgeHandle h = mesh.halfedge(f);
+    const double angle = smallest_angle(to_eigen(mesh.point(mesh.source(h))), to_eigen(mesh.point(mesh.target(h))),
+                                        to_eigen(mesh.point(mesh.target(mesh.next(h)))));
+    if (angle < options.poor_angle_degrees * pi / 180.0) ++report.poor_triangles;
+    if (angle < options.needle_angle_degrees * pi / 180.0) ++needles;
+  }
+  const bool coarse = mesh.number_of_faces() < options.minimum_faces;
+  if (coarse && options.allow_remesh)
+    report.repairs.push_back("only " + std::to_string(mesh.number_of_faces()) + " faces: remeshed finer");
+  const bool poor = coarse || needles > 0 ||
+                    static_cast<double>(report.poor_triangles) > options.poor_fraction * mesh.number_of_faces();
+  if (options.force_remesh || (poor && options.allow_remesh)) {
+    const CGAL::Bbox_3 box = PMP::bbox(mesh);
+    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                      CGAL::square(box.zmax() - box.zmin()));
+    report.target_edge_length = options.target_edge_fraction * diagonal;
+    if (!(report.target_edge_length > 0.0)) refuse(source, "the mesh has a zero-size bounding box");
+    // Boundaries are protected: split to the target first, then never moved or collapsed.
+    std::vector<HalfedgeHandle> border_halfedges;
+    PMP::border_halfedges(faces(mesh), mesh, std::back_inserter(border_halfedges));
+    std::vector<EdgeHandle> border;
+    for (HalfedgeHandle h : border_halfedges) border.push_back(mesh.edge(h));
+    PMP::split_long_edges(border, report.target_edge_length, mesh);
+    auto constrained = mesh.add_property_map<EdgeHandle, bool>("e:devfab_constrained", false).first;
+    for (EdgeHandle e : mesh.edges()) constrained[e] = mesh.is_border(e);
+    PMP::isotropic_remeshing(faces(mesh), report.target_edge_length, mesh,
+                             CGAL::parameters::number_of_iterations(options.remesh_iterations)
+                                 .protect_constraints(true)
+                                 .edge_is_constrained_map(constrained));
+    mesh.remove_property_map(constrained);
+    mesh.collect_garbage();
+    report.remeshed = true;
+  } else if (needles > 0) {
+    refuse(source, std::to_string(needles) + " needle triangle(s) with an angle under " +
+                       std::to_string(options.needle_angle_degrees) +
+                       " degrees and remeshing is disabled; allow remeshing or fix the mesh");
+  }
+  mesh.collect_garbage();
+
+  TriangleSurface surface = export_surface(mesh);
+  if (report_out != nullptr) *report_out = report;
+  return surface;
+}
+
+}  // namespace devfab

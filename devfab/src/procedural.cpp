@@ -1,0 +1,159 @@
+// Procedural surfaces (see procedural.h).
+#include "devfab/procedural.h"
+
+#include "fabcore/error.h"
+
+#include <cmath>
+#include <map>
+#include <string>
+
+namespace devfab {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+using fabcore::Index;
+
+// Rows of `around` vertices, row j turned by half a step when j is odd, joined into
+// triangles; `closed_rows` joins the last row back to the first (needs an even row count).
+void add_offset_rows(fabcore::MeshData& mesh, Index first, int around, int rows, bool closed_rows) {
+  const int row_pairs = closed_rows ? rows : rows - 1;
+  auto id = [&](int row, int i) {
+    return first + static_cast<Index>(((row % rows) * around) + ((i % around) + around) % around);
+  };
+  for (int j = 0; j < row_pairs; ++j) {
+    const bool lower_offset = (j % 2) == 1;
+    for (int i = 0; i < around; ++i) {
+      if (!lower_offset) {
+        mesh.add_face({id(j, i), id(j, i + 1), id(j + 1, i)});
+        mesh.add_face({id(j + 1, i), id(j, i + 1), id(j + 1, i + 1)});
+      } else {
+        mesh.add_face({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+        mesh.add_face({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+      }
+    }
+  }
+}
+
+void require(bool condition, const std::string& message) {
+  if (!condition) throw fabcore::InputError(message);
+}
+
+}  // namespace
+
+fabcore::MeshData make_cone(double bottom_radius, double top_radius, double height, int around, int rings) {
+  require(around >= 3 && rings >= 2, "cone/cylinder: need at least 3 vertices around and 2 rings");
+  require(bottom_radius > 0 && top_radius > 0 && height > 0, "cone/cylinder: radii and height must be positive");
+  fabcore::MeshData mesh;
+  for (int j = 0; j < rings; ++j) {
+    const double t = static_cast<double>(j) / (rings - 1);
+    const double radius = bottom_radius + t * (top_radius - bottom_radius);
+    for (int i = 0; i < around; ++i) {
+      const double angle = 2.0 * pi * (i + 0.5 * (j % 2)) / around;
+      mesh.positions.emplace_back(radius * std::cos(angle), radius * std::sin(angle), t * height);
+    }
+  }
+  add_offset_rows(mesh, 0, around, rings, false);
+  return mesh;
+}
+
+fabcore::MeshData make_cylinder(double radius, double height, int around, int rings) {
+  return make_cone(radius, radius, height, around, rings);
+}
+
+fabcore::MeshData make_torus(double major, double minor, int around_major, int around_minor) {
+  require(around_major >= 3 && around_minor >= 4 && around_minor % 2 == 0,
+          "torus: need at least 3 vertices around the axis and an even count (>= 4) around the tube");
+  require(major > minor && minor > 0, "torus: need major radius > minor radius > 0");
+  fabcore::MeshData mesh;
+  for (int j = 0; j < around_minor; ++j) {
+    const double psi = 2.0 * pi * j / around_minor;
+    for (int i = 0; i < around_major; ++i) {
+      const double phi = 2.0 * pi * (i + 0.5 * (j % 2)) / around_major;
+      const double ring = major + minor * std::cos(psi);
+      mesh.positions.emplace_back(ring * std::cos(phi), ring * std::sin(phi), minor * std::sin(psi));
+    }
+  }
+  add_offset_rows(mesh, 0, around_major, around_minor, true);
+  return mesh;
+}
+
+fabcore::MeshData make_torus_with_faces(std::size_t faces) {
+  // R = 3, r = 1: the tube is about 3 times shorter around than the axis circle.
+  const double minor_count = std::sqrt(static_cast<double>(faces) / 6.0);
+  int around_minor = std::max(4, 2 * static_cast<int>(std::lround(minor_count / 2.0)));
+  int around_major = std::max(3, static_cast<int>(std::lround(static_cast<double>(faces) / (2.0 * around_minor))));
+  return make_torus(3.0, 1.0, around_major, around_minor);
+}
+
+fabcore::MeshData make_disk(double radius, int rings) {
+  require(rings >= 1 && radius > 0, "disk: need a positive radius and at least one ring");
+  fabcore::MeshData mesh;
+  mesh.positions.emplace_back(0.0, 0.0, 0.0);
+  std::vector<Index> ring_start{0};
+  for (int k = 1; k <= rings; ++k) {
+    ring_start.push_back(static_cast<Index>(mesh.positions.size()));
+    const int count = 6 * k;
+    for (int i = 0; i < count; ++i) {
+      const double angle = 2.0 * pi * i / count;
+      mesh.positions.emplace_back(radius * k / rings * std::cos(angle), radius * k / rings * std::sin(angle), 0.0);
+    }
+  }
+  for (int i = 0; i < 6; ++i) mesh.add_face({0, ring_start[1] + static_cast<Index>(i), ring_start[1] + static_cast<Index>((i + 1) % 6)});
+  for (int k = 2; k <= rings; ++k) {
+    const int inner_count = 6 * (k - 1), outer_count = 6 * k;
+    auto inner = [&](int a) { return ring_start[k - 1] + static_cast<Index>(a % inner_count); };
+    auto outer = [&](int b) { return ring_start[k] + static_cast<Index>(b % outer_count); };
+    int a = 0, b = 0;
+    while (a < inner_count || b < outer_count) {
+      const double next_inner = static_cast<double>(a + 1) / inner_count;
+      const double next_outer = static_cast<double>(b + 1) / outer_count;
+      if (b < outer_count && (a == inner_count || next_outer <= next_inner)) {
+        mesh.add_face({inner(a), outer(b), outer(b + 1)});
+        ++b;
+      } else {
+        mesh.add_face({inner(a), outer(b), inner(a + 1)});
+        ++a;
+      }
+    }
+  }
+  return mesh;
+}
+
+fabcore::MeshData make_ellipsoid(double a, double b, double c, int subdivisions) {
+  require(a > 0 && b > 0 && c > 0 && subdivisions >= 0, "ellipsoid: half-axes must be positive");
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> points = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<Index, 3>> faces = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
+                                             {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                             {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9},
+                                             {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (auto& p : points) p.normalize();
+  for (int s = 0; s < subdivisions; ++s) {
+    std::map<std::pair<Index, Index>, Index> midpoint;
+    auto middle = [&](Index i, Index j) {
+      const auto key = std::make_pair(std::min(i, j), std::max(i, j));
+      auto found = midpoint.find(key);
+      if (found != midpoint.end()) return found->second;
+      points.push_back((points[i] + points[j]).normalized());
+      const Index id = static_cast<Index>(points.size() - 1);
+      midpoint.emplace(key, id);
+      return id;
+    };
+    std::vector<std::array<Index, 3>> refined;
+    for (const auto& f : faces) {
+      const Index ab = middle(f[0], f[1]), bc = middle(f[1], f[2]), ca = middle(f[2], f[0]);
+      refined.push_back({f[0], ab, ca});
+      refined.push_back({f[1], bc, ab});
+      refined.push_back({f[2], ca, bc});
+      refined.push_back({ab, bc, ca});
+    }
+    faces.swap(refined);
+  }
+  fabcore::MeshData mesh;
+  for (const auto& p : points) mesh.positions.emplace_back(a * p.x(), b * p.y(), c * p.z());
+  for (const auto& f : faces) mesh.add_face({f[0], f[1], f[2]});
+  return mesh;
+}
+
+}  // namespace devfab
