@@ -15,3 +15,18 @@ targets=(fabcore-info)
 cmake --build --preset release --target "${targets[@]}"
 bin=build/release
 mkdir -p out
+
+echo "== fabcore-info: the shipped mesh's validation report and measures"
+"$bin/core/fabcore-info" examples/meshes/ellipsoid.obj
+
+if [[ -x $bin/biofab/biofab ]]; then
+  echo "== biofab: fusion of two solid spheroids -> out/fusion_pair/"
+  "$bin/biofab/biofab" run examples/scenes/fusion_pair.json --out out/fusion_pair
+  tail -n 1 out/fusion_pair/metrics.csv | awk -F, '{printf "final frame %s: doublet length %s, width %s, contact length %s, sin2theta %s\n", $1, $3, $4, $5, $6}'
+fi
+
+if [[ -x $bin/devfab/devfab ]]; then
+  echo "== devfab: curvature-aligned cross-field and candidate paths -> out/field/"
+  "$bin/devfab/devfab" field examples/meshes/ellipsoid.obj --out out/field
+fi
+echo "== outputs are in out/ (see README.md, 'Where outputs go')"
