@@ -8,9 +8,10 @@
 set -euo pipefail
 
 base=(build-essential cmake ninja-build pkg-config dpkg-dev file
-      libeigen3-dev libsuitesparse-dev)
+      libeigen3-dev libsuitesparse-dev
+      libopenblas0-serial)  # optimised single-threaded BLAS for CHOLMOD's supernodal factorisation
 tests=(libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev)
-biofab=(nlohmann-json3-dev libopenvdb-dev libboost-iostreams-dev libtbb-dev)
+biofab=(nlohmann-json3-dev)
 devfab=(libcgal-dev libgmp-dev libmpfr-dev)
 
 case "${1:-all}" in
