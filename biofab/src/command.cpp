@@ -3,6 +3,7 @@
 
 #include "biofab/morphology.h"
 #include "biofab/sampling.h"
+#include "biofab/verify.h"
 #include "biofab/version.h"
 
 #include "fabcore/error.h"
@@ -118,6 +119,63 @@ int parse_count(const std::string& option, const std::string& text, int minimum)
   if (used != text.size() || text.empty() || value < minimum || value > 100000000)
     throw fabcore::InputError(option + " " + text + ": must be an integer >= " + std::to_string(minimum));
   return static_cast<int>(value);
+}
+
+// Four levels keep the finest default level of every problem within about two minutes on two cores.
+constexpr int default_verify_levels = 4;
+
+// `biofab verify PROBLEM --out DIR [--levels N] [--threads N]`.
+int verify_command(const std::vector<std::string>& arguments, std::ostream& out) {
+  std::string problems;
+  for (const std::string& name : verification_problems()) problems += (problems.empty() ? "" : ", ") + name;
+  std::string problem, out_dir;
+  int levels = 0, threads = 0;
+  try {
+    for (std::size_t i = 1; i < arguments.size(); ++i) {
+      const std::string& argument = arguments[i];
+      auto value = [&]() -> const std::string& {
+        if (i + 1 >= arguments.size()) throw fabcore::InputError(argument + " needs a value (see biofab --help)");
+        return arguments[++i];
+      };
+      if (argument == "--out") {
+        out_dir = value();
+        if (out_dir.empty()) throw fabcore::InputError("--out needs a folder name");
+      } else if (argument == "--levels") {
+        levels = parse_count("--levels", value(), 1);
+        if (levels > 5) throw fabcore::InputError("--levels " + std::to_string(levels) + ": must lie in 1..5");
+      } else if (argument == "--threads") {
+        threads = parse_count("--threads", value(), 1);
+      } else if (!argument.empty() && argument[0] == '-') {
+        throw fabcore::InputError("unknown option '" + argument + "' for biofab verify (see biofab --help)");
+      } else if (problem.empty()) {
+        problem = argument;
+      } else {
+        throw fabcore::InputError("biofab verify takes one problem; got '" + problem + "' and '" + argument +
+                                  "' (problems: " + problems + ")");
+      }
+    }
+    if (problem.empty()) throw fabcore::InputError("biofab verify needs a problem: one of " + problems);
+    const std::vector<std::string> known = verification_problems();
+    if (std::find(known.begin(), known.end(), problem) == known.end())
+      throw fabcore::InputError("unknown verification problem '" + problem + "'; choose one of " + problems);
+  } catch (const fabcore::InputError& error) {
+    const std::string message = error.what();
+    if (message.find(problems) != std::string::npos) throw;
+    throw fabcore::InputError(message + " (biofab verify PROBLEM --out DIR [--levels N] [--threads N]; problems: " +
+                              problems + ")");
+  }
+  if (out_dir.empty()) out_dir = "biofab-verify-" + problem;
+  if (levels == 0) levels = default_verify_levels;
+  std::error_code error;
+  if (std::filesystem::exists(out_dir, error) && !std::filesystem::is_directory(out_dir, error))
+    throw fabcore::InputError("--out " + out_dir + ": exists and is not a folder; choose another output folder");
+  const VerifyResult result = run_verification(problem, levels, threads);
+  make_folder(out_dir);
+  fabcore::write_file_atomic(join_path(out_dir, "convergence.csv"), convergence_csv(result));
+  fabcore::write_file_atomic(join_path(out_dir, "convergence.svg"), convergence_svg(result));
+  out << convergence_table(result);
+  out << "wrote " << join_path(out_dir, "convergence.csv") << " and " << join_path(out_dir, "convergence.svg") << "\n";
+  return 0;
 }
 
 }  // namespace
@@ -318,11 +376,17 @@ std::string usage() {
          "      (DIR defaults to biofab-output)\n"
          "  biofab check SCENE.json\n"
          "      validate the scene and print its particles and stable time step, without running\n"
+         "  biofab verify PROBLEM [--out DIR] [--levels N] [--threads N]\n"
+         "      run a verification problem at N increasing resolutions (default 4, at most 5) and\n"
+         "      write DIR/convergence.csv and DIR/convergence.svg (DIR defaults to\n"
+         "      biofab-verify-PROBLEM); prints the errors and the observed order. Problems:\n" +
+         verification_problem_help() +
          "  biofab --help | --version\n"
          "\n"
          "options:\n"
          "  --out DIR      output folder (created; existing files of the same names are replaced)\n"
          "  --threads N    OpenMP threads (results do not depend on N)\n"
+         "  --levels N     verify: number of resolutions, coarsest first\n"
          "  --frames N     run N frames instead of the scene's time.frames\n"
          "  --quiet        no progress output\n"
          "\n"
@@ -344,8 +408,16 @@ int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, st
       out << "biofab " << version() << "\n";
       return 0;
     }
+    if (command == "verify") {
+      for (const std::string& argument : arguments)
+        if (argument == "--help" || argument == "-h") {
+          out << usage();
+          return 0;
+        }
+      return verify_command(arguments, out);
+    }
     if (command != "run" && command != "check")
-      throw fabcore::InputError("unknown command '" + command + "'; use run or check (see biofab --help)");
+      throw fabcore::InputError("unknown command '" + command + "'; use run, check or verify (see biofab --help)");
 
     RunOptions options;
     options.terminal = terminal;

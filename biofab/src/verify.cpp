@@ -1,0 +1,633 @@
+// Verification problems of `biofab verify` (see verify.h): the MLS patch test, uniaxial
+// tension of a block and the torsional mode of a free elastic sphere, each against its
+// analytic reference, driven through the public Simulation API only.
+#include "biofab/verify.h"
+
+#include "biofab/kernels.h"
+#include "biofab/material.h"
+#include "biofab/particle_system.h"
+#include "biofab/sampling.h"
+#include "biofab/simulation.h"
+
+#include "fabcore/error.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace biofab {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Vectors = std::vector<Eigen::Vector3d>;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string format(const char* pattern, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, pattern, value);
+  return buffer;
+}
+
+// A purely elastic material: plasticity off (creep 0) so that the response is Hooke's law.
+Material elastic_material(double young_modulus, double poisson_ratio, double volume_constant) {
+  Material material;
+  material.young_modulus = young_modulus;
+  material.poisson_ratio = poisson_ratio;
+  material.volume_constant = volume_constant;
+  material.plastic_creep = 0.0;
+  return material;
+}
+
+EngineSettings quiet_settings(int threads) {
+  EngineSettings settings;
+  settings.threads = threads;
+  settings.medium.damping = 0.0;
+  settings.medium.resistance = 0.0;
+  return settings;
+}
+
+// Points on a sphere by the golden-angle spiral: a surface-only particle set whose MLS
+// neighbourhoods are thin curved caps.
+Vectors fibonacci_sphere(std::size_t count, double radius) {
+  Vectors points(count);
+  const double golden = pi * (3.0 - std::sqrt(5.0));
+  for (std::size_t i = 0; i < count; ++i) {
+    const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(count);
+    const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double angle = golden * static_cast<double>(i);
+    points[i] = radius * Eigen::Vector3d(ring * std::cos(angle), ring * std::sin(angle), z);
+  }
+  return points;
+}
+
+// ---------------------------------------------------------------------------------------
+// patch: the MLS displacement gradient of a linear displacement field is exact (Müller et
+// al. 2004: the moving-least-squares fit reproduces linear fields), so F - I equals the
+// prescribed gradient up to round-off on any particle set with a regular moment matrix.
+
+struct PatchSetError {
+  double error = 0.0;  // max |F - I - G| / max |G|
+  double largest = 0.0;  // largest |entry| of the measured F - I
+  std::size_t ill_conditioned = 0;
+};
+
+PatchSetError patch_error(const Vectors& points, double volume, int threads) {
+  ParticleSystem particles;
+  particles.add_spheroid(points, elastic_material(3.0, 0.45, 1.4), volume);
+  Simulation simulation(std::move(particles), quiet_settings(threads));
+  Eigen::Matrix3d gradient;
+  gradient << 0.12, -0.07, 0.031, 0.045, -0.09, 0.11, -0.06, 0.023, 0.08;
+  const Eigen::Vector3d translation(0.3, -0.2, 0.1);
+  Vectors moved(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) moved[i] = points[i] + gradient * points[i] + translation;
+  simulation.set_positions(moved);
+  const std::vector<Eigen::Matrix3d> measured = simulation.deformation_gradients();
+  PatchSetError result;
+  result.ill_conditioned = simulation.ill_conditioned_particles();
+  const double scale = gradient.cwiseAbs().maxCoeff();
+  for (const Eigen::Matrix3d& f : measured) {
+    const Eigen::Matrix3d displacement_gradient = f - Eigen::Matrix3d::Identity();
+    result.error = std::max(result.error, (displacement_gradient - gradient).cwiseAbs().maxCoeff() / scale);
+    result.largest = std::max(result.largest, displacement_gradient.cwiseAbs().maxCoeff());
+  }
+  return result;
+}
+
+VerifyLevel patch_level(int level, int threads) {
+  static const std::size_t counts[] = {250, 1000, 4000, 16000, 64000};
+  const std::size_t count = counts[level];
+  const double radius = 1.0;
+  const double volume = 4.0 / 3.0 * pi * radius * radius * radius;
+  const Clock::time_point start = Clock::now();
+  SphereSampling regular;
+  regular.jitter = 0.0;
+  SphereSampling jittered;
+  jittered.jitter = 0.45;
+  const Eigen::Vector3d centre(0.2, -0.1, 0.05);
+  const PatchSetError on_regular = patch_error(sample_sphere(centre, radius, count, 11, regular), volume, threads);
+  const PatchSetError on_jittered = patch_error(sample_sphere(centre, radius, count, 12, jittered), volume, threads);
+  Vectors shell = fibonacci_sphere(count, radius);
+  for (Eigen::Vector3d& point : shell) point += centre;
+  const PatchSetError on_surface = patch_error(shell, volume, threads);
+
+  VerifyLevel result;
+  result.level = level;
+  result.particles = 3 * count;
+  result.spacing = particle_spacing(radius, count);
+  result.seconds = seconds_since(start);
+  result.error = std::max({on_regular.error, on_jittered.error, on_surface.error});
+  result.reference = 0.12;  // largest |entry| of the prescribed gradient
+  result.measured = std::max({on_regular.largest, on_jittered.largest, on_surface.largest});
+  result.details = "regular " + format("%.2e", on_regular.error) + ", jittered " + format("%.2e", on_jittered.error) +
+                   ", surface " + format("%.2e", on_surface.error);
+  const std::size_t ill = on_regular.ill_conditioned + on_jittered.ill_conditioned + on_surface.ill_conditioned;
+  if (ill > 0) result.details += ", " + std::to_string(ill) + " ill-conditioned";
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------
+// Quasi-static equilibrium through the engine's conservative forces: Newton iterations on
+// the free coordinates, each solved by conjugate gradients with matrix-free Hessian
+// products (central differences of the forces). Prescribed coordinates stay where they are.
+class StaticSolver {
+public:
+  StaticSolver(Simulation& simulation, std::vector<char> fixed, Vectors external, double length_scale)
+      : simulation_(simulation), fixed_(std::move(fixed)), external_(std::move(external)), length_(length_scale) {}
+
+  // Returns the positions at equilibrium, starting from `positions`.
+  Vectors solve(Vectors positions) {
+    const Vectors start_residual = residual(positions);
+    const double reference = std::max(norm(start_residual), std::numeric_limits<double>::min());
+    for (int newton = 0; newton < 6; ++newton) {
+      const Vectors r = residual(positions);
+      if (norm(r) <= 1e-8 * reference) break;
+      const Vectors step = conjugate_gradients(positions, r);
+      for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += step[i];
+    }
+    simulation_.set_positions(positions);
+    return positions;
+  }
+
+  std::size_t evaluations() const { return evaluations_; }
+
+private:
+  Vectors forces(const Vectors& positions) {
+    ++evaluations_;
+    simulation_.set_positions(positions);
+    return simulation_.conservative_forces();
+  }
+
+  void mask(Vectors& values) const {
+    for (std::size_t i = 0; i < values.size(); ++i)
+      for (int d = 0; d < 3; ++d)
+        if (fixed_[3 * i + static_cast<std::size_t>(d)]) values[i](d) = 0.0;
+  }
+
+  Vectors residual(const Vectors& positions) {
+    Vectors r = forces(positions);
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] += external_[i];
+    mask(r);
+    return r;
+  }
+
+  static double dot(const Vectors& a, const Vectors& b) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += a[i].dot(b[i]);
+    return sum;
+  }
+  static double norm(const Vectors& a) { return std::sqrt(dot(a, a)); }
+
+  // Hessian of the potential times v: -(f(x + d v) - f(x - d v)) / (2 d).
+  Vectors hessian_product(const Vectors& positions, const Vectors& v) {
+    double largest = 0.0;
+    for (const Eigen::Vector3d& value : v) largest = std::max(largest, value.cwiseAbs().maxCoeff());
+    Vectors result(v.size(), Eigen::Vector3d::Zero());
+    if (largest == 0.0) return result;
+    const double delta = 1e-6 * length_ / largest;
+    Vectors plus(positions), minus(positions);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      plus[i] += delta * v[i];
+      minus[i] -= delta * v[i];
+    }
+    const Vectors forward = forces(plus);
+    const Vectors backward = forces(minus);
+    for (std::size_t i = 0; i < v.size(); ++i) result[i] = -(forward[i] - backward[i]) / (2.0 * delta);
+    mask(result);
+    return result;
+  }
+
+  Vectors conjugate_gradients(const Vectors& positions, const Vectors& right) {
+    Vectors x(right.size(), Eigen::Vector3d::Zero());
+    Vectors r = right, p = right;
+    double rr = dot(r, r);
+    // Relative residual 1e-8 per Newton step: the finite-difference products are accurate to
+    // about that, and the measured moduli change by less than 1e-6 below it.
+    const double target = 1e-16 * rr;
+    for (int iteration = 0; iteration < 20000 && rr > target; ++iteration) {
+      const Vectors q = hessian_product(positions, p);
+      const double curvature = dot(p, q);
+      if (!(curvature > 0.0)) break;
+      const double alpha = rr / curvature;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        x[i] += alpha * p[i];
+        r[i] -= alpha * q[i];
+      }
+      const double next = dot(r, r);
+      const double beta = next / rr;
+      rr = next;
+      for (std::size_t i = 0; i < p.size(); ++i) p[i] = r[i] + beta * p[i];
+    }
+    return x;
+  }
+
+  Simulation& simulation_;
+  std::vector<char> fixed_;
+  Vectors external_;
+  double length_;
+  std::size_t evaluations_ = 0;
+};
+
+// Least-squares slope of values against coordinates.
+double fitted_slope(const std::vector<double>& coordinates, const std::vector<double>& values) {
+  const double count = static_cast<double>(coordinates.size());
+  double mean_x = 0.0, mean_y = 0.0;
+  for (std::size_t i = 0; i < coordinates.size(); ++i) {
+    mean_x += coordinates[i];
+    mean_y += values[i];
+  }
+  mean_x /= count;
+  mean_y /= count;
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < coordinates.size(); ++i) {
+    sxy += (coordinates[i] - mean_x) * (values[i] - mean_y);
+    sxx += (coordinates[i] - mean_x) * (coordinates[i] - mean_x);
+  }
+  return sxy / sxx;
+}
+
+// ---------------------------------------------------------------------------------------
+// tension: a block of n x n x 2n particles on a regular lattice (spacing s = 1 / n, cross
+// section 1 x 1) is stretched by prescribing the axial coordinate of its two end layers
+// (lateral coordinates free, so the continuum solution is homogeneous uniaxial stress) and
+// relaxed to equilibrium. E = (end force / cross section) / axial strain and
+// nu = -lateral strain / axial strain, the strains fitted over the middle half.
+
+struct TensionMeasure {
+  double young_modulus = 0.0;
+  double poisson_ratio = 0.0;
+  std::size_t evaluations = 0;
+};
+
+constexpr double tension_strain = 1e-3;
+constexpr double tension_young = 3.0;
+constexpr double tension_poisson = 0.45;
+constexpr double tension_volume_constant = 1.4;
+
+TensionMeasure tension_measure(int across, double volume_constant, double jitter, int threads) {
+  const int along = 2 * across;
+  const double spacing = 1.0 / across;
+  Vectors points;
+  for (int i = 0; i < along; ++i)
+    for (int j = 0; j < across; ++j)
+      for (int k = 0; k < across; ++k)
+        points.emplace_back((i - 0.5 * (along - 1)) * spacing, (j - 0.5 * (across - 1)) * spacing,
+                            (k - 0.5 * (across - 1)) * spacing);
+  // Jitter moves the interior only, so the end layers stay planes at the prescribed ends.
+  UniformRandom random(31);
+  const double end = 0.5 * (along - 1) * spacing;
+  for (Eigen::Vector3d& point : points) {
+    const Eigen::Vector3d offset(random.next(-jitter, jitter), random.next(-jitter, jitter), random.next(-jitter, jitter));
+    if (std::abs(std::abs(point.x()) - end) > 0.25 * spacing) point += spacing * offset;
+  }
+  const double volume = along * spacing * 1.0;
+  ParticleSystem particles;
+  particles.add_spheroid(points, elastic_material(tension_young, tension_poisson, volume_constant), volume);
+  Simulation simulation(std::move(particles), quiet_settings(threads));
+
+  const std::size_t n = points.size();
+  std::vector<char> fixed(3 * n, 0);
+  Vectors start(points);
+  for (std::size_t a = 0; a < n; ++a) {
+    start[a].x() *= 1.0 + tension_strain;
+    if (std::abs(std::abs(points[a].x()) - end) < 0.25 * spacing) fixed[3 * a] = 1;
+  }
+  StaticSolver solver(simulation, fixed, Vectors(n, Eigen::Vector3d::Zero()), spacing);
+  const Vectors solution = solver.solve(start);
+  const Vectors forces = simulation.conservative_forces();
+
+  double right = 0.0, left = 0.0;
+  std::vector<double> x0, ux, lateral0, lateral;
+  for (std::size_t a = 0; a < n; ++a) {
+    if (fixed[3 * a]) (points[a].x() > 0.0 ? right : left) += forces[a].x();
+    if (std::abs(points[a].x()) <= 0.25 * along * spacing + 1e-12) {
+      x0.push_back(points[a].x());
+      ux.push_back(solution[a].x() - points[a].x());
+      for (int d = 1; d < 3; ++d) {
+        lateral0.push_back(points[a](d));
+        lateral.push_back(solution[a](d) - points[a](d));
+      }
+    }
+  }
+  // One fit over the y and z offsets together: their mean lateral strain.
+  const double axial = fitted_slope(x0, ux);
+  const double transverse = fitted_slope(lateral0, lateral);
+  const double force = 0.5 * (left - right);  // tension pulls the right end back (-x), the left end +x
+  TensionMeasure result;
+  result.young_modulus = force / 1.0 / axial;
+  result.poisson_ratio = -transverse / axial;
+  result.evaluations = solver.evaluations();
+  return result;
+}
+
+VerifyLevel tension_level(int level, int threads) {
+  static const int across[] = {4, 6, 8, 12, 16};
+  const Clock::time_point start = Clock::now();
+  const TensionMeasure off = tension_measure(across[level], 0.0, 0.0, threads);
+  const double seconds = seconds_since(start);
+  const TensionMeasure on = tension_measure(across[level], tension_volume_constant, 0.0, threads);
+  const TensionMeasure jittered = tension_measure(across[level], 0.0, 0.25, threads);
+  VerifyLevel result;
+  result.level = level;
+  result.particles = static_cast<std::size_t>(2 * across[level] * across[level] * across[level]);
+  result.spacing = 1.0 / across[level];
+  result.steps = off.evaluations;
+  result.seconds = seconds;
+  result.reference = tension_young;
+  result.measured = off.young_modulus;
+  result.error = std::abs(off.young_modulus - tension_young) / tension_young;
+  const double nu_error = std::abs(off.poisson_ratio - tension_poisson) / tension_poisson;
+  result.details = "nu " + format("%.4f", off.poisson_ratio) + " (error " + format("%.2f", 100.0 * nu_error) +
+                   " %); with volume term: E " + format("%.4f", on.young_modulus) + ", nu " +
+                   format("%.4f", on.poisson_ratio) + "; jitter 0.25 (volume term off): E " +
+                   format("%.4f", jittered.young_modulus) + ", nu " + format("%.4f", jittered.poisson_ratio);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------
+// cantilever: a beam of n x n x 10 n particles on a regular lattice (spacing s = 1 / n,
+// cross section 1 x 1, length L = 10) clamped by two layers of particles inside the wall
+// (x < 0, every coordinate prescribed) and loaded by its own weight q = rho g A, solved
+// for static equilibrium. Reference: Euler-Bernoulli w(x) = q x^2 (6 L^2 - 4 L x + x^2) /
+// (24 E I), I = 1 / 12, at the last layer x = L - s / 2; measured: that layer's mean
+// deflection. The gravity (2e-5, deflection about 1e-3 L) is applied as the body force of
+// the static problem; the engine's gravity setting acts only in time stepping.
+
+constexpr double cantilever_young = 3.0;
+constexpr double cantilever_poisson = 0.45;
+constexpr double cantilever_gravity = 2e-5;
+constexpr double cantilever_length = 10.0;
+
+VerifyLevel cantilever_level(int level, int threads) {
+  static const int across[] = {3, 4, 6, 8, 10};
+  const int n = across[level];
+  const double spacing = 1.0 / n;
+  const int free_layers = 10 * n, clamped_layers = 2;
+  Vectors points;
+  for (int i = -clamped_layers; i < free_layers; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        points.emplace_back((i + 0.5) * spacing, (j - 0.5 * (n - 1)) * spacing, (k - 0.5 * (n - 1)) * spacing);
+  const Clock::time_point start = Clock::now();
+  const Material material = elastic_material(cantilever_young, cantilever_poisson, 0.0);
+  ParticleSystem particles;
+  particles.add_spheroid(points, material, (free_layers + clamped_layers) * spacing);
+  const std::vector<double> masses = particles.masses;
+  Simulation simulation(std::move(particles), quiet_settings(threads));
+  const std::size_t count = points.size();
+  std::vector<char> fixed(3 * count, 0);
+  Vectors weight(count, Eigen::Vector3d::Zero());
+  for (std::size_t a = 0; a < count; ++a) {
+    if (points[a].x() < 0.0) fixed[3 * a] = fixed[3 * a + 1] = fixed[3 * a + 2] = 1;
+    weight[a].z() = -masses[a] * cantilever_gravity;
+  }
+  StaticSolver solver(simulation, fixed, weight, spacing);
+  const Vectors solution = solver.solve(points);
+  const double tip = cantilever_length - 0.5 * spacing;
+  double deflection = 0.0;
+  int tip_particles = 0;
+  for (std::size_t a = 0; a < count; ++a) {
+    if (std::abs(points[a].x() - tip) < 0.25 * spacing) {
+      deflection += points[a].z() - solution[a].z();
+      ++tip_particles;
+    }
+  }
+  deflection /= tip_particles;
+  const double load = material.density * cantilever_gravity * 1.0;  // per unit length
+  const double inertia = 1.0 / 12.0;
+  const double length = cantilever_length;
+  const double reference =
+      load * tip * tip * (6.0 * length * length - 4.0 * length * tip + tip * tip) / (24.0 * cantilever_young * inertia);
+  VerifyLevel result;
+  result.level = level;
+  result.particles = count;
+  result.spacing = spacing;
+  result.steps = solver.evaluations();
+  result.seconds = seconds_since(start);
+  result.reference = reference;
+  result.measured = deflection;
+  result.error = std::abs(deflection - reference) / reference;
+  result.details = "q L^4 / (8 E I) = " + format("%.6g", load * std::pow(length, 4) / (8.0 * cantilever_young * inertia)) +
+                   ", measured / Euler-Bernoulli " + format("%.4f", deflection / reference);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------
+// torsion: the first torsional mode l = 2 of a free elastic sphere of radius a,
+// u = j_2(k r) z (-y, x, 0) / r^2 with k a the first root of x j_2'(x) = j_2(x) (traction
+// free surface), omega = k c_s, c_s = sqrt(mu / rho) (Lamb 1882; the mode is isochoric, so
+// nu and the volume term do not enter). The sphere starts at rest shape with the mode's
+// velocity; the period is read from the zero crossings of the upper hemisphere's angular
+// velocity about z.
+
+double spherical_j1(double x) { return std::sin(x) / (x * x) - std::cos(x) / x; }
+double spherical_j2(double x) { return (3.0 / (x * x) - 1.0) * std::sin(x) / x - 3.0 * std::cos(x) / (x * x); }
+
+// First root of x j_1(x) - 4 j_2(x) = 0 (x j_2' - j_2 = 0 with j_2' = j_1 - 3 j_2 / x).
+double torsion_root() {
+  auto f = [](double x) { return x * spherical_j1(x) - 4.0 * spherical_j2(x); };
+  double low = 2.0, high = 3.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (low + high);
+    if ((f(low) < 0.0) == (f(mid) < 0.0)) low = mid;
+    else high = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+constexpr double torsion_young = 3.0;
+constexpr double torsion_poisson = 0.3;
+
+struct TorsionMeasure {
+  double period = std::numeric_limits<double>::quiet_NaN();
+  double dt = 0.0;
+  std::size_t steps = 0;
+  std::size_t crossings = 0;
+};
+
+TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglass, double reference_period,
+                               int threads) {
+  const double radius = 1.0;
+  const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
+  SphereSampling sampling;
+  sampling.jitter = jitter;
+  const Vectors points = sample_sphere(Eigen::Vector3d::Zero(), radius, count, 21, sampling);
+  ParticleSystem particles;
+  particles.add_spheroid(points, material, 4.0 / 3.0 * pi * radius * radius * radius);
+  const double shear_speed = std::sqrt(lame_mu(material) / material.density);
+  const double wave_number = torsion_root() / radius;
+  // Velocity amplitude for a strain of about 1e-3: small strain, linear response.
+  const double amplitude = 1e-3 * shear_speed / 0.2;
+  Vectors velocities(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3d& p = points[i];
+    const double r = p.norm();
+    velocities[i] = r > 0.0 ? Eigen::Vector3d(amplitude * spherical_j2(wave_number * r) * p.z() / (r * r) *
+                                              Eigen::Vector3d(-p.y(), p.x(), 0.0))
+                            : Eigen::Vector3d::Zero();
+  }
+  particles.velocities = velocities;
+  EngineSettings settings = quiet_settings(threads);
+  settings.hourglass_control = hourglass;
+  Simulation simulation(std::move(particles), settings);
+  TorsionMeasure result;
+  result.dt = simulation.stable_time_step();
+  // Three analytic periods: at least four zero crossings for a period up to 1.4 times longer.
+  result.steps = static_cast<std::size_t>(std::ceil(3.0 * reference_period / result.dt));
+
+  auto angular_velocity = [&]() {
+    const ParticleSystem& state = simulation.particles();
+    double momentum = 0.0, inertia = 0.0;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (!(state.rest_positions[i].z() > 0.0)) continue;
+      const Eigen::Vector3d& x = state.positions[i];
+      const Eigen::Vector3d& v = state.velocities[i];
+      momentum += state.masses[i] * (x.x() * v.y() - x.y() * v.x());
+      inertia += state.masses[i] * (x.x() * x.x() + x.y() * x.y());
+    }
+    return momentum / inertia;
+  };
+  std::vector<double> crossings;
+  double previous = angular_velocity();
+  for (std::size_t s = 1; s <= result.steps; ++s) {
+    simulation.step(result.dt);
+    const double current = angular_velocity();
+    if ((previous > 0.0) != (current > 0.0))
+      crossings.push_back(simulation.time() - result.dt * current / (current - previous));
+    previous = current;
+  }
+  result.crossings = crossings.size();
+  if (crossings.size() >= 2)
+    result.period = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  return result;
+}
+
+constexpr double torsion_hourglass = 0.1;
+
+VerifyLevel torsion_level(int level, int threads) {
+  static const std::size_t counts[] = {400, 1200, 3600, 10800, 32400};
+  const std::size_t count = counts[level];
+  const double radius = 1.0;
+  const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
+  const double shear_speed = std::sqrt(lame_mu(material) / material.density);
+  const double period = 2.0 * pi * radius / (torsion_root() * shear_speed);
+  const Clock::time_point start = Clock::now();
+  const TorsionMeasure plain = torsion_measure(count, 0.0, 0.0, period, threads);
+  const double seconds = seconds_since(start);
+  const TorsionMeasure jittered = torsion_measure(count, 0.25, 0.0, period, threads);
+  const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads);
+  VerifyLevel result;
+  result.level = level;
+  result.particles = count;
+  result.spacing = particle_spacing(radius, count);
+  result.dt = plain.dt;
+  result.steps = plain.steps;
+  result.seconds = seconds;
+  result.reference = period;
+  result.measured = plain.period;
+  result.error = std::abs(plain.period - period) / period;
+  auto relative = [&](double value) { return format("%.2f", 100.0 * std::abs(value - period) / period) + " %"; };
+  result.details = std::to_string(plain.crossings) + " zero crossings, omega a / c_s " +
+                   format("%.4f", 2.0 * pi * radius / (plain.period * shear_speed)) +
+                   "; jitter 0.25: period " + format("%.4f", jittered.period) + " (error " + relative(jittered.period) +
+                   "), with hourglass control 0.1: " + format("%.4f", controlled.period) + " (error " +
+                   relative(controlled.period) + ")";
+  return result;
+}
+
+}  // namespace
+
+std::vector<std::string> verification_problems() { return {"patch", "tension", "torsion", "cantilever"}; }
+
+std::string verification_problem_help() {
+  return "        patch       MLS gradient of a linear displacement on regular, jittered and\n"
+         "                    surface particles against the exact gradient (round-off)\n"
+         "        tension     uniaxial tension of a block at strain 1e-3: E and nu against the\n"
+         "                    material's (E = 3, nu = 0.45), volume term off and on\n"
+         "        torsion     period of the l = 2 torsional mode of a free elastic sphere\n"
+         "                    against 2 pi a / (2.5011 c_s)\n"
+         "        cantilever  tip deflection of a clamped 1 x 1 x 10 beam under its own weight\n"
+         "                    against Euler-Bernoulli q L^4 / (8 E I)\n";
+}
+
+VerifyResult run_verification(const std::string& problem, int levels, int threads) {
+  const std::vector<std::string> known = verification_problems();
+  if (std::find(known.begin(), known.end(), problem) == known.end()) {
+    std::string list;
+    for (const std::string& name : known) list += (list.empty() ? "" : ", ") + name;
+    throw fabcore::InputError("unknown verification problem '" + problem + "'; choose one of " + list);
+  }
+  if (levels < 1 || levels > 5) throw fabcore::InputError("--levels " + std::to_string(levels) + ": must lie in 1..5");
+  if (threads < 0) throw fabcore::InputError("--threads must be >= 0");
+  VerifyResult result;
+  result.problem = problem;
+  for (int level = 0; level < levels; ++level) {
+    if (problem == "patch") {
+      result.quantity = "max |grad u - G| / max |G| over all particles of the three sets";
+      result.levels.push_back(patch_level(level, threads));
+    } else if (problem == "tension") {
+      result.quantity = "Young's modulus E (volume term off)";
+      result.levels.push_back(tension_level(level, threads));
+    } else if (problem == "torsion") {
+      result.quantity = "period of the l = 2 torsional mode";
+      result.levels.push_back(torsion_level(level, threads));
+    } else {
+      result.quantity = "tip deflection of the clamped beam";
+      result.levels.push_back(cantilever_level(level, threads));
+    }
+  }
+  const VerifyLevel& finest = result.levels.back();
+  if (problem == "patch") {
+    result.notes.push_back("the error is round-off: its growth with resolution follows the conditioning of the "
+                           "moment matrices of the surface set (thinner caps), not a discretisation order");
+    result.notes.push_back("target: error below 1e-10 (round-off): " +
+                           std::string(finest.error < 1e-10 ? "met" : "MISSED"));
+  } else if (problem == "tension") {
+    const Material material = elastic_material(tension_young, tension_poisson, tension_volume_constant);
+    // With the volume term, 1/2 k_v (det F - 1)^2 ~ 1/2 k_v tr(eps)^2 adds k_v to lambda.
+    const double lambda = lame_lambda(material) + tension_volume_constant;
+    const double mu = lame_mu(material);
+    result.notes.push_back("target: E within 3 %, nu within 5 % (finest level: E error " +
+                           format("%.2f", 100.0 * finest.error) + " %)");
+    result.notes.push_back("volume term k_v = 1.4 adds k_v to lambda at small strain: expected effective E " +
+                           format("%.4f", mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu)) + ", nu " +
+                           format("%.4f", lambda / (2.0 * (lambda + mu))));
+  } else if (problem == "cantilever") {
+    // Timoshenko's shear deflection q L^2 / (2 kappa G A), kappa = 5/6, relative to Euler-Bernoulli.
+    const double shear = 4.0 * cantilever_young * (1.0 / 12.0) /
+                         (5.0 / 6.0 * lame_mu(elastic_material(cantilever_young, cantilever_poisson, 0.0)) *
+                          cantilever_length * cantilever_length);
+    result.notes.push_back("E = 3, nu = 0.45, volume term off, rho = 1, g = 2e-5; Timoshenko shear adds " +
+                           format("%.2f", 100.0 * shear) + " % to the Euler-Bernoulli deflection");
+    result.notes.push_back("target: tip deflection within 5 % (finest level: error " +
+                           format("%.2f", 100.0 * finest.error) + " %)");
+  } else {
+    result.notes.push_back("omega a / c_s analytic " + format("%.4f", torsion_root()) +
+                           " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off); error and order: regular lattice "
+                           "sphere (jitter 0), the scene default jitter 0.25 in the details");
+    result.notes.push_back("target: period within 5 % (finest level: error " + format("%.2f", 100.0 * finest.error) + " %)");
+  }
+  return result;
+}
+
+double observed_order(const std::vector<VerifyLevel>& levels) {
+  std::vector<double> x, y;
+  for (const VerifyLevel& level : levels) {
+    if (level.error > 0.0 && std::isfinite(level.error) && level.spacing > 0.0) {
+      x.push_back(std::log(level.spacing));
+      y.push_back(std::log(level.error));
+    }
+  }
+  if (x.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  return fitted_slope(x, y);
+}
+
+}  // namespace biofab

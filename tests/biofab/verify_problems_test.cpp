@@ -1,0 +1,191 @@
+// biofab verify: each problem at its two coarsest levels against its analytic reference,
+// the convergence outputs, the observed order, and the command's files and exit statuses.
+#include "biofab/command.h"
+#include "biofab/verify.h"
+
+#include "fabcore/error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) result.push_back(line);
+  return result;
+}
+
+void expect_csv(const biofab::VerifyResult& result) {
+  const std::vector<std::string> rows = lines(biofab::convergence_csv(result));
+  ASSERT_EQ(rows.size(), result.levels.size() + 1);
+  EXPECT_EQ(rows[0], "level,particles,dt,steps,seconds,error,reference,measured");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::size_t commas = 0;
+    for (char c : rows[i]) commas += c == ',' ? 1 : 0;
+    EXPECT_EQ(commas, 7u) << rows[i];
+    EXPECT_EQ(rows[i].substr(0, rows[i].find(',')), std::to_string(i - 1));
+  }
+}
+
+TEST(VerifyPatch, LinearFieldIsExactOnRegularJitteredAndSurfaceParticles) {
+  const biofab::VerifyResult result = biofab::run_verification("patch", 2, 1);
+  ASSERT_EQ(result.levels.size(), 2u);
+  expect_csv(result);
+  for (const biofab::VerifyLevel& level : result.levels) {
+    EXPECT_LT(level.error, 1e-10) << level.details;
+    EXPECT_NEAR(level.measured, level.reference, 1e-10);
+    EXPECT_EQ(level.details.find("ill-conditioned"), std::string::npos) << level.details;
+  }
+  EXPECT_LT(result.levels[0].particles, result.levels[1].particles);
+}
+
+TEST(VerifyTension, YoungModulusApproachesTheMaterialsWithResolution) {
+  const biofab::VerifyResult result = biofab::run_verification("tension", 2, 1);
+  ASSERT_EQ(result.levels.size(), 2u);
+  expect_csv(result);
+  for (const biofab::VerifyLevel& level : result.levels) {
+    EXPECT_DOUBLE_EQ(level.reference, 3.0);
+    EXPECT_GT(level.steps, 0u);
+  }
+  // Coarse blocks (4 and 6 particles across) are stiffer through their surface volumes; the
+  // error must fall with resolution, and the second level must be within 20 %.
+  EXPECT_LT(result.levels[1].error, result.levels[0].error);
+  EXPECT_LT(result.levels[1].error, 0.2);
+  EXPECT_GT(biofab::observed_order(result.levels), 0.8);
+}
+
+TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
+  const biofab::VerifyResult result = biofab::run_verification("torsion", 2, 1);
+  ASSERT_EQ(result.levels.size(), 2u);
+  expect_csv(result);
+  // Analytic period 2 pi a / (2.5011 c_s) with c_s = sqrt(mu / rho), E = 3, nu = 0.3, rho = 1.
+  const double shear_speed = std::sqrt(3.0 / (2.0 * 1.3));
+  for (const biofab::VerifyLevel& level : result.levels) {
+    EXPECT_NEAR(level.reference, 2.0 * 3.14159265358979 / (2.5011 * shear_speed), 1e-3);
+    EXPECT_GT(level.dt, 0.0);
+    EXPECT_GT(level.steps, 0u);
+    EXPECT_LT(level.error, 0.1) << level.details;
+  }
+  // The regular-lattice sphere: 5.8 % and 1.8 % on this build.
+  EXPECT_LT(result.levels[1].error, result.levels[0].error);
+  EXPECT_LT(result.levels[1].error, 0.05) << result.levels[1].details;
+}
+
+TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
+  const biofab::VerifyResult result = biofab::run_verification("cantilever", 2, 1);
+  ASSERT_EQ(result.levels.size(), 2u);
+  expect_csv(result);
+  for (const biofab::VerifyLevel& level : result.levels) {
+    // q = rho g A = 2e-5, E I = 3 / 12: q L^4 / (8 E I) = 0.1 at x = L = 10, a little less
+    // at the last layer.
+    EXPECT_GT(level.reference, 0.095);
+    EXPECT_LT(level.reference, 0.1);
+    EXPECT_GT(level.steps, 0u);
+  }
+  // The coarsest beam (3 particles thick) bends 22 % too far, the next one is within 5 %;
+  // finer beams settle about 10 % stiff, like the tension blocks (README, Verification).
+  EXPECT_LT(result.levels[0].error, 0.3) << result.levels[0].details;
+  EXPECT_LT(result.levels[1].error, 0.05) << result.levels[1].details;
+}
+
+TEST(VerifyOutput, ObservedOrderIsTheLeastSquaresSlope) {
+  std::vector<biofab::VerifyLevel> levels(4);
+  for (int i = 0; i < 4; ++i) {
+    levels[i].level = i;
+    levels[i].spacing = 0.2 / std::pow(2.0, i);
+    levels[i].error = 3.0 * std::pow(levels[i].spacing, 2.0) * (i % 2 == 0 ? 1.1 : 1.0 / 1.1);
+  }
+  // Alternating factors 1.1 and 1/1.1 tilt the least-squares fit in a known way.
+  const double slope = biofab::observed_order(levels);
+  double mean_x = 0.0, mean_y = 0.0;
+  for (const auto& level : levels) {
+    mean_x += std::log(level.spacing) / 4.0;
+    mean_y += std::log(level.error) / 4.0;
+  }
+  double sxy = 0.0, sxx = 0.0;
+  for (const auto& level : levels) {
+    sxy += (std::log(level.spacing) - mean_x) * (std::log(level.error) - mean_y);
+    sxx += (std::log(level.spacing) - mean_x) * (std::log(level.spacing) - mean_x);
+  }
+  EXPECT_NEAR(slope, sxy / sxx, 1e-12);
+  EXPECT_NEAR(slope, 2.0, 0.2);
+  levels.resize(1);
+  EXPECT_TRUE(std::isnan(biofab::observed_order(levels)));
+}
+
+TEST(VerifyOutput, SvgHasOneLabelledPointPerLevelAndTickLabels) {
+  biofab::VerifyResult result;
+  result.problem = "patch";
+  for (int i = 0; i < 3; ++i) {
+    biofab::VerifyLevel level;
+    level.level = i;
+    level.particles = 100u << (2 * i);
+    level.seconds = 0.05 * std::pow(4.0, i);
+    level.error = 0.1 / std::pow(2.0, i);
+    result.levels.push_back(level);
+  }
+  const std::string svg = biofab::convergence_svg(result);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  std::size_t circles = 0;
+  for (std::size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles, 3u);
+  EXPECT_NE(svg.find("level 0 (100)"), std::string::npos);
+  EXPECT_NE(svg.find("level 2 (1600)"), std::string::npos);
+  EXPECT_NE(svg.find(">0.01<"), std::string::npos);  // a decade tick label on the x axis
+  EXPECT_NE(svg.find(">0.1<"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+}
+
+class VerifyCommand : public ::testing::Test {
+protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("biofab_verify_" + std::to_string(getpid()));
+    fs::remove_all(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+  fs::path folder_;
+};
+
+TEST_F(VerifyCommand, WritesCsvAndSvgAndPrintsTheOrder) {
+  std::ostringstream out, err;
+  const int status =
+      biofab::biofab_main({"verify", "patch", "--out", folder_.string(), "--levels", "2", "--threads", "1"}, out, err);
+  ASSERT_EQ(status, 0) << err.str();
+  EXPECT_TRUE(fs::exists(folder_ / "convergence.csv"));
+  EXPECT_TRUE(fs::exists(folder_ / "convergence.svg"));
+  std::ifstream csv(folder_ / "convergence.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "level,particles,dt,steps,seconds,error,reference,measured");
+  EXPECT_NE(out.str().find("observed order"), std::string::npos);
+}
+
+TEST_F(VerifyCommand, BadProblemOrArgumentsExitTwoWithOneLineNamingTheProblems) {
+  for (const std::vector<std::string>& arguments :
+       {std::vector<std::string>{"verify", "bogus", "--out", folder_.string()},
+        std::vector<std::string>{"verify"},
+        std::vector<std::string>{"verify", "patch", "--levels", "0", "--out", folder_.string()},
+        std::vector<std::string>{"verify", "patch", "--levels", "9", "--out", folder_.string()},
+        std::vector<std::string>{"verify", "patch", "--frobnicate"}}) {
+    std::ostringstream out, err;
+    EXPECT_EQ(biofab::biofab_main(arguments, out, err), 2) << arguments.size();
+    const std::string message = err.str();
+    EXPECT_EQ(message.find('\n'), message.size() - 1) << message;
+    EXPECT_NE(message.find("patch, tension, torsion, cantilever"), std::string::npos) << message;
+  }
+  EXPECT_FALSE(fs::exists(folder_));
+  EXPECT_THROW(biofab::run_verification("bogus", 1, 1), fabcore::InputError);
+}
+
+}  // namespace
