@@ -77,6 +77,10 @@ void AdhesionLinks::update(const Adhesion& parameters, const ParticleSystem& par
   kept.reserve(links_.size());
   for (Link link : links_) {
     const double r = (x[link.first] - x[link.second]).norm();
+    if (r == 0.0) {  // coincident: no strain to creep toward; the rest length stays > 0
+      kept.push_back(link);
+      continue;
+    }
     const double strain = (r - link.rest_length) / link.rest_length;
     if (std::abs(strain) > parameters.break_strain) {
       changed = true;

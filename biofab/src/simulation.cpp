@@ -109,11 +109,29 @@ void validate(const EngineSettings& settings) {
   }
 }
 
-std::string where(std::size_t particle, std::size_t step, double time) {
+// "<quantity> of particle <i> is <value> at step <n> (time <t>)<advice>", the message of
+// every numerical failure of a step.
+[[noreturn]] void fail(const char* quantity, std::size_t particle, double value, std::size_t step, double time,
+                       const char* advice) {
   std::ostringstream text;
-  text << "particle " << particle << " at step " << step << " (time " << time << ")";
-  return text.str();
+  text << quantity << " of particle " << particle << " is " << value << " at step " << step << " (time " << time
+       << ")" << advice;
+  throw fabcore::NumericalError(text.str());
 }
+
+// The first coordinate of `value` that is not finite (its first one if all are).
+double first_non_finite(const Eigen::Vector3d& value) {
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(value(k))) return value(k);
+  }
+  return value(0);
+}
+
+// A particle displaced by more than this many times the scene size (the diagonal of the
+// rest positions' bounding box, at least the largest support radius) has diverged.
+constexpr double divergence_factor = 1e12;
+
+constexpr const char* lower_the_step = "; lower the time step (stable_time_step(), \"dt\": \"auto\") or the stiffness";
 
 }  // namespace
 
@@ -131,6 +149,8 @@ struct Simulation::State {
   std::vector<double> fluid_density;
   detail::AdhesionLinks links;
   Vectors forces;
+  Vectors saved_positions, saved_velocities;  // at the start of the current step
+  double divergence_bound = 0.0;               // largest displacement before a step fails
   double largest_acceleration = 0.0;
   std::array<double, StageCount> seconds{};
 
@@ -201,6 +221,14 @@ Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : stat
     }
   }
   for (double h : s.solid.support_radii()) s.largest_support = std::max(s.largest_support, h);
+  {
+    Eigen::Vector3d low = s.particles.rest_positions.front(), high = low;
+    for (const Eigen::Vector3d& x : s.particles.rest_positions) {
+      low = low.cwiseMin(x);
+      high = high.cwiseMax(x);
+    }
+    s.divergence_bound = divergence_factor * std::max((high - low).norm(), s.largest_support);
+  }
   const Interactions& terms = s.settings.interactions;
   if (s.fluid()) s.pair_radius = s.largest_support;
   if (terms.lennard_jones) s.pair_radius = std::max(s.pair_radius, terms.lennard_jones->cutoff);
@@ -227,6 +255,15 @@ void Simulation::step(double dt) {
   if (s.fluid()) {
     const auto start = Clock::now();
     detail::fluid_densities(p, s.solid.support_radii(), s.pairs, s.threads, s.fluid_density);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double density = s.fluid_density[i];
+      if (!(std::isfinite(density) && density > 0.0)) fail("density", i, density, s.steps, s.time, lower_the_step);
+      const Material& material = p.materials[p.spheroid[i]];
+      const double pressure = material.stiffness * (density - material.rest_density);
+      if (!std::isfinite(pressure / (density * density))) {
+        fail("pressure", i, pressure, s.steps, s.time, lower_the_step);
+      }
+    }
     detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.threads, s.forces);
     s.seconds[Fluid] += std::chrono::duration<double>(Clock::now() - start).count();
   }
@@ -237,11 +274,11 @@ void Simulation::step(double dt) {
 
   start = Clock::now();
   for (std::size_t i = 0; i < n; ++i) {
-    if (!s.forces[i].allFinite()) {
-      throw fabcore::NumericalError("force of " + where(i, s.steps, s.time) +
-                                    " is not finite; lower the time step (stable_time_step()) or stiffness");
-    }
+    if (!s.forces[i].allFinite()) fail("force", i, first_non_finite(s.forces[i]), s.steps, s.time, lower_the_step);
   }
+  // Kept so that a failed step leaves the (finite) positions and velocities it started from.
+  s.saved_positions = p.positions;
+  s.saved_velocities = p.velocities;
   const Medium& medium = s.settings.medium;
   double largest_acceleration = 0.0;
   const auto count = static_cast<std::int64_t>(n);
@@ -265,12 +302,24 @@ void Simulation::step(double dt) {
     p.positions[i] += dt * p.velocities[i];
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!p.velocities[i].allFinite()) {
-      throw fabcore::NumericalError("velocity of " + where(i, s.steps, s.time) + " is not finite");
+    const bool velocity_finite = p.velocities[i].allFinite();
+    const bool position_finite = p.positions[i].allFinite();
+    // A finite but absurd displacement has diverged as well: the next deformation gradients
+    // and densities would overflow, so the run stops while everything derived is finite.
+    const double displacement = position_finite ? (p.positions[i] - p.rest_positions[i]).norm() : 0.0;
+    if (velocity_finite && position_finite && displacement <= s.divergence_bound) continue;
+    const double value = !velocity_finite ? first_non_finite(p.velocities[i])
+                         : !position_finite ? first_non_finite(p.positions[i])
+                                            : p.positions[i].cwiseAbs().maxCoeff();
+    p.positions.swap(s.saved_positions);
+    p.velocities.swap(s.saved_velocities);
+    if (velocity_finite && position_finite) {
+      std::ostringstream advice;
+      advice << ", " << displacement << " from its rest position (more than " << divergence_factor
+             << " times the scene size): the run diverged" << lower_the_step;
+      fail("position", i, value, s.steps, s.time, advice.str().c_str());
     }
-    if (!p.positions[i].allFinite()) {
-      throw fabcore::NumericalError("position of " + where(i, s.steps, s.time) + " is not finite");
-    }
+    fail(velocity_finite ? "position" : "velocity", i, value, s.steps, s.time, lower_the_step);
   }
   s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
   s.time += dt;
@@ -284,7 +333,14 @@ std::size_t Simulation::advance(double duration, double max_dt, double safety) {
   std::size_t taken = 0;
   double remaining = duration;
   while (remaining > 1e-12 * duration) {
-    const double limit = std::min(max_dt, safety * stable_time_step());
+    const double stable = stable_time_step();
+    if (!(stable > 0.0)) {  // 0 or NaN: sub-stepping cannot proceed
+      std::ostringstream text;
+      text << "stable time step is " << stable << " at step " << state_->steps << " (time " << state_->time
+           << "): the state has diverged";
+      throw fabcore::NumericalError(text.str());
+    }
+    const double limit = std::min(max_dt, safety * stable);
     // Equal sub-steps over what is left, so the last one is not a sliver.
     const double pieces = std::ceil(remaining / limit * (1.0 - 1e-12));
     const double dt = remaining / std::max(1.0, pieces);

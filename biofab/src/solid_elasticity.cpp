@@ -70,9 +70,12 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, boo
     const std::vector<Index>& member = members[s];
     if (member.empty()) continue;
     if (member.size() < k) {
+      // A lone particle (or a handful) has no neighbourhood to fit a deformation gradient to,
+      // so it is refused rather than moved rigidly.
       throw fabcore::InputError("spheroid " + std::to_string(s) + ": has " + std::to_string(member.size()) +
-                                " particles but each support radius needs " + std::to_string(k) +
-                                " nearest neighbours; sample it more finely or lower `neighbours`");
+                                (member.size() == 1 ? " particle" : " particles") + ", fewer than the " +
+                                std::to_string(k) + " that each support radius needs (its " + std::to_string(k) +
+                                " nearest, itself included); sample it more finely or lower `neighbours` (at least 4)");
     }
     Vectors points(member.size());
     for (std::size_t a = 0; a < member.size(); ++a) points[a] = particles.rest_positions[member[a]];
@@ -256,7 +259,8 @@ void SolidElasticity::compute_stresses(const Vectors& positions, bool include_vo
     }
     stresses_[i] = rest_volumes_[i] * piola;
     if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
-    if (update_plasticity && creep_[i] > 0.0) {
+    // A non-finite strain fails the step (at its force); it must not poison the plastic strain.
+    if (update_plasticity && creep_[i] > 0.0 && elastic.allFinite()) {
       plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
     }
   }

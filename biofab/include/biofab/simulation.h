@@ -149,13 +149,18 @@ public:
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // One symplectic Euler step. Throws fabcore::NumericalError naming the quantity, the
-  // particle and the step when a position, velocity or force is not finite; the state is
-  // then that of the failed step. Throws fabcore::InputError when dt is not positive.
+  // One symplectic Euler step. Throws fabcore::NumericalError with the message
+  // "<quantity> of particle <i> is <value> at step <n> (time <t>); ..." when a force, a
+  // velocity, a position or (fluid) a density or pressure is not finite, or when a particle
+  // has moved more than 1e12 times the scene size (the diagonal of the rest positions'
+  // bounding box) from its rest position, where deformation gradients would overflow;
+  // positions and velocities are then those from before the failed step, all finite.
+  // Throws fabcore::InputError when dt is not positive.
   void step(double dt);
   // Advances by `duration` in sub-steps no longer than max_dt nor than
   // safety * stable_time_step(), re-estimated before each sub-step (what is left is split
-  // evenly). Returns the number of sub-steps.
+  // evenly). Returns the number of sub-steps. Throws what step() throws, and
+  // fabcore::NumericalError when the stable time step is not positive.
   std::size_t advance(double duration, double max_dt, double safety = 1.0);
 
   double time() const;
