@@ -130,8 +130,7 @@ int run_field(const FieldArguments& arguments) {
   const double limit = 4.0 * surface.bounding_box_diagonal();
   const std::vector<devfab::TracedPath> kept = devfab::select_compatible_paths(devfab::trace_candidates(graph, arguments.paths, limit));
   const devfab::SurfaceProjector projector(surface);
-  std::vector<devfab::Polyline> polylines;
-  for (const auto& path : kept) polylines.push_back(devfab::smooth_path(surface, projector, path));
+  const std::vector<devfab::Polyline> polylines = devfab::smooth_paths(surface, projector, kept);
 
   // Everything is built before the first file is written.
   const std::string field_text = devfab::cross_field_csv(surface, curvature, field);
@@ -184,13 +183,11 @@ int run_bench(const FieldArguments& arguments) {
     const double trace_time = seconds_since(start);
     start = Clock::now();
     const devfab::SurfaceProjector projector(surface);
-    std::size_t points = 0;
-    for (const auto& path : paths) points += devfab::smooth_path(surface, projector, path).size();
+    const std::vector<devfab::Polyline> polylines = devfab::smooth_paths(surface, projector, paths);
     const double smooth_time = seconds_since(start);
     std::printf("%10zu %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8zu\n", surface.num_faces(), prepare_time,
                 curvature_time, field_time, graph_time, trace_time, smooth_time, paths.size());
     std::fflush(stdout);
-    (void)points;
   }
   return 0;
 }

@@ -26,6 +26,70 @@ struct FaceFrame {
 // x reduced to [-pi/4, pi/4).
 double wrap_quarter(double x) { return x - quarter * std::floor(x / quarter + 0.5); }
 
+// The lower triangle of the real form of a Hermitian matrix, column by column: the real
+// diagonal `diagonal` and the complex entries `blocks` below it (a pair of faces that
+// shares several edges has several, summed in their order). Built in compressed form
+// directly, without the memory of a triplet list.
+template <class Block>
+fabcore::SparseMatrix lower_block_matrix(Index size, const std::vector<double>& diagonal, const std::vector<Block>& blocks) {
+  // Blocks grouped by column block, keeping their order within a column, then by row block.
+  std::vector<Index> start(static_cast<std::size_t>(size) + 1, 0);
+  for (const Block& b : blocks) ++start[b.column + 1];
+  for (Index c = 0; c < size; ++c) start[c + 1] += start[c];
+  std::vector<Index> order(blocks.size());
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (Index k = 0; k < blocks.size(); ++k) order[fill[blocks[k].column]++] = k;
+  }
+  for (Index c = 0; c < size; ++c)
+    std::stable_sort(order.begin() + start[c], order.begin() + start[c + 1],
+                     [&blocks](Index a, Index b) { return blocks[a].row < blocks[b].row; });
+  // Distinct row blocks per column and their summed values.
+  std::vector<Index> distinct_start(static_cast<std::size_t>(size) + 1, 0);
+  std::vector<Index> rows;
+  std::vector<Complex> values;
+  rows.reserve(blocks.size());
+  values.reserve(blocks.size());
+  for (Index c = 0; c < size; ++c) {
+    for (Index k = start[c]; k < start[c + 1]; ++k) {
+      const Block& b = blocks[order[k]];
+      if (rows.size() > distinct_start[c] && rows.back() == b.row)
+        values.back() += b.value;
+      else {
+        rows.push_back(b.row);
+        values.push_back(b.value);
+      }
+    }
+    distinct_start[c + 1] = static_cast<Index>(rows.size());
+  }
+
+  const Eigen::Index dimension = 2 * static_cast<Eigen::Index>(size);
+  fabcore::SparseMatrix matrix(dimension, dimension);
+  matrix.resizeNonZeros(static_cast<Eigen::Index>(3 * static_cast<std::size_t>(size) + 4 * rows.size()));
+  int* outer = matrix.outerIndexPtr();
+  int* inner = matrix.innerIndexPtr();
+  double* value = matrix.valuePtr();
+  int n = 0;
+  for (Index c = 0; c < size; ++c) {
+    const int column = 2 * static_cast<int>(c);
+    outer[column] = n;
+    inner[n] = column, value[n++] = diagonal[c];
+    inner[n] = column + 1, value[n++] = 0.0;
+    for (Index k = distinct_start[c]; k < distinct_start[c + 1]; ++k) {
+      inner[n] = 2 * static_cast<int>(rows[k]), value[n++] = values[k].real();
+      inner[n] = 2 * static_cast<int>(rows[k]) + 1, value[n++] = values[k].imag();
+    }
+    outer[column + 1] = n;
+    inner[n] = column + 1, value[n++] = diagonal[c];
+    for (Index k = distinct_start[c]; k < distinct_start[c + 1]; ++k) {
+      inner[n] = 2 * static_cast<int>(rows[k]), value[n++] = -values[k].imag();
+      inner[n] = 2 * static_cast<int>(rows[k]) + 1, value[n++] = values[k].real();
+    }
+  }
+  outer[dimension] = n;
+  return matrix;
+}
+
 }  // namespace
 
 int CrossField::index_sum() const {
@@ -94,18 +158,18 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
   for (Index f = 0; f < face_count; ++f)
     if (!fixed[f]) unknown[f] = free_count++;
 
-  // Hermitian system A u = b over the free faces, assembled as real 2x2 blocks
-  // [[re, -im], [im, re]] of each complex entry.
-  std::vector<Eigen::Triplet<double, int>> triplets;
-  triplets.reserve(static_cast<std::size_t>(free_count) * 4 + surface.num_edges() * 8);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * static_cast<Eigen::Index>(free_count));
-  auto add_complex = [&](Index row, Index column, Complex value) {
-    const int r = 2 * static_cast<int>(row), c = 2 * static_cast<int>(column);
-    triplets.emplace_back(r, c, value.real());
-    triplets.emplace_back(r, c + 1, -value.imag());
-    triplets.emplace_back(r + 1, c, value.imag());
-    triplets.emplace_back(r + 1, c + 1, value.real());
+  // Hermitian system A u = b over the free faces: the real diagonal and, for each pair of
+  // neighbouring faces, the complex entry below the diagonal (column block < row block), in
+  // edge order. It is written out below as real 2x2 blocks [[re, -im], [im, re]], only the
+  // lower triangle, which is the part SparseCholesky reads.
+  struct Block {
+    Index column, row;
+    Complex value;
   };
+  std::vector<double> diagonal(free_count, 0.0);
+  std::vector<Block> blocks;
+  blocks.reserve(surface.num_edges());
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * static_cast<Eigen::Index>(free_count));
   auto add_rhs = [&](Index row, Complex value) {
     rhs(2 * row) += value.real();
     rhs(2 * row + 1) += value.imag();
@@ -121,11 +185,14 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
     // u_g ~ u_f * transport for a field that does not turn across the edge.
     const Complex transport = std::polar(1.0, 4.0 * (frames[g].angle_of(edge) - frames[f].angle_of(edge)));
     // weight * |u_f transport - u_g|^2
-    if (!fixed[f]) add_complex(unknown[f], unknown[f], weight);
-    if (!fixed[g]) add_complex(unknown[g], unknown[g], weight);
+    if (!fixed[f]) diagonal[unknown[f]] += weight;
+    if (!fixed[g]) diagonal[unknown[g]] += weight;
     if (!fixed[f] && !fixed[g]) {
-      add_complex(unknown[f], unknown[g], -weight * std::conj(transport));
-      add_complex(unknown[g], unknown[f], -weight * transport);
+      // Row f, column g holds -weight conj(transport); row g, column f its conjugate.
+      if (unknown[f] > unknown[g])
+        blocks.push_back({unknown[g], unknown[f], -weight * std::conj(transport)});
+      else
+        blocks.push_back({unknown[f], unknown[g], -weight * transport});
     } else if (!fixed[g]) {
       add_rhs(unknown[g], weight * fixed_value[f] * transport);
     } else if (!fixed[f]) {
@@ -138,7 +205,7 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
     const double weight = alignment_scale * anisotropy * surface.face_area(f);
     // A tiny pull towards zero keeps components without any constraint definite; it
     // scales |u|, never its angle.
-    add_complex(unknown[f], unknown[f], weight + 1e-9);
+    diagonal[unknown[f]] += weight + 1e-9;
     if (weight > 0.0) {
       const Complex target = std::polar(1.0, 4.0 * frames[f].angle_of(curvature.face_major_direction[f]));
       add_rhs(unknown[f], weight * target);
@@ -147,8 +214,7 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
 
   std::vector<Complex> power(face_count);
   if (free_count > 0) {
-    fabcore::SparseMatrix matrix(2 * static_cast<Eigen::Index>(free_count), 2 * static_cast<Eigen::Index>(free_count));
-    matrix.setFromTriplets(triplets.begin(), triplets.end());
+    const fabcore::SparseMatrix matrix = lower_block_matrix(free_count, diagonal, blocks);
     fabcore::SparseCholesky solver;
     try {
       solver.compute(matrix);

@@ -5,19 +5,40 @@
 
 #include "fabcore/error.h"
 
+#include <CGAL/Eigen_matrix.h>
+#include <CGAL/Eigen_vector.h>
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/Simple_cartesian.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace devfab {
 namespace {
 
+// The least-squares solve of the jet fit by a column-pivoting Householder QR rather than
+// CGAL's default Jacobi SVD: the same solution for the full-rank systems the fit builds
+// (it gathers more points than coefficients), at a fraction of the cost. The condition
+// number it reports is the ratio of the extreme diagonal entries of R, an estimate.
+struct QrLeastSquares {
+  using FT = double;
+  using Vector = CGAL::Eigen_vector<FT>;
+  using Matrix = CGAL::Eigen_matrix<FT>;
+  static FT solve(const Matrix& M, Vector& B) {
+    const Eigen::ColPivHouseholderQR<Matrix::EigenType> qr(M.eigen_object());
+    B.eigen_object() = qr.solve(Vector::EigenType(B.eigen_object()));
+    const auto diagonal = qr.matrixR().diagonal().cwiseAbs();
+    const double smallest = diagonal.minCoeff();
+    return smallest > 0.0 ? diagonal.maxCoeff() / smallest : std::numeric_limits<double>::infinity();
+  }
+};
+
 using Kernel = CGAL::Simple_cartesian<double>;
-using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
+using Fitting = CGAL::Monge_via_jet_fitting<Kernel, Kernel, QrLeastSquares>;
 
 Eigen::Vector3d to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
 

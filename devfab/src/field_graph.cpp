@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -16,6 +15,8 @@ namespace devfab {
 constexpr double pi = 3.14159265358979323846;
 
 struct TraceAccess {
+  using Entry = TraceWorkspace::Entry;
+  static std::vector<Entry>& heap(TraceWorkspace& w) { return w.heap_; }
   static void start(TraceWorkspace& w, std::size_t nodes) {
     if (w.distance_.size() != nodes) w.reset(nodes);
     ++w.current_;
@@ -23,6 +24,7 @@ struct TraceAccess {
       std::fill(w.stamp_.begin(), w.stamp_.end(), 0);
       w.current_ = 1;
     }
+    w.heap_.clear();
   }
   static double distance(const TraceWorkspace& w, Index node) {
     return w.stamp_[node] == w.current_ ? w.distance_[node] : std::numeric_limits<double>::infinity();
@@ -76,6 +78,7 @@ void TraceWorkspace::reset(std::size_t nodes) {
   distance_.assign(nodes, 0.0);
   parent_.assign(nodes, invalid_index);
   stamp_.assign(nodes, 0);
+  heap_.clear();
   current_ = 0;
 }
 
@@ -172,15 +175,14 @@ FieldGraph::FieldGraph(const TriangleSurface& surface, const CrossField& field, 
 
 namespace {
 
-struct Entry {
-  double priority;  // cost so far + lower bound of the rest
-  double cost;
-  Index node;
-  bool operator>(const Entry& other) const {
-    return priority > other.priority || (priority == other.priority && node > other.node);
+using Entry = TraceAccess::Entry;
+// Orders the heap as a min-heap on the priority, ties broken by the node, so that the
+// settling order, and with it the path, is fully determined.
+struct Later {
+  bool operator()(const Entry& a, const Entry& b) const {
+    return a.priority > b.priority || (a.priority == b.priority && a.node > b.node);
   }
 };
-using Heap = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
 
 // Shortest path from the arcs of `source` until `is_target` accepts a settled node, as A*
 // with the lower bound `remaining(node)` of the cost still to go (zero gives Dijkstra). A
@@ -197,20 +199,25 @@ TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& wor
   const auto& offsets = graph.arc_offsets();
   const auto& targets = graph.arc_targets();
   const auto& costs = graph.arc_costs();
-  Heap heap;
+  std::vector<Entry>& heap = TraceAccess::heap(workspace);
+  auto push = [&heap](const Entry& entry) {
+    heap.push_back(entry);
+    std::push_heap(heap.begin(), heap.end(), Later{});
+  };
   // The source is left unsettled so that a loop can arrive back at it.
   for (Index a = offsets[source]; a < offsets[source + 1]; ++a) {
     const Index t = targets[a];
     if (t == source) continue;
     if (costs[a] < TraceAccess::distance(workspace, t)) {
       TraceAccess::set(workspace, t, costs[a], source);
-      heap.push({costs[a] + remaining(t), costs[a], t});
+      push({costs[a] + remaining(t), costs[a], t});
     }
   }
   Index found = invalid_index;
   while (!heap.empty()) {
-    const Entry entry = heap.top();
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end(), Later{});
+    const Entry entry = heap.back();
+    heap.pop_back();
     if (entry.priority > limit) break;
     if (entry.cost > TraceAccess::distance(workspace, entry.node)) continue;
     if (is_target(entry.node)) {
@@ -222,7 +229,7 @@ TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& wor
       const double candidate = entry.cost + costs[a];
       if (candidate < TraceAccess::distance(workspace, t)) {
         TraceAccess::set(workspace, t, candidate, entry.node);
-        heap.push({candidate + remaining(t), candidate, t});
+        push({candidate + remaining(t), candidate, t});
       }
     }
   }

@@ -79,4 +79,15 @@ std::vector<Eigen::Vector3d> smooth_path(const TriangleSurface& surface, const S
   return points;
 }
 
+std::vector<std::vector<Eigen::Vector3d>> smooth_paths(const TriangleSurface& surface,
+                                                        const SurfaceProjector& projector,
+                                                        const std::vector<TracedPath>& paths,
+                                                        const SmoothingOptions& options) {
+  std::vector<std::vector<Eigen::Vector3d>> polylines(paths.size());
+#pragma omp parallel for schedule(dynamic, 8)
+  for (long i = 0; i < static_cast<long>(paths.size()); ++i)
+    polylines[i] = smooth_path(surface, projector, paths[i], options);
+  return polylines;
+}
+
 }  // namespace devfab

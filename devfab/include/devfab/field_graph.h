@@ -56,7 +56,8 @@ private:
   std::vector<double> boundary_distance_;
 };
 
-// Reusable Dijkstra buffers (one per thread).
+// Reusable search buffers (one per thread): a node's distance counts only when its stamp is
+// the current search's, so a new search clears nothing, and the heap keeps its capacity.
 class TraceWorkspace {
 public:
   explicit TraceWorkspace(std::size_t nodes = 0);
@@ -64,9 +65,15 @@ public:
 
 private:
   friend struct TraceAccess;
+  struct Entry {
+    double priority;  // cost so far + lower bound of the rest
+    double cost;
+    Index node;
+  };
   std::vector<double> distance_;
   std::vector<Index> parent_;
   std::vector<Index> stamp_;
+  std::vector<Entry> heap_;
   Index current_ = 0;
 };
 

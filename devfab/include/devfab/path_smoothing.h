@@ -39,5 +39,11 @@ struct SmoothingOptions {
 // path stay where they are, on the boundary.
 std::vector<Eigen::Vector3d> smooth_path(const TriangleSurface& surface, const SurfaceProjector& projector,
                                          const TracedPath& path, const SmoothingOptions& options = {});
+// smooth_path of each path, in parallel; entry i belongs to paths[i] whatever the thread
+// count.
+std::vector<std::vector<Eigen::Vector3d>> smooth_paths(const TriangleSurface& surface,
+                                                        const SurfaceProjector& projector,
+                                                        const std::vector<TracedPath>& paths,
+                                                        const SmoothingOptions& options = {});
 
 }  // namespace devfab
