@@ -7,6 +7,7 @@
 #include "biofab/version.h"
 
 #include "fabcore/error.h"
+#include "text_support.h"
 #include "fabcore/mesh_io.h"
 
 #include <omp.h>
@@ -24,17 +25,9 @@ namespace biofab {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
-}
+using detail::Clock;
+using detail::format;
+using detail::seconds_since;
 
 std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0.0) return "--:--";

@@ -10,6 +10,7 @@
 #include "biofab/simulation.h"
 
 #include "fabcore/error.h"
+#include "text_support.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -24,18 +25,11 @@ namespace biofab {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
 using Vectors = std::vector<Eigen::Vector3d>;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::string format(const char* pattern, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
-}
+using detail::format;
+using detail::seconds_since;
 
 // A purely elastic material: plasticity off (creep 0) so that the response is Hooke's law.
 Material elastic_material(double young_modulus, double poisson_ratio, double volume_constant) {
