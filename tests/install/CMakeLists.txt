@@ -14,7 +14,10 @@ endif()
 set(fab_install_args
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
   -DWITH_BIOFAB=${fab_with_biofab} -DWITH_DEVFAB=${fab_with_devfab}
-  -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER})
+  -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+  # The downstream program is compiled like the toolkit (the asan preset's sanitizers must
+  # reach the executable too, or the runtime refuses to start).
+  "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
 
 foreach(mode downstream packages standalone)
   add_test(NAME install.${mode}

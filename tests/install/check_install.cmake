@@ -17,6 +17,7 @@ function(check_downstream prefix)
   file(REMOVE_RECURSE "${build}")
   run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/downstream" -B "${build}" -G "${GENERATOR}"
       -DCMAKE_CXX_COMPILER=${CXX_COMPILER} "-DCMAKE_PREFIX_PATH=${prefix}"
+      "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}"
       -DWITH_BIOFAB=${WITH_BIOFAB} -DWITH_DEVFAB=${WITH_DEVFAB})
   run(${CMAKE_COMMAND} --build "${build}")
   run(${CMAKE_COMMAND} -E env "LD_LIBRARY_PATH=${prefix}/lib/x86_64-linux-gnu:${prefix}/lib"
