@@ -17,7 +17,10 @@ set(fab_install_args
   -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
   # The downstream program is compiled like the toolkit (the asan preset's sanitizers must
   # reach the executable too, or the runtime refuses to start).
-  "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
+  # The stand-alone builds get the same flags: Eigen's allocator differs under ASan, so
+  # mixing sanitized and plain code across a library boundary is an ABI mismatch.
+  "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+  "-DSHARED_LINKER_FLAGS=${CMAKE_SHARED_LINKER_FLAGS}")
 
 foreach(mode downstream packages standalone)
   add_test(NAME install.${mode}

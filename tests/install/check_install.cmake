@@ -79,7 +79,9 @@ elseif(MODE STREQUAL "packages")
 elseif(MODE STREQUAL "standalone")
   set(prefix "${WORK_DIR}/prefix")
   set(common -G "${GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
-             "-DCMAKE_PREFIX_PATH=${prefix}" -DFAB_WARNINGS_AS_ERRORS=ON)
+             "-DCMAKE_PREFIX_PATH=${prefix}" -DFAB_WARNINGS_AS_ERRORS=ON
+             "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}"
+             "-DCMAKE_SHARED_LINKER_FLAGS=${SHARED_LINKER_FLAGS}")
   run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/core" -B "${WORK_DIR}/core" ${common}
       -DFABCORE_BUILD_BENCHMARK=OFF)
   run(${CMAKE_COMMAND} --build "${WORK_DIR}/core" -j 2)
