@@ -120,6 +120,18 @@ inline void append_integer(std::string& out, long long value) {
   out.append(buffer, result.ptr);
 }
 
+// One line per face, "count i0 i1 ...": the face section of OFF and ASCII PLY files.
+inline void append_counted_faces(std::string& out, const MeshData& mesh) {
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    append_integer(out, static_cast<long long>(mesh.face_size(f)));
+    for (Index i = mesh.face_offsets[f]; i < mesh.face_offsets[f + 1]; ++i) {
+      out += ' ';
+      append_integer(out, mesh.face_vertices[i]);
+    }
+    out += '\n';
+  }
+}
+
 // Throws InputError naming `path` if the mesh is not consistent enough to be written and
 // read back: offsets, indices in range, faces of at least 3 vertices, finite positions,
 // texcoord, group and property arrays of the right sizes.

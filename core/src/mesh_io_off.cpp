@@ -187,14 +187,7 @@ std::string serialise_off(const MeshData& mesh) {
     append_double(out, position.z());
     out += '\n';
   }
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    append_integer(out, static_cast<long long>(mesh.face_size(f)));
-    for (Index i = mesh.face_offsets[f]; i < mesh.face_offsets[f + 1]; ++i) {
-      out += ' ';
-      append_integer(out, mesh.face_vertices[i]);
-    }
-    out += '\n';
-  }
+  append_counted_faces(out, mesh);
   return out;
 }
 
