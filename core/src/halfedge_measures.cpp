@@ -51,31 +51,34 @@ BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points) {
 
 // The half-sums are halved (and the volume's sixth taken) once at the end, so a mesh with
 // integer coordinates gets its exact value.
-double surface_area(const HalfedgeMesh& mesh) {
-  double twice_area = 0.0;
+namespace {
+
+// Calls visit(origin, a, b) for each triangle of every face fanned from its first vertex.
+template <typename Visit>
+void for_each_fan_triangle(const HalfedgeMesh& mesh, Visit&& visit) {
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const Index first = mesh.face_halfedge(f);
     const Eigen::Vector3d& origin = mesh.position(mesh.from_vertex(first));
-    for (Index h = mesh.next(first); mesh.to_vertex(h) != mesh.from_vertex(first); h = mesh.next(h)) {
-      const Eigen::Vector3d& a = mesh.position(mesh.from_vertex(h));
-      const Eigen::Vector3d& b = mesh.position(mesh.to_vertex(h));
-      twice_area += (a - origin).cross(b - origin).norm();
-    }
+    for (Index h = mesh.next(first); mesh.to_vertex(h) != mesh.from_vertex(first); h = mesh.next(h))
+      visit(origin, mesh.position(mesh.from_vertex(h)), mesh.position(mesh.to_vertex(h)));
   }
+}
+
+}  // namespace
+
+double surface_area(const HalfedgeMesh& mesh) {
+  double twice_area = 0.0;
+  for_each_fan_triangle(mesh, [&](const Eigen::Vector3d& origin, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b) {
+    twice_area += (a - origin).cross(b - origin).norm();
+  });
   return 0.5 * twice_area;
 }
 
 double signed_volume(const HalfedgeMesh& mesh) {
   double six_volume = 0.0;
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    const Index first = mesh.face_halfedge(f);
-    const Eigen::Vector3d& origin = mesh.position(mesh.from_vertex(first));
-    for (Index h = mesh.next(first); mesh.to_vertex(h) != mesh.from_vertex(first); h = mesh.next(h)) {
-      const Eigen::Vector3d& a = mesh.position(mesh.from_vertex(h));
-      const Eigen::Vector3d& b = mesh.position(mesh.to_vertex(h));
-      six_volume += origin.dot(a.cross(b));
-    }
-  }
+  for_each_fan_triangle(mesh, [&](const Eigen::Vector3d& origin, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b) { six_volume += origin.dot(a.cross(b)); });
   return six_volume / 6.0;
 }
 

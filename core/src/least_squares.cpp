@@ -19,6 +19,22 @@ namespace fabcore {
 
 namespace {
 
+// Calls visit(p, q, a_i, a_j) for every pair of free unknowns (i, j) of one row with free
+// positions q <= p: the lower-triangle products the row adds to A^T W A. The pattern, the
+// slot table and the assembly all walk the pairs in this one order.
+template <typename Row, typename Visit>
+void for_each_lower_product(const Row& row, const std::vector<Eigen::Index>& free_position, Visit&& visit) {
+  for (const auto& [first, first_value] : row) {
+    const Eigen::Index p = free_position[static_cast<size_t>(first)];
+    if (p < 0) continue;
+    for (const auto& [second, second_value] : row) {
+      const Eigen::Index q = free_position[static_cast<size_t>(second)];
+      if (q < 0 || q > p) continue;
+      visit(p, q, first_value, second_value);
+    }
+  }
+}
+
 std::string scientific(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3g", value);
@@ -159,15 +175,9 @@ void LeastSquares::build_structure() {
     entries.emplace_back(static_cast<int>(position), static_cast<int>(position), 0.0);
   }
   for (const auto& row : row_coefficients_) {
-    for (const auto& [first, first_value] : row) {
-      const Eigen::Index p = free_position_[static_cast<size_t>(first)];
-      if (p < 0) continue;
-      for (const auto& [second, second_value] : row) {
-        const Eigen::Index q = free_position_[static_cast<size_t>(second)];
-        if (q < 0 || q > p) continue;
-        entries.emplace_back(static_cast<int>(p), static_cast<int>(q), 0.0);
-      }
-    }
+    for_each_lower_product(row, free_position_, [&](Eigen::Index p, Eigen::Index q, double, double) {
+      entries.emplace_back(static_cast<int>(p), static_cast<int>(q), 0.0);
+    });
   }
   normal_matrix_.resize(free_count, free_count);
   normal_matrix_.setFromTriplets(entries.begin(), entries.end());
@@ -180,18 +190,12 @@ void LeastSquares::build_structure() {
   for (size_t r = 0; r < row_coefficients_.size(); ++r) {
     const auto& row = row_coefficients_[r];
     auto& slots = row_slots_[r];
-    for (const auto& [first, first_value] : row) {
-      const Eigen::Index p = free_position_[static_cast<size_t>(first)];
-      if (p < 0) continue;
-      for (const auto& [second, second_value] : row) {
-        const Eigen::Index q = free_position_[static_cast<size_t>(second)];
-        if (q < 0 || q > p) continue;
-        const int* begin = inner + starts[q];
-        const int* end = inner + starts[q + 1];
-        const int* found = std::lower_bound(begin, end, static_cast<int>(p));
-        slots.push_back(static_cast<int>(found - inner));
-      }
-    }
+    for_each_lower_product(row, free_position_, [&](Eigen::Index p, Eigen::Index q, double, double) {
+      const int* begin = inner + starts[q];
+      const int* end = inner + starts[q + 1];
+      const int* found = std::lower_bound(begin, end, static_cast<int>(p));
+      slots.push_back(static_cast<int>(found - inner));
+    });
   }
   if (free_count > 0) solver_.analyse(normal_matrix_);
   structure_changed_ = false;
@@ -205,15 +209,10 @@ void LeastSquares::assemble_matrix() {
     const auto& row = row_coefficients_[r];
     const double weight = weights_[r];
     const int* slot = row_slots_[r].data();
-    for (const auto& [first, first_value] : row) {
-      const Eigen::Index p = free_position_[static_cast<size_t>(first)];
-      if (p < 0) continue;
-      for (const auto& [second, second_value] : row) {
-        const Eigen::Index q = free_position_[static_cast<size_t>(second)];
-        if (q < 0 || q > p) continue;
-        values[*slot++] += weight * first_value * second_value;
-      }
-    }
+    for_each_lower_product(row, free_position_,
+                           [&](Eigen::Index, Eigen::Index, double first_value, double second_value) {
+                             values[*slot++] += weight * first_value * second_value;
+                           });
   }
   // In the lower triangle the diagonal is the first entry of each column.
   const int* starts = normal_matrix_.outerIndexPtr();

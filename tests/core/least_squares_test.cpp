@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "fabcore/error.h"
+#include "test_grids.h"
 
 namespace {
 
@@ -70,42 +71,8 @@ TEST(LeastSquaresTest, WeightedLineFitMatchesClosedForm) {
   EXPECT_GT(problem.energy(perturbed), problem.energy(x));
 }
 
-struct Grid {
-  std::vector<Eigen::Vector2d> positions;
-  std::vector<std::array<int, 3>> triangles;
-  std::vector<bool> boundary;
-};
-
-// Unit square, (cells+1)^2 vertices, interior ones jittered by up to `amplitude` cells.
-Grid jittered_grid(int cells, unsigned seed, double amplitude = 0.2) {
-  Grid grid;
-  std::mt19937 generator(seed);
-  std::uniform_real_distribution<double> jitter(-amplitude, amplitude);
-  for (int j = 0; j <= cells; ++j) {
-    for (int i = 0; i <= cells; ++i) {
-      const bool on_boundary = i == 0 || j == 0 || i == cells || j == cells;
-      Eigen::Vector2d position(double(i) / cells, double(j) / cells);
-      if (!on_boundary) position += Eigen::Vector2d(jitter(generator), jitter(generator)) / cells;
-      grid.positions.push_back(position);
-      grid.boundary.push_back(on_boundary);
-    }
-  }
-  const auto vertex = [cells](int i, int j) { return j * (cells + 1) + i; };
-  for (int j = 0; j < cells; ++j) {
-    for (int i = 0; i < cells; ++i) {
-      const int a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1),
-                d = vertex(i, j + 1);
-      if ((i + j) % 2 == 0) {
-        grid.triangles.push_back({a, b, c});
-        grid.triangles.push_back({a, c, d});
-      } else {
-        grid.triangles.push_back({a, b, d});
-        grid.triangles.push_back({b, c, d});
-      }
-    }
-  }
-  return grid;
-}
+using Grid = fabcore::test_grids::TriangleMesh;
+using fabcore::test_grids::jittered_grid;
 
 // Cotangent weights w_ij, summed over the (one or two) triangles of edge ij.
 std::vector<std::map<int, double>> cotangent_weights(const Grid& grid) {
@@ -114,8 +81,8 @@ std::vector<std::map<int, double>> cotangent_weights(const Grid& grid) {
     for (int corner = 0; corner < 3; ++corner) {
       const int i = triangle[corner], j = triangle[(corner + 1) % 3],
                 k = triangle[(corner + 2) % 3];
-      const Eigen::Vector2d a = grid.positions[j] - grid.positions[i];
-      const Eigen::Vector2d b = grid.positions[k] - grid.positions[i];
+      const Eigen::Vector2d a = (grid.positions[j] - grid.positions[i]).head<2>();
+      const Eigen::Vector2d b = (grid.positions[k] - grid.positions[i]).head<2>();
       const double cotangent = a.dot(b) / std::abs(a.x() * b.y() - a.y() * b.x());
       weights[j][k] += 0.5 * cotangent;
       weights[k][j] += 0.5 * cotangent;
@@ -136,7 +103,7 @@ TEST(LeastSquaresTest, LaplacianSmoothingReproducesLinearFunctions) {
   fabcore::LeastSquares problem(count, 3);
   for (Eigen::Index i = 0; i < count; ++i) {
     if (grid.boundary[i]) {
-      problem.fix(i, linear(grid.positions[i]));
+      problem.fix(i, linear(grid.positions[i].head<2>()));
       continue;
     }
     Row row;
@@ -152,7 +119,7 @@ TEST(LeastSquaresTest, LaplacianSmoothingReproducesLinearFunctions) {
   double largest_error = 0.0;
   for (Eigen::Index i = 0; i < count; ++i) {
     largest_error =
-        std::max(largest_error, (x.row(i) - linear(grid.positions[i])).cwiseAbs().maxCoeff());
+        std::max(largest_error, (x.row(i) - linear(grid.positions[i].head<2>())).cwiseAbs().maxCoeff());
   }
   std::printf("Laplacian smoothing, %ld vertices: largest error against the linear function %.3e\n",
               static_cast<long>(count), largest_error);
@@ -170,7 +137,7 @@ TEST(LeastSquaresTest, DirichletEnergyReproducesQuadraticHarmonicOnRegularGrid) 
   const Eigen::Index count = static_cast<Eigen::Index>(grid.positions.size());
   fabcore::LeastSquares problem(count, 1);
   for (Eigen::Index i = 0; i < count; ++i) {
-    if (grid.boundary[i]) problem.fix(i, values({harmonic(grid.positions[i])}));
+    if (grid.boundary[i]) problem.fix(i, values({harmonic(grid.positions[i].head<2>())}));
     for (const auto& [j, w] : weights[i]) {
       if (j > i && w > 1e-12) problem.add_row({{i, 1.0}, {j, -1.0}}, values({0.0}), w);
     }
@@ -178,7 +145,7 @@ TEST(LeastSquaresTest, DirichletEnergyReproducesQuadraticHarmonicOnRegularGrid) 
   const Eigen::MatrixXd x = problem.solve();
   double error = 0.0;
   for (Eigen::Index i = 0; i < count; ++i) {
-    error = std::max(error, std::abs(x(i, 0) - harmonic(grid.positions[i])));
+    error = std::max(error, std::abs(x(i, 0) - harmonic(grid.positions[i].head<2>())));
   }
   std::printf("harmonic x^2 - y^2 on a regular grid: largest error %.3e\n", error);
   EXPECT_LT(error, 1e-10);

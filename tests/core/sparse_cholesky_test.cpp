@@ -18,55 +18,16 @@
 #include <vector>
 
 #include "fabcore/error.h"
+#include "test_grids.h"
 
 namespace {
 
 using fabcore::SparseMatrix;
 using Triplet = Eigen::Triplet<double, int>;
 
-struct TriangleMesh {
-  std::vector<Eigen::Vector3d> positions;
-  std::vector<std::array<int, 3>> triangles;
-  std::vector<bool> boundary;
-};
+using fabcore::test_grids::TriangleMesh;
+using fabcore::test_grids::jittered_grid;
 
-// (cells+1)^2 vertices on the unit square, interior ones moved by up to 20% of a cell,
-// cells split along alternating diagonals.
-TriangleMesh jittered_grid(int cells, unsigned seed) {
-  TriangleMesh mesh;
-  std::mt19937 generator(seed);
-  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
-  const double spacing = 1.0 / cells;
-  for (int j = 0; j <= cells; ++j) {
-    for (int i = 0; i <= cells; ++i) {
-      const bool on_boundary = i == 0 || j == 0 || i == cells || j == cells;
-      Eigen::Vector3d position(i * spacing, j * spacing, 0.0);
-      if (!on_boundary) {
-        position.x() += jitter(generator) * spacing;
-        position.y() += jitter(generator) * spacing;
-      }
-      mesh.positions.push_back(position);
-      mesh.boundary.push_back(on_boundary);
-    }
-  }
-  const auto vertex = [cells](int i, int j) { return j * (cells + 1) + i; };
-  for (int j = 0; j < cells; ++j) {
-    for (int i = 0; i < cells; ++i) {
-      const int a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1),
-                d = vertex(i, j + 1);
-      if ((i + j) % 2 == 0) {
-        mesh.triangles.push_back({a, b, c});
-        mesh.triangles.push_back({a, c, d});
-      } else {
-        mesh.triangles.push_back({a, b, d});
-        mesh.triangles.push_back({b, c, d});
-      }
-    }
-  }
-  return mesh;
-}
-
-// Icosahedron subdivided `levels` times, vertices projected onto the unit sphere.
 TriangleMesh icosphere(int levels) {
   TriangleMesh mesh;
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
