@@ -34,7 +34,7 @@ public:
   // Throws fabcore::InputError when a spheroid has fewer particles than `neighbours` or
   // when particles coincide.
   // hourglass: coefficient of the zero-energy-mode penalty (EngineSettings::hourglass_control).
-  void build(const ParticleSystem& particles, int neighbours, bool normalise_rest_volumes, double hourglass);
+  void build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes, double hourglass);
 
   std::size_t size() const { return support_radii_.size(); }
   Eigen::Matrix3d deformation_gradient(std::size_t i, const Vectors& positions) const;

@@ -204,7 +204,7 @@ Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : stat
   s.threads = s.settings.threads > 0 ? s.settings.threads
               : s.particles.size() >= parallel_from ? std::max(1, omp_get_max_threads())
                                                     : 1;
-  s.solid.build(s.particles, s.settings.neighbours, s.settings.normalise_rest_volumes,
+  s.solid.build(s.particles, s.settings.neighbours, s.settings.rest_volumes,
                 s.settings.hourglass_control);
   s.particles.rest_volumes = s.solid.rest_volumes();
   {

@@ -2,6 +2,7 @@
 // volumes, MLS weights, and stresses and forces as the exact gradient of the strain and
 // volume energy (DESIGN.md section 7: eq. 3.3 of the thesis is replaced by the derivation).
 #include "engine_internal.h"
+#include "rest_volumes.h"
 
 #include "biofab/kernels.h"
 #include "fabcore/error.h"
@@ -53,7 +54,7 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f) {
   return result;
 }
 
-void SolidElasticity::build(const ParticleSystem& particles, int neighbours, bool normalise_rest_volumes,
+void SolidElasticity::build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes,
                             double hourglass) {
   const std::size_t n = particles.size();
   const std::size_t spheroids = particles.num_spheroids();
@@ -150,29 +151,7 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, boo
     reverse_slots_[fill[neighbours_.indices[slot]]++] = slot;
   }
 
-  // Rest volumes from the kernel density rho_i = sum_j m_j w_ij (self included).
-  rest_volumes_.assign(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double h = support_radii_[i];
-    double density = particles.masses[i] * poly6(0.0, h);
-    for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
-      const Index j = neighbours_.indices[slot];
-      density += particles.masses[j] * poly6((particles.rest_positions[j] - particles.rest_positions[i]).squaredNorm(), h);
-    }
-    rest_volumes_[i] = particles.masses[i] / density;
-  }
-  if (normalise_rest_volumes) {
-    std::vector<double> kernel_volume(spheroids, 0.0), target_volume(spheroids, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t s = particles.spheroid[i];
-      kernel_volume[s] += rest_volumes_[i];
-      target_volume[s] += particles.masses[i] / particles.materials[s].density;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t s = particles.spheroid[i];
-      rest_volumes_[i] *= target_volume[s] / kernel_volume[s];
-    }
-  }
+  rest_volumes_ = compute_rest_volumes(particles, support_radii_, neighbours_, rest_volumes);
 
   lambda_.resize(n);
   mu_.resize(n);

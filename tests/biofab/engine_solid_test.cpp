@@ -129,7 +129,7 @@ TEST(EngineSolid, UniaxialStrainEnergyHasThePhysicalYoungModulus) {
   material.plastic_creep = 0.0;
   ParticleSystem particles = block_system(10, 5, 5, material, 4);
   EngineSettings settings = quiet_settings();
-  settings.normalise_rest_volumes = true;
+  settings.rest_volumes = RestVolumes::Normalised;
   Simulation simulation(particles, settings);
   // Uniaxial stress: stretch e along x with the lateral contraction -nu e.
   const double e = 1e-4;

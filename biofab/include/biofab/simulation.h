@@ -115,19 +115,24 @@ ElasticCollisions default_elastic_collisions(double particle_spacing);
 // Medium: damping 0.01 (thesis 4.1), resistance 0.
 Medium default_medium();
 
+enum class RestVolumes { Kernel, Normalised, Sampled };
+
 struct EngineSettings {
   Model model = Model::Solid;
   Interactions interactions;
   Medium medium;
   int neighbours = 15;  // nearest neighbours fixing each support radius (thesis 4.1), >= 4
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // uniform acceleration
-  // The kernel-density rest volumes v_i = m_i / rho_i (Müller et al. 2004) of surface
-  // particles are inflated by the truncated kernel, so they sum to more than the sampled
-  // volume. Left as they are (default), a bar under end loads shows the scene's E within a
-  // few percent; rescaled per spheroid to sum to mass / density (true), the total is right
-  // but the interior is softer (15-20 % on 6 x 6 and 4 x 4 bars). The diagnostics total_volume()
-  // and particle_densities() are scaled to the sampled volume either way.
-  bool normalise_rest_volumes = false;
+  // Rest volume v_i of each particle, the weight of its strain energy.
+  // Kernel (default): the kernel density v_i = m_i / rho_i of Müller et al. 2004. Surface
+  //   particles are inflated by the truncated kernel, so the volumes sum to more than the
+  //   sampled volume.
+  // Normalised: the kernel volumes rescaled per spheroid to sum to mass / density.
+  // Sampled: v_i = m_i / density, each particle's share of the sampled volume (exact for a
+  //   regular lattice).
+  // The diagnostics total_volume() and particle_densities() are scaled to the sampled volume
+  // whichever is chosen.
+  RestVolumes rest_volumes = RestVolumes::Kernel;
   // Penalty c >= 0 on the zero-energy (hourglass) modes of the nodal MLS integration
   // (Ganzenmüller 2015): energy 1/2 k_i sum_j w_ij |x_j - x_i - F_i (x0_j - x0_i)|^2 with
   // k_i = c E_i v_i / sum_j w_ij |x0_j - x0_i|^2. Zero for every affine motion, so it leaves
