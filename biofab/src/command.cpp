@@ -1,6 +1,7 @@
 // The `biofab` command (see command.h and biofab/README.md).
 #include "biofab/command.h"
 
+#include "biofab/indicators.h"
 #include "biofab/morphology.h"
 #include "biofab/sampling.h"
 #include "biofab/verify.h"
@@ -18,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -171,6 +173,16 @@ int verify_command(const std::vector<std::string>& arguments, std::ostream& out)
   return 0;
 }
 
+// The refusal of a fixed time step above the explicit limit, naming both; empty when the
+// step is within it or automatic.
+std::string time_step_excess(const Scene& scene, double stable) {
+  if (scene.time.automatic || scene.time.dt <= stable) return {};
+  return "time.dt = " + format("%g", scene.time.dt) + " exceeds the stable time step " + format("%.4g", stable) +
+         " (the smallest of the P-wave, viscous and force limits, stable_time_step() in simulation.h) estimated "
+         "at the start: the explicit run may diverge; use \"dt\": \"auto\" (sub-steps within each frame) or at "
+         "most " + format("%.3g", stable);
+}
+
 }  // namespace
 
 RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress_stream) {
@@ -198,10 +210,12 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   add_stage(stages, "setup", seconds_since(start));
   report.threads = options.threads > 0 ? options.threads : std::max(1, omp_get_max_threads());
   report.stable_dt = simulation.stable_time_step();
-  if (!scene.time.automatic && scene.time.dt > report.stable_dt)
-    report.warnings.push_back("time.dt = " + format("%g", scene.time.dt) + " exceeds the stable time step " +
-                              format("%.4g", report.stable_dt) +
-                              " estimated at the start; if the run diverges use \"dt\": \"auto\"");
+  report.fluid = scene.engine.model == Model::Fluid;
+  if (const std::string excess = time_step_excess(scene, report.stable_dt); !excess.empty()) {
+    if (!options.force)
+      throw fabcore::InputError(scene.source + ": " + excess + "; or run with --force to take the fixed step anyway");
+    report.warnings.push_back(excess + " (run with --force)");
+  }
   if (scene.output.surface.enabled)
     report.warnings.push_back("output.surface: surface extraction is not available in this build; no surfaces were written");
 
@@ -226,6 +240,11 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   morphology.view = scene.output.view;
 
   std::vector<MetricsRow> rows;
+  // Measured only with metrics.csv (a run without it pays nothing for them).
+  std::optional<AccuracyIndicators> indicators;
+  if (scene.output.metrics) indicators.emplace(simulation);
+  std::size_t frame_steps = 0;
+  double frame_dt = 0.0, frame_dt_over_stable = 0.0;
   auto record = [&](int frame) {
     // A state beyond single precision has diverged even if it is still finite: the frame
     // files store floats, and such a frame would not be readable.
@@ -257,6 +276,8 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       row.kinetic_energy = simulation.kinetic_energy();
       row.total_volume = simulation.total_volume();
       row.momentum = simulation.linear_momentum();
+      row.fluid = report.fluid;
+      row.indicators = indicators->measure(simulation, frame_steps, frame_dt, frame_dt_over_stable);
       rows.push_back(std::move(row));
       add_stage(stages, "metrics", seconds_since(t0));
     }
@@ -280,6 +301,10 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     std::vector<std::pair<std::string, double>> all = stages;
     for (const auto& [name, seconds] : simulation.stage_seconds()) add_stage(all, name, seconds);
     report.stages = all;
+    if (indicators) {
+      report.has_indicators = true;
+      report.indicators = indicators->summary();
+    }
     report.wall_seconds = seconds_since(run_start);
     report.outputs.push_back("report.json");
     fabcore::write_file_atomic(join_path(out, "report.json"), report_json(report));
@@ -293,19 +318,29 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     record(0);
     progress.update(0, simulation.time());
     for (frame = 1; frame <= frames; ++frame) {
-      for (int s = 0; s < scene.time.steps_per_frame; ++s) {
-        double dt = scene.time.dt;
-        if (scene.time.automatic) {
-          dt = simulation.stable_time_step();
-          if (!(dt > 0.0) || !std::isfinite(dt))
-            throw fabcore::NumericalError("stable time step = " + format("%g", dt) + " at step " +
-                                          std::to_string(simulation.steps()) + " (time " +
-                                          format("%g", simulation.time()) + ")");
+      const std::size_t steps_before = simulation.steps();
+      const double time_before = simulation.time();
+      frame_dt_over_stable = 0.0;
+      if (scene.time.automatic) {
+        // Sub-steps at the stable limit (re-estimated before each), so frames keep their time.
+        const double frame_time = scene.time.automatic_frame_time();
+        const double stable = simulation.stable_time_step();
+        simulation.advance(frame_time, frame_time / scene.time.steps_per_frame);
+        // The frame's mean sub-step against the limit at its start (advance() keeps every
+        // sub-step within the limit re-estimated before it).
+        const std::size_t taken = simulation.steps() - steps_before;
+        if (stable > 0.0 && taken > 0) frame_dt_over_stable = frame_time / static_cast<double>(taken) / stable;
+      } else {
+        for (int s = 0; s < scene.time.steps_per_frame; ++s) {
+          const double stable = simulation.stable_time_step();
+          if (stable > 0.0) frame_dt_over_stable = std::max(frame_dt_over_stable, scene.time.dt / stable);
+          simulation.step(scene.time.dt);
         }
-        report.dt_min = std::min(report.dt_min, dt);
-        report.dt_max = std::max(report.dt_max, dt);
-        simulation.step(dt);
       }
+      frame_steps = simulation.steps() - steps_before;
+      frame_dt = frame_steps > 0 ? (simulation.time() - time_before) / static_cast<double>(frame_steps) : 0.0;
+      report.dt_min = std::min(report.dt_min, frame_dt);
+      report.dt_max = std::max(report.dt_max, frame_dt);
       record(frame);
       report.frames = frame;
       progress.update(frame, simulation.time());
@@ -324,7 +359,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   return report;
 }
 
-std::string check_scene(const Scene& scene) {
+std::string check_scene(const Scene& scene, std::string* refusal) {
   std::ostringstream text;
   ParticleSystem particles = build_particles(scene);
   const std::size_t count = particles.size();
@@ -348,13 +383,14 @@ std::string check_scene(const Scene& scene) {
        << (scene.time.steps_per_frame == 1 ? "" : "s") << "\n";
   text << "stable time step: " << format("%.6g", stable) << "\n";
   if (scene.time.automatic) {
-    text << "dt: auto (each step takes the stable time step)\n";
+    text << "dt: auto (frames of " << format("%g", scene.time.automatic_frame_time())
+         << ", sub-stepped at the stable time step)\n";
   } else if (scene.time.dt <= stable) {
     text << "dt: " << format("%g", scene.time.dt) << " (within the stable time step)\n";
   } else {
-    text << "dt: " << format("%g", scene.time.dt) << " WARNING: exceeds the stable time step " << format("%.6g", stable)
-         << "; the run may diverge: use \"dt\": \"auto\" or at most " << format("%.3g", stable) << "\n";
+    text << "dt: " << format("%g", scene.time.dt) << " REFUSED\n";
   }
+  if (refusal != nullptr) *refusal = time_step_excess(scene, stable);
   return text.str();
 }
 
@@ -363,12 +399,13 @@ std::string usage() {
          ": SPH simulation of the fusion of bioprinted cell spheroids\n"
          "\n"
          "usage:\n"
-         "  biofab run [SCENE.json] [--out DIR] [--threads N] [--frames N] [--quiet]\n"
+         "  biofab run [SCENE.json] [--out DIR] [--threads N] [--frames N] [--force] [--quiet]\n"
          "      run the scene (without SCENE: the built-in scene of thesis figure 5.4) and write\n"
          "      DIR/particles/frame_%05d.ply, DIR/metrics.csv and DIR/report.json\n"
          "      (DIR defaults to biofab-output)\n"
          "  biofab check SCENE.json\n"
-         "      validate the scene and print its particles and stable time step, without running\n"
+         "      validate the scene and print its particles and stable time step, without running;\n"
+         "      refuses (exit status 2) a fixed time.dt above the stable time step\n"
          "  biofab verify PROBLEM [--out DIR] [--levels N] [--threads N]\n"
          "      run a verification problem at N increasing resolutions (default 4, at most 5) and\n"
          "      write DIR/convergence.csv and DIR/convergence.svg (DIR defaults to\n"
@@ -381,6 +418,7 @@ std::string usage() {
          "  --threads N    OpenMP threads (results do not depend on N)\n"
          "  --levels N     verify: number of resolutions, coarsest first\n"
          "  --frames N     run N frames instead of the scene's time.frames\n"
+         "  --force        run a fixed time.dt above the stable time step (refused otherwise)\n"
          "  --quiet        no progress output\n"
          "\n"
          "exit status: 0 done, 2 bad input (scene, arguments), 3 numerical failure\n";
@@ -432,6 +470,8 @@ int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, st
         options.threads = parse_count("--threads", value(), 1);
       } else if (command == "run" && argument == "--frames") {
         options.frames = parse_count("--frames", value(), 1);
+      } else if (command == "run" && argument == "--force") {
+        options.force = true;
       } else if (command == "run" && argument == "--quiet") {
         options.quiet = true;
       } else if (!argument.empty() && argument[0] == '-') {
@@ -445,7 +485,10 @@ int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, st
     }
     if (command == "check") {
       if (scene_path.empty()) throw fabcore::InputError("biofab check needs a scene file: biofab check SCENE.json");
-      out << check_scene(load_scene(scene_path));
+      const Scene scene = load_scene(scene_path);
+      std::string refusal;
+      out << check_scene(scene, &refusal);
+      if (!refusal.empty()) throw fabcore::InputError(scene.source + ": " + refusal);
       return 0;
     }
     const Scene scene =

@@ -63,7 +63,13 @@ std::string metrics_csv(const std::vector<MetricsRow>& rows) {
               number(d.sin2theta);
     }
     text += "," + number(row.mean_density) + "," + number(row.kinetic_energy) + "," + number(row.total_volume) +
-            "," + number(row.momentum.x()) + "," + number(row.momentum.y()) + "," + number(row.momentum.z()) + "\n";
+            "," + number(row.momentum.x()) + "," + number(row.momentum.y()) + "," + number(row.momentum.z());
+    const FrameIndicators& a = row.indicators;
+    text += "," + number(a.potential_energy) + "," + number(a.total_energy) + "," + number(a.energy_change_per_step) +
+            "," + (row.fluid ? std::string() : number(a.volume_drift)) + "," +
+            (row.fluid ? number(a.density_drift) : std::string()) + "," + number(a.momentum_drift) + "," +
+            std::to_string(a.neighbour_change) + "," + number(a.dt) + "," + number(a.stable_dt) + "," +
+            number(a.dt_over_stable) + "\n";
   }
   return text;
 }
@@ -101,6 +107,27 @@ std::string report_json(const RunReport& report) {
   }
   json["stable_dt"] = report.stable_dt;
   json["simulated_time"] = report.simulated_time;
+  if (report.has_indicators) {
+    // The run's own accuracy: drifts of what the model conserves, energy behaviour, change
+    // of the rest neighbourhoods and the step against the stable limit (indicators.h).
+    const RunIndicators& a = report.indicators;
+    nlohmann::ordered_json accuracy;
+    if (report.fluid) {
+      accuracy["largest_density_drift"] = a.largest_density_drift;
+      accuracy["final_density_drift"] = a.final_drift;
+    } else {
+      accuracy["largest_volume_drift"] = a.largest_volume_drift;
+      accuracy["final_volume_drift"] = a.final_drift;
+    }
+    accuracy["largest_momentum_drift"] = a.largest_momentum_drift;
+    accuracy["momentum_scale"] = a.momentum_scale;
+    accuracy["relative_momentum_drift"] = a.momentum_scale > 0.0 ? a.largest_momentum_drift / a.momentum_scale : 0.0;
+    accuracy["largest_energy_increase_per_step"] = a.largest_energy_increase_per_step;
+    accuracy["largest_neighbour_change"] = a.largest_neighbour_change;
+    accuracy["largest_dt_over_stable"] = a.largest_dt_over_stable;
+    accuracy["smallest_stable_dt"] = a.smallest_stable_dt;
+    json["accuracy"] = accuracy;
+  }
   json["wall_seconds"] = report.wall_seconds;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, seconds] : report.stages) stages[name] = seconds;

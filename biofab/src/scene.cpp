@@ -406,7 +406,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   }
   if (root.contains("time")) {
     const Json& object = root["time"];
-    reader.check_keys(object, "time", {"dt", "frames", "steps_per_frame"});
+    reader.check_keys(object, "time", {"dt", "frames", "steps_per_frame", "frame_time"});
     if (object.contains("dt")) {
       const Json& value = object["dt"];
       if (value.is_string() && value.get<std::string>() == "auto") {
@@ -422,6 +422,16 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     if (object.contains("frames")) scene.time.frames = static_cast<int>(reader.integer(object["frames"], "time.frames", 1));
     if (object.contains("steps_per_frame"))
       scene.time.steps_per_frame = static_cast<int>(reader.integer(object["steps_per_frame"], "time.steps_per_frame", 1));
+    if (object.contains("frame_time")) {
+      const Json& value = object["frame_time"];
+      if (!scene.time.automatic)
+        reader.fail("time.frame_time", value,
+                    "needs \"dt\": \"auto\" (with a fixed dt a frame spans dt x steps_per_frame); remove it or set "
+                    "\"dt\": \"auto\"");
+      const double frame_time = reader.number(value, "time.frame_time");
+      if (!(frame_time > 0.0)) reader.fail("time.frame_time", value, "must be a number > 0 (simulated time per frame)");
+      scene.time.frame_time = frame_time;
+    }
     if (static_cast<long long>(scene.time.frames) * scene.time.steps_per_frame > 100000000ll)
       reader.fail("time", "frames * steps_per_frame exceeds 10^8 steps");
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -147,7 +148,19 @@ TEST_F(AppCommand, NumericalFailureKeepsTheFramesSoFar) {
     "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 30}, {"center": [0.8, 0, 0], "radius": 1, "particles": 30}],
     "interactions": {"lennard_jones": true}, "time": {"dt": 1, "frames": 50}})");
   const std::string out = path("out");
-  const Result result = run({"run", scene, "--out", out, "--quiet"});
+  // A fixed step above the stable limit is refused, naming the limit, and writes nothing;
+  // `check` refuses it too; --force runs it anyway.
+  const Result refused = run({"run", scene, "--out", out, "--quiet"});
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_EQ(lines(refused.err).size(), 1u) << refused.err;
+  EXPECT_NE(refused.err.find("time.dt = 1 exceeds the stable time step"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--force"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(out));
+  const Result check = run({"check", scene});
+  EXPECT_EQ(check.status, 2) << check.err;
+  EXPECT_NE(check.out.find("dt: 1 REFUSED"), std::string::npos) << check.out;
+  EXPECT_NE(check.err.find("exceeds the stable time step"), std::string::npos) << check.err;
+  const Result result = run({"run", scene, "--out", out, "--quiet", "--force"});
   ASSERT_EQ(result.status, 3) << result.err;
   EXPECT_EQ(lines(result.err).size(), 1u) << result.err;
   EXPECT_NE(result.err.find("numerical failure"), std::string::npos) << result.err;
@@ -226,6 +239,91 @@ TEST_F(AppCommand, CheckHelpVersionAndArguments) {
   EXPECT_NE(progress.err.find("frame 3/3"), std::string::npos) << progress.err;
 }
 
+double field(const std::string& row, int column) {
+  std::istringstream in(row);
+  std::string value;
+  for (int c = 0; c <= column; ++c) std::getline(in, value, ',');
+  return std::stod(value);
+}
+
+int column_of(const std::string& name) {
+  std::istringstream in(biofab::metrics_header);
+  int column = 0;
+  for (std::string value; std::getline(in, value, ','); ++column)
+    if (value == name) return column;
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+TEST_F(AppCommand, AccuracyIndicatorsOfAUniformlyDampedTranslation) {
+  // A free spheroid translating at v under the medium's damping d moves rigidly: its
+  // momentum after n steps is P0 keep^n with keep = (1 - d)^(dt / 0.01), its energy is all
+  // kinetic, its volume and neighbourhoods do not change.
+  const double speed = 0.2, damping = 0.05, dt = 0.005;
+  const std::string scene = write_scene("glide.json", R"({"spheroids": [{"center": [0, 0, 0], "radius": 1,
+    "particles": 60, "velocity": [0.2, 0, 0]}], "medium": {"damping": 0.05},
+    "time": {"dt": 0.005, "frames": 4, "steps_per_frame": 3}, "output": {"particles": false}})");
+  const Result result = run({"run", scene, "--out", path("out"), "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto rows = lines(read(path("out") + "/metrics.csv"));
+  ASSERT_EQ(rows.size(), 6u);
+  const double mass = field(rows[1], column_of("mean_density")) * field(rows[1], column_of("total_volume"));
+  const double keep = std::pow(1.0 - damping, dt / 0.01);
+  double previous_energy = 0.5 * mass * speed * speed;
+  for (int frame = 0; frame <= 4; ++frame) {
+    const std::string& row = rows[static_cast<std::size_t>(frame) + 1];
+    const double factor = std::pow(keep, 3 * frame);
+    const double energy = 0.5 * mass * std::pow(speed * factor, 2);
+    EXPECT_NEAR(field(row, column_of("momentum_drift")), mass * speed * (1.0 - factor), 1e-12) << frame;
+    EXPECT_NEAR(field(row, column_of("total_energy")), energy, 1e-12) << frame;
+    EXPECT_NEAR(field(row, column_of("potential_energy")), 0.0, 1e-14) << frame;
+    if (frame > 0) {
+      EXPECT_NEAR(field(row, column_of("energy_change_per_step")), (energy - previous_energy) / 3.0, 1e-12);
+      EXPECT_DOUBLE_EQ(field(row, column_of("dt")), dt);
+    }
+    EXPECT_NEAR(field(row, column_of("volume_drift")), 0.0, 1e-12) << frame;
+    EXPECT_EQ(field(row, column_of("neighbour_change")), 0.0) << frame;
+    EXPECT_GT(field(row, column_of("stable_dt")), dt);
+    previous_energy = energy;
+  }
+  const nlohmann::json report = nlohmann::json::parse(read(path("out") + "/report.json"));
+  const nlohmann::json& accuracy = report["accuracy"];
+  EXPECT_NEAR(accuracy["largest_momentum_drift"].get<double>(), mass * speed * (1.0 - std::pow(keep, 12)), 1e-12);
+  EXPECT_NEAR(accuracy["momentum_scale"].get<double>(), mass * speed, 1e-12);
+  EXPECT_EQ(accuracy["largest_energy_increase_per_step"].get<double>(), 0.0);  // it only loses energy
+  EXPECT_EQ(accuracy["largest_neighbour_change"].get<int>(), 0);
+  EXPECT_LT(accuracy["largest_volume_drift"].get<double>(), 1e-12);
+  const double ratio = accuracy["largest_dt_over_stable"].get<double>();
+  EXPECT_GT(ratio, 0.0);
+  EXPECT_LT(ratio, 1.0);
+  EXPECT_NEAR(ratio, dt / report["stable_dt"].get<double>(), 0.01 * ratio);
+}
+
+TEST_F(AppCommand, AutomaticTimeStepSubStepsEachFrame) {
+  // A stiff fluid whose stable step is below the frame time: frames keep their time, each is
+  // sub-stepped within the limit.
+  const std::string scene = write_scene("auto.json", R"({"model": "fluid", "material": {"young_modulus": 30,
+    "poisson_ratio": 0.45}, "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 60}],
+    "time": {"dt": "auto", "frames": 3, "frame_time": 0.05}, "output": {"particles": false}})");
+  const Result result = run({"run", scene, "--out", path("out"), "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto rows = lines(read(path("out") + "/metrics.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  for (int frame = 1; frame <= 3; ++frame) {
+    const std::string& row = rows[static_cast<std::size_t>(frame) + 1];
+    EXPECT_NEAR(field(row, column_of("time")), 0.05 * frame, 1e-12);
+    EXPECT_LT(field(row, column_of("dt")), 0.05);
+    EXPECT_TRUE(rows[1].find(",,") != std::string::npos);  // volume_drift is empty for the fluid
+  }
+  const nlohmann::json report = nlohmann::json::parse(read(path("out") + "/report.json"));
+  EXPECT_EQ(report["dt_mode"], "auto");
+  EXPECT_GT(report["steps"].get<int>(), 3);
+  EXPECT_LT(report["dt_max"].get<double>(), 0.05);
+  EXPECT_LE(report["dt_max"].get<double>(), report["stable_dt"].get<double>() * (1.0 + 1e-9));
+  EXPECT_TRUE(report["accuracy"].contains("largest_density_drift"));
+  EXPECT_FALSE(report["accuracy"].contains("largest_volume_drift"));
+}
+
 TEST_F(AppCommand, ShippedFusionPairFuses) {
   // The README's example on a reduced frame count: the contact grows from nothing, the
   // doublet shortens, and the total volume stays within 5 %.
@@ -235,12 +333,6 @@ TEST_F(AppCommand, ShippedFusionPairFuses) {
   ASSERT_EQ(result.status, 0) << result.err;
   const auto rows = lines(read(out + "/metrics.csv"));
   ASSERT_EQ(rows.size(), 82u);
-  auto field = [](const std::string& row, int column) {
-    std::istringstream in(row);
-    std::string value;
-    for (int c = 0; c <= column; ++c) std::getline(in, value, ',');
-    return std::stod(value);
-  };
   const std::string& first = rows[1];
   const std::string& last = rows.back();
   std::printf("fusion_pair frame 0: length %.4f contact %.4f volume %.5f; frame 80: length %.4f contact %.4f "

@@ -1,5 +1,5 @@
 // Every shipped example scene loads, names its source, samples its particle counts and
-// sets up the engine with a positive, finite stable time step, at rest.
+// sets up the engine with a positive, finite stable time step (above a fixed dt), at rest.
 #include "biofab/scene.h"
 #include "biofab/simulation.h"
 
@@ -35,6 +35,10 @@ TEST(AppExamples, EveryShippedSceneLoadsAndSetsUp) {
     const biofab::Simulation simulation(particles, scene.engine);
     const double stable = simulation.stable_time_step();
     EXPECT_TRUE(stable > 0.0 && std::isfinite(stable));
+    // `biofab check` and `biofab run` refuse a fixed step above the limit.
+    if (!scene.time.automatic) {
+      EXPECT_LE(scene.time.dt, stable) << "use \"dt\": \"auto\"";
+    }
     EXPECT_EQ(simulation.kinetic_energy(), 0.0) << "every example starts at rest";
   }
 }

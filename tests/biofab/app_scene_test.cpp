@@ -124,6 +124,7 @@ TEST(AppScene, MaterialOverridesAndInteractions) {
   EXPECT_TRUE(scene.time.automatic);
   EXPECT_EQ(scene.time.frames, 20);
   EXPECT_EQ(scene.time.steps_per_frame, 3);
+  EXPECT_DOUBLE_EQ(scene.time.automatic_frame_time(), 0.03);  // steps_per_frame x the thesis' 0.01
   EXPECT_FALSE(scene.output.particles);
   EXPECT_TRUE(scene.output.surface.enabled);
   EXPECT_EQ(scene.output.surface.voxel_size, 0.1);
@@ -170,6 +171,8 @@ TEST(AppScene, RejectsBadTimeStep) {
   expect_error(with(R"("time": {"dt": "fast"})"), "time.dt", "\"auto\"");
   expect_error(with(R"("time": {"frames": 0})"), "time.frames", ">= 1");
   expect_error(with(R"("time": {"steps_per_frame": "2"})"), "time.steps_per_frame", "integer");
+  expect_error(with(R"("time": {"dt": 0.01, "frame_time": 0.05})"), "time.frame_time", "\"auto\"");
+  expect_error(with(R"("time": {"dt": "auto", "frame_time": 0})"), "time.frame_time", "> 0");
 }
 
 TEST(AppScene, RejectsUnknownModel) {

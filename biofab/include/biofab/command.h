@@ -16,19 +16,22 @@ struct RunOptions {
   int threads = 0;                        // --threads N; 0 = the OpenMP default
   int frames = 0;                         // --frames N overrides time.frames; 0 = the scene's
   bool quiet = false;                     // --quiet: no progress
+  bool force = false;                     // --force: run a fixed dt above the stable time step
   bool terminal = false;                  // progress as a bar (stderr is a terminal) or as lines
 };
 
 // Runs a validated scene and writes its outputs under options.out_dir (created here, only
 // after the particles and the engine were set up, so a scene the engine refuses leaves
-// nothing behind). fabcore::InputError before anything is written; on a
+// nothing behind). A fixed dt above the stable time step is refused (InputError) unless
+// options.force, then it is a warning of the report. fabcore::InputError before anything is written; on a
 // fabcore::NumericalError the frames so far, metrics.csv and report.json (status
 // "numerical failure") are kept and the error is rethrown with the output folder named.
 RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress);
 
 // What `biofab check` prints: particles per spheroid and the stable time step against the
-// scene's dt. Builds the particles and the engine but runs no step.
-std::string check_scene(const Scene& scene);
+// scene's dt. Builds the particles and the engine but runs no step. `refusal`, when given,
+// receives why a fixed dt above the stable time step is refused (empty when it is not).
+std::string check_scene(const Scene& scene, std::string* refusal = nullptr);
 
 // The whole command line (arguments without the program name). Returns the exit status:
 // 0 done, 2 bad input (one line on `err`), 3 numerical failure (one line on `err`).

@@ -2,6 +2,7 @@
 // metrics table (CSV) and the run report (JSON), each written atomically.
 #pragma once
 
+#include "biofab/indicators.h"
 #include "biofab/morphology.h"
 #include "biofab/particle_system.h"
 
@@ -30,12 +31,15 @@ struct MetricsRow {
   double kinetic_energy = 0.0;
   double total_volume = 0.0;
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  bool fluid = false;  // volume_drift is left empty for the fluid model, density_drift for the solid
+  FrameIndicators indicators;
 };
 
 // Columns of metrics.csv. The doublet columns are empty for a single spheroid.
 inline constexpr const char* metrics_header =
     "frame,time,doublet_length,doublet_width,contact_length,sin2theta,mean_density,kinetic_energy,"
-    "total_volume,momentum_x,momentum_y,momentum_z";
+    "total_volume,momentum_x,momentum_y,momentum_z,potential_energy,total_energy,energy_change_per_step,"
+    "volume_drift,density_drift,momentum_drift,neighbour_change,dt,stable_dt,dt_over_stable";
 // Columns of pairs.csv (scenes with more than two spheroids): one row per frame and pair.
 inline constexpr const char* pairs_header = "frame,time,first,second,length,width,contact_length,sin2theta";
 
@@ -63,6 +67,9 @@ struct RunReport {
   std::vector<std::string> outputs;  // files written, relative to DIR
   std::string status = "completed";  // or "numerical failure"
   std::string error;                 // the failure, when status is not "completed"
+  bool fluid = false;
+  bool has_indicators = false;       // the indicators were measured (output.metrics on)
+  RunIndicators indicators;
 };
 
 std::string report_json(const RunReport& report);

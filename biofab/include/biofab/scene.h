@@ -24,10 +24,14 @@ struct SpheroidSpec {
 };
 
 struct TimeSettings {
-  bool automatic = false;   // "dt": "auto": every step takes the engine's stable time step
-  double dt = 0.01;         // "dt" > 0 (thesis 4.1: 0.01)
+  // "dt": "auto": each frame spans frame_time and is sub-stepped at the engine's stable
+  // time step (sub-steps no longer than frame_time / steps_per_frame either).
+  bool automatic = false;
+  double dt = 0.01;         // "dt" > 0 (thesis 4.1: 0.01); a frame is steps_per_frame steps of dt
   int frames = 500;         // "frames" >= 1 (thesis 5.1: 500)
   int steps_per_frame = 1;  // "steps_per_frame" >= 1
+  double frame_time = 0.0;  // "frame_time" > 0, with "auto" only; 0 = steps_per_frame x 0.01 (the thesis' step)
+  double automatic_frame_time() const { return frame_time > 0.0 ? frame_time : 0.01 * steps_per_frame; }
 };
 
 struct SurfaceSettings {  // "output.surface": false, true or an object
