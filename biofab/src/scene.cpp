@@ -280,7 +280,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   const Reader reader(source);
   reader.check_keys(root, "",
                     {"description", "model", "spheroids", "material", "interactions", "medium", "time", "output",
-                     "units", "seed", "sampling", "neighbours", "gravity"});
+                     "units", "seed", "sampling", "neighbours", "gravity", "engine"});
   Scene scene;
   scene.source = source;
   if (root.contains("description")) scene.description = reader.string(root["description"], "description");
@@ -311,6 +311,31 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   if (root.contains("neighbours"))
     scene.engine.neighbours = static_cast<int>(reader.integer(root["neighbours"], "neighbours", 4));
   if (root.contains("gravity")) scene.engine.gravity = reader.vector3(root["gravity"], "gravity");
+  if (root.contains("engine")) {
+    // Numerical choices of the engine; the defaults are the thesis' scheme.
+    const Json& object = root["engine"];
+    reader.check_keys(object, "engine", {"integrator", "newton_iterations", "hourglass_control", "rest_volumes"});
+    auto choice = [&](const char* key, const std::vector<std::string>& names) -> std::size_t {
+      const Json& value = object[key];
+      const std::string name = value.is_string() ? value.get<std::string>() : std::string();
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (name == names[k]) return k;
+      std::string list;
+      for (std::size_t k = 0; k < names.size(); ++k) list += (k ? ", \"" : "\"") + names[k] + "\"";
+      reader.fail(std::string("engine.") + key, value, "must be one of " + list);
+    };
+    if (object.contains("integrator"))
+      scene.engine.integrator = choice("integrator", {"explicit", "implicit"}) == 0 ? Integrator::Explicit : Integrator::Implicit;
+    if (object.contains("newton_iterations"))
+      scene.engine.newton_iterations =
+          static_cast<int>(reader.integer(object["newton_iterations"], "engine.newton_iterations", 1));
+    if (object.contains("hourglass_control"))
+      scene.engine.hourglass_control = reader.non_negative(object["hourglass_control"], "engine.hourglass_control");
+    if (object.contains("rest_volumes")) {
+      const std::size_t k = choice("rest_volumes", {"kernel", "normalised", "sampled"});
+      scene.engine.rest_volumes = k == 0 ? RestVolumes::Kernel : k == 1 ? RestVolumes::Normalised : RestVolumes::Sampled;
+    }
+  }
   if (root.contains("material")) read_material(reader, root["material"], "material", scene.material);
 
   if (!root.contains("spheroids")) reader.fail("spheroids", "missing; give an array of spheroids [{\"center\": [x, y, z], \"radius\": r, \"particles\": n}, ...]");

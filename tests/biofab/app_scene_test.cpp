@@ -175,6 +175,26 @@ TEST(AppScene, RejectsBadTimeStep) {
   expect_error(with(R"("time": {"dt": "auto", "frame_time": 0})"), "time.frame_time", "> 0");
 }
 
+TEST(AppScene, EngineChoices) {
+  const biofab::Scene defaults = biofab::parse_scene(with(R"("seed": 1)"), "scene.json");
+  EXPECT_EQ(defaults.engine.integrator, biofab::Integrator::Explicit);  // the thesis' scheme
+  EXPECT_EQ(defaults.engine.rest_volumes, biofab::RestVolumes::Kernel);
+  EXPECT_EQ(defaults.engine.hourglass_control, 0.0);
+  const biofab::Scene scene = biofab::parse_scene(
+      with(R"("engine": {"integrator": "implicit", "newton_iterations": 3, "hourglass_control": 0.1,
+                         "rest_volumes": "sampled"})"),
+      "scene.json");
+  EXPECT_EQ(scene.engine.integrator, biofab::Integrator::Implicit);
+  EXPECT_EQ(scene.engine.newton_iterations, 3);
+  EXPECT_EQ(scene.engine.hourglass_control, 0.1);
+  EXPECT_EQ(scene.engine.rest_volumes, biofab::RestVolumes::Sampled);
+  expect_error(with(R"("engine": {"integrator": "rk4"})"), "engine.integrator", "\"implicit\"");
+  expect_error(with(R"("engine": {"newton_iterations": 0})"), "engine.newton_iterations", ">= 1");
+  expect_error(with(R"("engine": {"hourglass_control": -1})"), "engine.hourglass_control", ">= 0");
+  expect_error(with(R"("engine": {"rest_volumes": "voronoi"})"), "engine.rest_volumes", "\"sampled\"");
+  expect_error(with(R"("engine": {"solver": "cg"})"), "engine.solver", "unknown key");
+}
+
 TEST(AppScene, RejectsUnknownModel) {
   expect_error(with(R"("model": "elastic")"), "model", "\"solid\" or \"fluid\"");
   expect_error(with(R"("model": 1)"), "model", "\"solid\" or \"fluid\"");
