@@ -497,6 +497,15 @@ int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, st
     if (!options.quiet) {
       out << "wrote " << report.frames + 1 << " frames of " << report.particles << " particles to " << options.out_dir
           << " (" << report.steps << " steps, " << format("%.2f", report.wall_seconds) << " s)\n";
+      if (report.has_indicators) {
+        const RunIndicators& a = report.indicators;
+        out << "accuracy: largest " << (report.fluid ? "density" : "volume") << " drift "
+            << format("%.3g", 100.0 * (report.fluid ? a.largest_density_drift : a.largest_volume_drift))
+            << " %, momentum drift " << format("%.3g", a.momentum_scale > 0.0 ? a.largest_momentum_drift / a.momentum_scale : 0.0)
+            << " of sum m|v|, largest energy increase per step " << format("%.3g", a.largest_energy_increase_per_step)
+            << ", neighbour change " << a.largest_neighbour_change << ", dt / stable step "
+            << format("%.3g", a.largest_dt_over_stable) << " (report.json: accuracy)\n";
+      }
       for (const std::string& warning : report.warnings) err << "biofab: warning: " << warning << "\n";
     }
     return 0;
