@@ -30,6 +30,24 @@ set_target_properties(biofab-command PROPERTIES OUTPUT_NAME biofab)
 target_link_libraries(biofab-command PRIVATE biofab)
 fab_set_warnings(biofab-command)
 
+# biofab-bench: Google Benchmark of the implicit integrator against explicit sub-stepping
+# on the thesis fusion scene and a stiff variant; installed with the tools.
+find_package(benchmark CONFIG QUIET)
+option(BIOFAB_BUILD_BENCHMARK "Build biofab-bench (needs libbenchmark-dev)" ${benchmark_FOUND})
+if(BIOFAB_BUILD_BENCHMARK)
+  if(NOT benchmark_FOUND)
+    message(FATAL_ERROR "biofab-bench needs Google Benchmark: run cmake/install-deps.sh, "
+                        "or configure with -DBIOFAB_BUILD_BENCHMARK=OFF")
+  endif()
+  file(GLOB biofab_bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
+endif()
+if(BIOFAB_BUILD_BENCHMARK AND biofab_bench_sources)
+  add_executable(biofab-bench ${biofab_bench_sources})
+  target_link_libraries(biofab-bench PRIVATE biofab benchmark::benchmark_main)
+  fab_set_warnings(biofab-bench)
+  install(TARGETS biofab-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT biofab-tools)
+endif()
+
 # A static libbiofab carries its private dependencies into the package config.
 get_target_property(biofab_library_type biofab TYPE)
 if(biofab_library_type STREQUAL "STATIC_LIBRARY")

@@ -17,6 +17,7 @@ namespace biofab::detail {
 
 using fabcore::Index;
 using Vectors = std::vector<Eigen::Vector3d>;
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
 
 // Neighbours of particle i are indices[offsets[i] .. offsets[i+1]).
 struct NeighbourTable {
@@ -46,6 +47,21 @@ public:
                         int threads, std::vector<double>* energies);
   // forces[k] += -dU/dx_k from the last compute_stresses().
   void add_forces(Vectors& forces, int threads) const;
+
+  // Hessian of particle i's elastic and volume energy with respect to vec(F_i) (column-major),
+  // times v_i, with the current plastic strain, projected to positive semi-definite by
+  // clamping negative eigenvalues to zero (Teran et al. 2005). Returns whether a clamp
+  // changed it (by more than round-off).
+  bool energy_hessian(std::size_t i, const Vectors& positions, bool include_volume_term, Matrix9d& hessian) const;
+  // Hessian of particle i's hourglass penalty (quadratic in the positions, so constant):
+  // coefficients(a, b) I3 is the block of the nodes a, b of i's neighbourhood, node 0 being
+  // i and node a > 0 its rest neighbour a - 1. Empty when the penalty is off.
+  Eigen::MatrixXd hourglass_hessian(std::size_t i) const;
+  // The plastic flow of compute_stresses(..., update_plasticity = true) alone.
+  void flow_plasticity(const Vectors& positions, int threads);
+  // c_ij per neighbour slot and d_i = sum_j c_ij: dF_i/dx_j = e (x) c_ij, dF_i/dx_i = -e (x) d_i.
+  const Vectors& mls_weights() const { return weights_; }
+  const Vectors& weight_sums() const { return weight_sums_; }
 
   const std::vector<double>& support_radii() const { return support_radii_; }
   const std::vector<double>& rest_volumes() const { return rest_volumes_; }

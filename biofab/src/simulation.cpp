@@ -1,9 +1,10 @@
 // Simulation: composes the force terms a scene asks for and advances them by symplectic
-// Euler (thesis algorithms 1 and 2), with NaN/Inf detection, a stable time step estimate
-// and fixed-order diagnostics.
+// Euler (thesis algorithms 1 and 2) or by backward Euler for the solid (implicit.h), with
+// NaN/Inf detection, a stable time step estimate and fixed-order diagnostics.
 #include "biofab/simulation.h"
 
 #include "engine_internal.h"
+#include "implicit.h"
 
 #include "fabcore/error.h"
 
@@ -53,9 +54,9 @@ using detail::Index;
 using detail::Vectors;
 using Clock = std::chrono::steady_clock;
 
-enum Stage { Neighbours, Elasticity, Fluid, InteractionStage, Integrate, StageCount };
-constexpr std::array<const char*, StageCount> stage_names = {"neighbours", "elasticity", "fluid",
-                                                             "interactions", "integrate"};
+enum Stage { Neighbours, Elasticity, Fluid, InteractionStage, Integrate, ImplicitSolve, StageCount };
+constexpr std::array<const char*, StageCount> stage_names = {"neighbours",   "elasticity", "fluid",
+                                                             "interactions", "integrate",  "implicit_solve"};
 // The thesis' time step, the reference of Medium::damping.
 constexpr double damping_reference_step = 0.01;
 
@@ -71,6 +72,10 @@ void validate(const EngineSettings& settings) {
           "must lie between 4 and 1000 (the thesis uses 15)");
   require(finite_nonnegative(settings.hourglass_control), "engine.hourglass_control",
           "must be a finite number >= 0 (0 = off)");
+  require(settings.integrator == Integrator::Explicit || settings.integrator == Integrator::Implicit,
+          "engine.integrator", "must be \"explicit\" or \"implicit\"");
+  require(settings.newton_iterations >= 1 && settings.newton_iterations <= 100, "engine.newton_iterations",
+          "must lie between 1 and 100 (1 = linearised backward Euler)");
   require(settings.threads >= 0, "engine.threads", "must be >= 0 (0 = the OpenMP default)");
   require(settings.gravity.allFinite(), "engine.gravity", "must be finite");
   require(std::isfinite(settings.medium.damping) && settings.medium.damping >= 0.0 &&
@@ -153,20 +158,19 @@ struct Simulation::State {
   double divergence_bound = 0.0;               // largest displacement before a step fails
   double largest_acceleration = 0.0;
   std::array<double, StageCount> seconds{};
+  detail::ImplicitSystem implicit;  // built on first use
+  std::size_t newton_iterations = 0;
+  std::size_t projected_particles = 0;
 
   bool fluid() const { return settings.model == Model::Fluid; }
+  bool implicit_solid() const { return settings.integrator == Integrator::Implicit; }
 
-  // The conservative terms: elastic-plastic solid, Lennard-Jones, adhesion.
+  // The conservative terms: elastic-plastic solid (unless include_solid is false),
+  // Lennard-Jones, adhesion.
   double conservative(const Vectors& positions, const detail::NeighbourTable* pair_table, bool update_plasticity,
-                      Vectors* out_forces, bool want_energy) {
-    std::vector<double> energies;
-    auto start = Clock::now();
-    solid.compute_stresses(positions, true, update_plasticity, threads, want_energy ? &energies : nullptr);
-    if (out_forces != nullptr) solid.add_forces(*out_forces, threads);
-    seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
-    double energy = 0.0;
-    for (double e : energies) energy += e;
-    start = Clock::now();
+                      Vectors* out_forces, bool want_energy, bool include_solid = true) {
+    double energy = include_solid ? solid_terms(positions, update_plasticity, out_forces, want_energy) : 0.0;
+    const auto start = Clock::now();
     const Interactions& terms = settings.interactions;
     if (terms.lennard_jones) {
       energy += detail::add_lennard_jones(*terms.lennard_jones, particles, positions, *pair_table, threads,
@@ -176,6 +180,32 @@ struct Simulation::State {
     seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
     return energy;
   }
+
+  // The elastic, volume and hourglass energy (when want_energy) and forces (added to
+  // out_forces when not null), in a fixed order.
+  double solid_terms(const Vectors& positions, bool update_plasticity, Vectors* out_forces, bool want_energy) {
+    std::vector<double> energies;
+    const auto start = Clock::now();
+    solid.compute_stresses(positions, true, update_plasticity, threads, want_energy ? &energies : nullptr);
+    if (out_forces != nullptr) solid.add_forces(*out_forces, threads);
+    seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
+    double energy = 0.0;
+    for (double e : energies) energy += e;
+    return energy;
+  }
+
+  // Assembles the stiffness at `positions`, failing the step on a non-finite one.
+  void assemble_stiffness(const Vectors& positions) {
+    if (!implicit.built()) implicit.build(solid);
+    const detail::ImplicitSystem::Assembly assembly = implicit.assemble(solid, positions, threads);
+    if (assembly.non_finite >= 0) {
+      fail("stiffness", static_cast<std::size_t>(assembly.non_finite), std::numeric_limits<double>::quiet_NaN(),
+           steps, time, lower_the_step);
+    }
+    projected_particles = assembly.projected;
+  }
+
+  void implicit_velocities(double dt, const Vectors& explicit_forces);
 
   detail::NeighbourTable pairs_at(const Vectors& positions, double radius) {
     const auto start = Clock::now();
@@ -191,6 +221,99 @@ struct Simulation::State {
     return densities;
   }
 };
+
+// Newton iterations on the incremental potential of backward Euler (simulation.h,
+// EngineSettings::integrator), the first from x_n being the linearised step of Baraff &
+// Witkin 1998. Positions stay as they are; velocities become (x - x_n) / dt.
+void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_forces) {
+  ParticleSystem& p = particles;
+  const std::size_t n = p.size();
+  const Vectors& start_positions = p.positions;
+  const double resistance = settings.medium.resistance;
+  const double dt2 = dt * dt;
+  Vectors external(n);
+  for (std::size_t i = 0; i < n; ++i) external[i] = explicit_forces[i] + p.masses[i] * settings.gravity;
+  auto potential = [&](const Vectors& y, Vectors& forces) {
+    forces.assign(n, Eigen::Vector3d::Zero());
+    const double energy = solid_terms(y, false, &forces, true);
+    double inertia = 0.0, drag = 0.0, work = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d displacement = y[i] - start_positions[i];
+      inertia += p.masses[i] * (displacement - dt * p.velocities[i]).squaredNorm();
+      drag += displacement.squaredNorm();
+      work += external[i].dot(displacement);
+    }
+    return inertia / (2.0 * dt2) + resistance * drag / (2.0 * dt) - work + energy;
+  };
+  Vectors x = start_positions, trial(n), forces, trial_forces;
+  double value = potential(x, forces);
+  const double tolerance = 1e-9 * largest_support;
+  Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(n));
+  for (int iteration = 0; iteration < settings.newton_iterations; ++iteration) {
+    const auto start = Clock::now();
+    assemble_stiffness(x);
+    // rhs = -dt^2 grad: the Newton step solves (M + dt r + dt^2 K) dx = rhs.
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d displacement = x[i] - start_positions[i];
+      const Eigen::Vector3d gradient = p.masses[i] / dt2 * (displacement - dt * p.velocities[i]) +
+                                       resistance / dt * displacement - external[i] - forces[i];
+      if (!gradient.allFinite()) {
+        const bool velocity = !p.velocities[i].allFinite();
+        fail(velocity ? "velocity" : "force", i, first_non_finite(velocity ? p.velocities[i] : gradient), steps,
+             time, lower_the_step);
+      }
+      rhs.segment<3>(3 * static_cast<Eigen::Index>(i)) = -dt2 * gradient;
+    }
+    try {
+      implicit.factorise(p.masses, dt, resistance);
+    } catch (const fabcore::NumericalError& error) {
+      std::ostringstream text;
+      text << "implicit system M + dt^2 K is not positive definite at particle "
+           << detail::ImplicitSystem::particle_of_column(implicit.failed_column()) << " at step " << steps
+           << " (time " << time << "): " << error.what() << lower_the_step;
+      throw fabcore::NumericalError(text.str());
+    }
+    const Eigen::VectorXd change = implicit.solve(rhs);
+    seconds[ImplicitSolve] += std::chrono::duration<double>(Clock::now() - start).count();
+    ++newton_iterations;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d delta = change.segment<3>(3 * static_cast<Eigen::Index>(i));
+      if (!delta.allFinite()) fail("implicit position change", i, first_non_finite(delta), steps, time, lower_the_step);
+    }
+    // Backtracking (Armijo) on the incremental potential; the slope grad . dx is negative
+    // because the matrix is positive definite.
+    const double slope = -rhs.dot(change) / dt2;
+    double step_length = 1.0;
+    bool accepted = false;
+    double trial_value = value;
+    for (int halving = 0; halving < 30 && !accepted; ++halving) {
+      if (halving > 0) step_length *= 0.5;
+      for (std::size_t i = 0; i < n; ++i) {
+        trial[i] = x[i] + step_length * change.segment<3>(3 * static_cast<Eigen::Index>(i));
+      }
+      trial_value = potential(trial, trial_forces);
+      const double round_off = 1e-12 * (std::abs(value) + std::abs(trial_value));
+      accepted = trial_value <= value + 1e-4 * step_length * slope + round_off;
+    }
+    // Without a decrease x_n (or the last iterate) is a minimum to round-off: the first
+    // iteration then takes the full linearised step, later ones stop.
+    if (!accepted) {
+      if (iteration > 0) break;
+      step_length = 1.0;
+      for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + change.segment<3>(3 * static_cast<Eigen::Index>(i));
+      trial_value = potential(trial, trial_forces);
+    }
+    x.swap(trial);
+    forces.swap(trial_forces);
+    value = trial_value;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      largest = std::max(largest, step_length * change.segment<3>(3 * static_cast<Eigen::Index>(i)).norm());
+    }
+    if (largest <= tolerance) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) p.velocities[i] = (x[i] - start_positions[i]) / dt;
+}
 
 Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : state_(std::make_unique<State>()) {
   validate(settings);
@@ -248,9 +371,11 @@ void Simulation::step(double dt) {
   const std::size_t n = p.size();
   const Interactions& terms = s.settings.interactions;
 
+  const bool implicit = s.implicit_solid();
   if (s.pair_radius > 0.0) s.pairs = s.pairs_at(p.positions, s.pair_radius);
   s.forces.assign(n, Eigen::Vector3d::Zero());
-  s.conservative(p.positions, &s.pairs, true, &s.forces, false);
+  // Implicitly the solid is left out here: s.forces holds the explicit terms only.
+  s.conservative(p.positions, &s.pairs, !implicit, &s.forces, false, !implicit);
 
   if (s.fluid()) {
     const auto start = Clock::now();
@@ -282,13 +407,25 @@ void Simulation::step(double dt) {
   const Medium& medium = s.settings.medium;
   double largest_acceleration = 0.0;
   const auto count = static_cast<std::int64_t>(n);
+  if (implicit) {
+    s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
+    // Writes the velocities only once it has succeeded, so a failure leaves the step's start.
+    s.implicit_velocities(dt, s.forces);
+    // Plastic flow from the strain at the start of the step, as in the explicit scheme.
+    start = Clock::now();
+    s.solid.flow_plasticity(p.positions, s.threads);
+    s.seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
+    start = Clock::now();
+  } else {
 #pragma omp parallel for schedule(static) num_threads(s.threads)
-  for (std::int64_t q = 0; q < count; ++q) {
-    const auto i = static_cast<std::size_t>(q);
-    const Eigen::Vector3d acceleration = s.forces[i] / p.masses[i] + s.settings.gravity;
-    p.velocities[i] += dt * acceleration;
-    if (medium.resistance > 0.0) p.velocities[i] /= 1.0 + dt * medium.resistance / p.masses[i];
+    for (std::int64_t q = 0; q < count; ++q) {
+      const auto i = static_cast<std::size_t>(q);
+      const Eigen::Vector3d acceleration = s.forces[i] / p.masses[i] + s.settings.gravity;
+      p.velocities[i] += dt * acceleration;
+      if (medium.resistance > 0.0) p.velocities[i] /= 1.0 + dt * medium.resistance / p.masses[i];
+    }
   }
+  // Implicitly, the acceleration of the explicit terms alone (stable_time_step()).
   for (std::size_t i = 0; i < n; ++i) {
     largest_acceleration = std::max(largest_acceleration, (s.forces[i] / p.masses[i] + s.settings.gravity).norm());
   }
@@ -379,14 +516,30 @@ double Simulation::stable_time_step() const {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Material& material = p.materials[p.spheroid[i]];
     const double smoothing = 0.5 * s.solid.support_radii()[i];
-    double speed = pressure_wave_speed(material);
+    double speed = s.implicit_solid() ? 0.0 : pressure_wave_speed(material);
     if (s.fluid()) {
       speed = std::max(speed, std::sqrt(material.stiffness));
       const double kinematic = material.viscosity / material.rest_density;
       if (kinematic > 0.0) limit = std::min(limit, 0.125 * smoothing * smoothing / kinematic);
     }
-    limit = std::min(limit, 0.25 * smoothing / (speed + fastest));
+    if (speed + fastest > 0.0) limit = std::min(limit, 0.25 * smoothing / (speed + fastest));
     if (s.largest_acceleration > 0.0) limit = std::min(limit, 0.25 * std::sqrt(smoothing / s.largest_acceleration));
+  }
+  if (s.implicit_solid()) {
+    // The explicit pair springs: Lennard-Jones about its minimum (curvature
+    // 36 2^(2/3) epsilon / sigma^2) and adhesion links, between two particles of the
+    // smallest mass (reduced mass m / 2): a quarter of symplectic Euler's 2 / omega.
+    const Interactions& terms = s.settings.interactions;
+    double spring = 0.0;
+    if (terms.lennard_jones) {
+      const LennardJones& lj = *terms.lennard_jones;
+      spring = std::max(spring, 36.0 * std::pow(2.0, 2.0 / 3.0) * lj.epsilon / (lj.sigma * lj.sigma));
+    }
+    if (terms.adhesion) spring = std::max(spring, terms.adhesion->stiffness);
+    if (spring > 0.0 && !p.masses.empty()) {
+      const double lightest = *std::min_element(p.masses.begin(), p.masses.end());
+      limit = std::min(limit, 0.5 / std::sqrt(2.0 * spring / lightest));
+    }
   }
   return limit;
 }
@@ -484,6 +637,31 @@ double Simulation::potential_energy() const {
   detail::NeighbourTable table;
   if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
   return s.conservative(x, &table, false, nullptr, true);
+}
+
+std::vector<Eigen::Vector3d> Simulation::stiffness_product(const std::vector<Eigen::Vector3d>& direction) const {
+  State& s = *state_;
+  const std::size_t n = s.particles.size();
+  if (direction.size() != n) throw fabcore::InputError("stiffness_product: needs one vector per particle");
+  s.assemble_stiffness(s.particles.positions);
+  Eigen::VectorXd stacked(3 * static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) stacked.segment<3>(3 * static_cast<Eigen::Index>(i)) = direction[i];
+  const Eigen::VectorXd product = s.implicit.multiply_stiffness(stacked);
+  std::vector<Eigen::Vector3d> result(n);
+  for (std::size_t i = 0; i < n; ++i) result[i] = product.segment<3>(3 * static_cast<Eigen::Index>(i));
+  return result;
+}
+
+Simulation::ImplicitStatistics Simulation::implicit_statistics() const {
+  const State& s = *state_;
+  ImplicitStatistics result;
+  if (!s.implicit.built()) return result;
+  result.analyses = static_cast<std::size_t>(s.implicit.analyses());
+  result.factorisations = s.implicit.factorisations();
+  result.refactorisations = static_cast<std::size_t>(s.implicit.refactorisations());
+  result.newton_iterations = s.newton_iterations;
+  result.projected_particles = s.projected_particles;
+  return result;
 }
 
 std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {

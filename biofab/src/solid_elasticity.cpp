@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace biofab::detail {
@@ -242,6 +243,82 @@ void SolidElasticity::compute_stresses(const Vectors& positions, bool include_vo
     if (update_plasticity && creep_[i] > 0.0 && elastic.allFinite()) {
       plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
     }
+  }
+}
+
+bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, bool include_volume_term,
+                                     Matrix9d& hessian) const {
+  // Differentiates P(F) = F S + k_v (det F - 1) cof F along each unit direction of F:
+  // dP = dF S + F dS + k_v ((cof F : dF) cof F + (det F - 1) d cof F), with
+  // dS = lambda tr(dE) I + 2 mu dE and dE = sym(F^T dF).
+  const Eigen::Matrix3d f = deformation_gradient(i, positions);
+  const Eigen::Matrix3d strain = 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d elastic = strain - plastic_strains_[i];
+  const Eigen::Matrix3d sigma =
+      lambda_[i] * elastic.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * elastic;
+  const bool volume = include_volume_term && volume_constant_[i] > 0.0;
+  const Eigen::Matrix3d cof = cofactor(f);
+  const double excess = f.determinant() - 1.0;
+  for (int column = 0; column < 9; ++column) {
+    Eigen::Matrix3d df = Eigen::Matrix3d::Zero();
+    df(column % 3, column / 3) = 1.0;
+    const Eigen::Matrix3d dstrain = 0.5 * (df.transpose() * f + f.transpose() * df);
+    const Eigen::Matrix3d dsigma =
+        lambda_[i] * dstrain.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * dstrain;
+    Eigen::Matrix3d dp = df * sigma + f * dsigma;
+    if (volume) {
+      Eigen::Matrix3d dcof;
+      dcof.col(0) = df.col(1).cross(f.col(2)) + f.col(1).cross(df.col(2));
+      dcof.col(1) = df.col(2).cross(f.col(0)) + f.col(2).cross(df.col(0));
+      dcof.col(2) = df.col(0).cross(f.col(1)) + f.col(0).cross(df.col(1));
+      dp += volume_constant_[i] * (cof.cwiseProduct(df).sum() * cof + excess * dcof);
+    }
+    hessian.col(column) = rest_volumes_[i] * Eigen::Map<const Eigen::Matrix<double, 9, 1>>(dp.data());
+  }
+  hessian = 0.5 * (hessian + hessian.transpose()).eval();
+  if (!hessian.allFinite()) return false;
+  // Indefinite under compression and large rotation: clamping the negative eigenvalues
+  // keeps M + dt^2 K positive definite for the Cholesky factorisation.
+  const Eigen::SelfAdjointEigenSolver<Matrix9d> solver(hessian);
+  Eigen::Matrix<double, 9, 1> values = solver.eigenvalues();  // ascending
+  if (values(0) >= 0.0) return false;
+  const double scale = std::max(values.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+  const bool significant = values(0) < -1e-12 * scale;
+  values = values.cwiseMax(0.0);
+  hessian = solver.eigenvectors() * values.asDiagonal() * solver.eigenvectors().transpose();
+  return significant;
+}
+
+Eigen::MatrixXd SolidElasticity::hourglass_hessian(std::size_t i) const {
+  if (!(hourglass_stiffness_[i] > 0.0)) return Eigen::MatrixXd();
+  // residual_ij = x_j - x_i - F_i x0_ij is alpha_ij^T x over the neighbourhood (per coordinate),
+  // with alpha_ij(q) = [q = j] - [q = i] - g_q . x0_ij and g_i = -d_i, g_j = c_ij.
+  const Index begin = neighbours_.offsets[i];
+  const auto nodes = static_cast<Eigen::Index>(neighbours_.count(i) + 1);
+  Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(nodes, nodes);
+  Eigen::VectorXd alpha(nodes);
+  for (Eigen::Index a = 1; a < nodes; ++a) {
+    const Index slot = begin + static_cast<Index>(a - 1);
+    const Eigen::Vector3d offset = rest_positions_[neighbours_.indices[slot]] - rest_positions_[i];
+    alpha(0) = -1.0 + weight_sums_[i].dot(offset);
+    for (Eigen::Index b = 1; b < nodes; ++b) {
+      alpha(b) = (a == b ? 1.0 : 0.0) - weights_[begin + static_cast<Index>(b - 1)].dot(offset);
+    }
+    coefficients.noalias() += (hourglass_stiffness_[i] * kernel_weights_[slot]) * alpha * alpha.transpose();
+  }
+  return coefficients;
+}
+
+void SolidElasticity::flow_plasticity(const Vectors& positions, int threads) {
+  const auto n = static_cast<std::int64_t>(size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    if (!(creep_[i] > 0.0)) continue;
+    const Eigen::Matrix3d f = deformation_gradient(i, positions);
+    const Eigen::Matrix3d elastic =
+        0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity()) - plastic_strains_[i];
+    if (elastic.allFinite()) plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
   }
 }
 

@@ -22,7 +22,9 @@
 //   viscosity-kernel Laplacian (eq. 4.8) over all particles within the pair support
 //   radius (h_i + h_j) / 2, neighbours searched every step.
 // - Optional hourglass control: see EngineSettings::hourglass_control.
-// - Integration: symplectic Euler (v += dt a, then x += dt v) as in algorithm 1.
+// - Integration: symplectic Euler (v += dt a, then x += dt v) as in algorithm 1, or, with
+//   EngineSettings::integrator = Implicit, backward Euler for the elastic, volume and
+//   hourglass terms (see EngineSettings::integrator).
 // Results do not depend on the number of threads.
 #pragma once
 
@@ -117,6 +119,8 @@ Medium default_medium();
 
 enum class RestVolumes { Kernel, Normalised, Sampled };
 
+enum class Integrator { Explicit, Implicit };
+
 struct EngineSettings {
   Model model = Model::Solid;
   Interactions interactions;
@@ -139,6 +143,24 @@ struct EngineSettings {
   // the continuum response (and the patch, rigid and uniaxial behaviour) unchanged.
   // 0 (default) is the thesis model; 0.05-0.2 damps particle-scale zig-zag modes.
   double hourglass_control = 0.0;
+  // Explicit (default): symplectic Euler of every term, the thesis' scheme.
+  // Implicit: backward Euler for the elastic, volume and hourglass terms (Baraff & Witkin
+  //   1998), for stiff or nearly incompressible materials whose acoustic time step is far
+  //   below the thesis' dt = 0.01. Each step minimises the incremental potential
+  //   1/(2 dt^2) |x - x_n - dt v_n|_M^2 + r/(2 dt) |x - x_n|^2 + U(x) - f_e . x by Newton
+  //   iterations from x_n, each with a backtracking line search, where U is the elastic,
+  //   volume and hourglass energy, M the particle masses, r the medium resistance and f_e
+  //   the remaining terms (Lennard-Jones, adhesion, attraction, fluid pressure and
+  //   viscosity, gravity), taken explicitly at x_n. The Newton matrix M + dt r I + dt^2 K
+  //   uses the Hessian K of U with each particle's 9x9 Hessian in F projected to positive
+  //   semi-definite (Teran et al. 2005), and is factorised by CHOLMOD with one symbolic
+  //   analysis for the run. One iteration is the linearised backward Euler step of Baraff
+  //   & Witkin. Then v = (x - x_n) / dt, collisions and damping act on v as in the explicit
+  //   scheme and x = x_n + dt v; plastic flow uses the strain at x_n, as explicitly.
+  Integrator integrator = Integrator::Explicit;
+  // Implicit only: the most Newton iterations per step (>= 1); they stop earlier when a
+  // step moves no particle by more than 1e-9 times the largest support radius.
+  int newton_iterations = 1;
   int threads = 0;  // OpenMP threads; 0 = the OpenMP default from 2000 particles on, else 1
 };
 
@@ -154,12 +176,14 @@ public:
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // One symplectic Euler step. Throws fabcore::NumericalError with the message
+  // One step of the chosen integrator. Throws fabcore::NumericalError with the message
   // "<quantity> of particle <i> is <value> at step <n> (time <t>); ..." when a force, a
   // velocity, a position or (fluid) a density or pressure is not finite, or when a particle
   // has moved more than 1e12 times the scene size (the diagonal of the rest positions'
   // bounding box) from its rest position, where deformation gradients would overflow;
   // positions and velocities are then those from before the failed step, all finite.
+  // The implicit integrator also fails, in the same way, when a particle's stiffness is not
+  // finite or the Newton matrix is not positive definite ("implicit system ... at step <n>").
   // Throws fabcore::InputError when dt is not positive.
   void step(double dt);
   // Advances by `duration` in sub-steps no longer than max_dt nor than
@@ -175,6 +199,14 @@ public:
   // over all particles, with hs = h_i / 2 the smoothing length of the support radius h_i,
   // c the P-wave speed sqrt((lambda + 2 mu + k_v) / rho) (and sqrt(k) for the fluid), and
   // |a| from the last force evaluation.
+  // With the implicit integrator the elastic and volume terms set no limit: the acoustic
+  // limit is 0.25 hs / (c + |v|max) with c = 0 for the solid and sqrt(k) for the fluid
+  // pressure, the viscous limit is unchanged, and |a| is the acceleration of the explicit
+  // terms alone (interactions, fluid, gravity), and the pair springs of the explicit
+  // interactions add 0.5 / omega with omega^2 = 2 k / m (m the smallest particle mass, k
+  // the adhesion stiffness or the Lennard-Jones curvature at its minimum,
+  // 36 2^(2/3) epsilon / sigma^2); a solid at rest with none of these has no limit
+  // (infinity).
   double stable_time_step() const;
 
   const ParticleSystem& particles() const;
@@ -190,7 +222,8 @@ public:
   double mean_density() const;  // total mass / total_volume()
   Eigen::Vector3d linear_momentum() const;
   Eigen::Vector3d angular_momentum() const;  // about the origin
-  // Wall seconds spent per stage: neighbours, elasticity, fluid, interactions, integrate.
+  // Wall seconds spent per stage: neighbours, elasticity, fluid, interactions, integrate,
+  // implicit_solve (assembly, factorisation and solves of the implicit integrator).
   std::vector<std::pair<std::string, double>> stage_seconds() const;
 
   // Per-particle fields for outputs.
@@ -213,6 +246,22 @@ public:
   // included.
   double potential_energy() const;
   std::vector<Eigen::Vector3d> conservative_forces() const;
+  // K d: the Hessian K of the elastic, volume and hourglass energy at the current positions
+  // with the current plastic strain (per-particle projection included), the stiffness of
+  // the implicit integrator, applied to one vector per particle. Without projection it
+  // is minus the derivative of conservative_forces() along d (no interaction terms).
+  // InputError on size; NumericalError when the stiffness is not finite.
+  std::vector<Eigen::Vector3d> stiffness_product(const std::vector<Eigen::Vector3d>& direction) const;
+
+  // The implicit integrator's linear algebra so far (all zero for the explicit one).
+  struct ImplicitStatistics {
+    std::size_t analyses = 0;          // symbolic analyses of the sparsity pattern
+    std::size_t factorisations = 0;    // numeric factorisations
+    std::size_t refactorisations = 0;  // of which reused the analysis
+    std::size_t newton_iterations = 0;
+    std::size_t projected_particles = 0;  // in the last assembly: Hessians that needed the clamp
+  };
+  ImplicitStatistics implicit_statistics() const;
 
 private:
   struct State;
