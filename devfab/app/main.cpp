@@ -35,7 +35,8 @@ const char* const usage =
     "      --remesh / --no-remesh   force or forbid isotropic remeshing (default: when triangles are poor)\n"
     "      --quiet             no report on standard output\n"
     "  devfab field --bench [--sizes N,N,...] [--paths N]\n"
-    "      seconds of each stage on generated tori (default 10000,50000,200000 faces, 1000 paths)\n"
+    "      seconds of each stage on generated tori (default 10000,50000,200000 faces, 1000 paths),\n"
+    "      and the sum of the field, graph, tracing and smoothing stages\n"
     "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid\n"
     "  devfab --help | --version\n"
     "exit status: 0 success, 2 bad input or arguments, 3 numerical failure\n";
@@ -160,8 +161,8 @@ int run_field(const FieldArguments& arguments) {
 }
 
 int run_bench(const FieldArguments& arguments) {
-  std::printf("%10s %10s %10s %10s %10s %10s %10s %8s\n", "faces", "prepare_s", "curvature_s", "field_s",
-              "graph_s", "trace_s", "smooth_s", "paths");
+  std::printf("%10s %10s %10s %10s %10s %10s %10s %8s %10s\n", "faces", "prepare_s", "curvature_s", "field_s",
+              "graph_s", "trace_s", "smooth_s", "paths", "f+g+t+s_s");
   for (std::size_t size : arguments.sizes) {
     const fabcore::MeshData data = devfab::make_torus_with_faces(size);
     auto start = Clock::now();
@@ -185,8 +186,9 @@ int run_bench(const FieldArguments& arguments) {
     const devfab::SurfaceProjector projector(surface);
     const std::vector<devfab::Polyline> polylines = devfab::smooth_paths(surface, projector, paths);
     const double smooth_time = seconds_since(start);
-    std::printf("%10zu %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8zu\n", surface.num_faces(), prepare_time,
-                curvature_time, field_time, graph_time, trace_time, smooth_time, paths.size());
+    std::printf("%10zu %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8zu %10.3f\n", surface.num_faces(), prepare_time,
+                curvature_time, field_time, graph_time, trace_time, smooth_time, paths.size(),
+                field_time + graph_time + trace_time + smooth_time);
     std::fflush(stdout);
   }
   return 0;

@@ -1,7 +1,7 @@
 // Power-field cross-field (Knöppel et al. 2013, Diamanti et al. 2014): complex unknowns per
 // face in a local frame, the Levi-Civita transport across each interior edge, one Hermitian
-// positive definite system written as a real symmetric one and solved with fabcore's
-// SparseCholesky. Boundary faces are eliminated as hard constraints.
+// positive definite system factorised as such by fabcore's SparseCholesky. Boundary faces
+// are eliminated as hard constraints.
 #include "devfab/cross_field.h"
 
 #include "fabcore/error.h"
@@ -26,13 +26,14 @@ struct FaceFrame {
 // x reduced to [-pi/4, pi/4).
 double wrap_quarter(double x) { return x - quarter * std::floor(x / quarter + 0.5); }
 
-// The lower triangle of the real form of a Hermitian matrix, column by column: the real
-// diagonal `diagonal` and the complex entries `blocks` below it (a pair of faces that
-// shares several edges has several, summed in their order). Built in compressed form
-// directly, without the memory of a triplet list.
+// The lower triangle of a Hermitian matrix, column by column: the real diagonal
+// `diagonal` and the entries `blocks` below it (a pair of faces that shares several edges
+// has several, summed in their order). Built in compressed form directly, without the
+// memory of a triplet list.
 template <class Block>
-fabcore::SparseMatrix lower_block_matrix(Index size, const std::vector<double>& diagonal, const std::vector<Block>& blocks) {
-  // Blocks grouped by column block, keeping their order within a column, then by row block.
+fabcore::ComplexSparseMatrix lower_hermitian_matrix(Index size, const std::vector<double>& diagonal,
+                                                    const std::vector<Block>& blocks) {
+  // Blocks grouped by column, keeping their order within a column, then by row.
   std::vector<Index> start(static_cast<std::size_t>(size) + 1, 0);
   for (const Block& b : blocks) ++start[b.column + 1];
   for (Index c = 0; c < size; ++c) start[c + 1] += start[c];
@@ -44,51 +45,101 @@ fabcore::SparseMatrix lower_block_matrix(Index size, const std::vector<double>& 
   for (Index c = 0; c < size; ++c)
     std::stable_sort(order.begin() + start[c], order.begin() + start[c + 1],
                      [&blocks](Index a, Index b) { return blocks[a].row < blocks[b].row; });
-  // Distinct row blocks per column and their summed values.
-  std::vector<Index> distinct_start(static_cast<std::size_t>(size) + 1, 0);
-  std::vector<Index> rows;
-  std::vector<Complex> values;
-  rows.reserve(blocks.size());
-  values.reserve(blocks.size());
-  for (Index c = 0; c < size; ++c) {
-    for (Index k = start[c]; k < start[c + 1]; ++k) {
-      const Block& b = blocks[order[k]];
-      if (rows.size() > distinct_start[c] && rows.back() == b.row)
-        values.back() += b.value;
-      else {
-        rows.push_back(b.row);
-        values.push_back(b.value);
-      }
-    }
-    distinct_start[c + 1] = static_cast<Index>(rows.size());
-  }
 
-  const Eigen::Index dimension = 2 * static_cast<Eigen::Index>(size);
-  fabcore::SparseMatrix matrix(dimension, dimension);
-  matrix.resizeNonZeros(static_cast<Eigen::Index>(3 * static_cast<std::size_t>(size) + 4 * rows.size()));
+  fabcore::ComplexSparseMatrix matrix(static_cast<Eigen::Index>(size), static_cast<Eigen::Index>(size));
+  matrix.resizeNonZeros(static_cast<Eigen::Index>(static_cast<std::size_t>(size) + blocks.size()));
   int* outer = matrix.outerIndexPtr();
   int* inner = matrix.innerIndexPtr();
-  double* value = matrix.valuePtr();
+  Complex* value = matrix.valuePtr();
   int n = 0;
   for (Index c = 0; c < size; ++c) {
-    const int column = 2 * static_cast<int>(c);
-    outer[column] = n;
-    inner[n] = column, value[n++] = diagonal[c];
-    inner[n] = column + 1, value[n++] = 0.0;
-    for (Index k = distinct_start[c]; k < distinct_start[c + 1]; ++k) {
-      inner[n] = 2 * static_cast<int>(rows[k]), value[n++] = values[k].real();
-      inner[n] = 2 * static_cast<int>(rows[k]) + 1, value[n++] = values[k].imag();
-    }
-    outer[column + 1] = n;
-    inner[n] = column + 1, value[n++] = diagonal[c];
-    for (Index k = distinct_start[c]; k < distinct_start[c + 1]; ++k) {
-      inner[n] = 2 * static_cast<int>(rows[k]), value[n++] = -values[k].imag();
-      inner[n] = 2 * static_cast<int>(rows[k]) + 1, value[n++] = values[k].real();
+    outer[c] = n;
+    inner[n] = static_cast<int>(c), value[n++] = Complex(diagonal[c], 0.0);
+    for (Index k = start[c]; k < start[c + 1]; ++k) {
+      const Block& b = blocks[order[k]];
+      if (inner[n - 1] == static_cast<int>(b.row))
+        value[n - 1] += b.value;
+      else
+        inner[n] = static_cast<int>(b.row), value[n++] = b.value;
     }
   }
-  outer[dimension] = n;
+  outer[size] = n;
+  matrix.resizeNonZeros(n);
   return matrix;
 }
+
+// A nested-dissection elimination order of the free faces from their centroids (geometric
+// nested dissection, George 1973; Miller, Teng, Thurston, Vavasis 1998): the faces are split
+// at the median of the longest extent, the faces of the first half that touch the second
+// half form the separator, and each order is the two halves' orders followed by the
+// separator. For the mesh graphs here it is as sparse as graph partitioning at a fraction
+// of its cost, and CHOLMOD keeps it only when it beats AMD.
+class GeometricDissection {
+public:
+  GeometricDissection(const std::vector<Eigen::Vector3d>& points, const std::vector<Index>& neighbour_offsets,
+                      const std::vector<Index>& neighbours)
+      : points_(points), offsets_(neighbour_offsets), neighbours_(neighbours),
+        side_(points.size(), 0), stamp_(points.size(), 0) {}
+
+  std::vector<int> order() {
+    std::vector<Index> ids(points_.size());
+    for (Index i = 0; i < ids.size(); ++i) ids[i] = i;
+    result_.clear();
+    result_.reserve(ids.size());
+    dissect(ids);
+    return result_;
+  }
+
+private:
+  static constexpr std::size_t leaf_size = 16;
+
+  void dissect(std::vector<Index>& ids) {
+    if (ids.size() <= leaf_size) {
+      for (Index i : ids) result_.push_back(static_cast<int>(i));
+      return;
+    }
+    Eigen::Vector3d low = points_[ids[0]], high = low;
+    for (Index i : ids) {
+      low = low.cwiseMin(points_[i]);
+      high = high.cwiseMax(points_[i]);
+    }
+    int axis = 0;
+    (high - low).maxCoeff(&axis);
+    const std::size_t half = ids.size() / 2;
+    std::nth_element(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(half), ids.end(), [&](Index a, Index b) {
+      const double pa = points_[a][axis], pb = points_[b][axis];
+      return pa < pb || (pa == pb && a < b);
+    });
+    ++current_;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      stamp_[ids[k]] = current_;
+      side_[ids[k]] = k < half ? 0 : 1;
+    }
+    std::vector<Index> first, second, separator;
+    for (std::size_t k = 0; k < half; ++k) {
+      const Index i = ids[k];
+      bool touches = false;
+      for (Index j = offsets_[i]; j < offsets_[i + 1] && !touches; ++j) {
+        const Index n = neighbours_[j];
+        touches = stamp_[n] == current_ && side_[n] == 1;
+      }
+      (touches ? separator : first).push_back(i);
+    }
+    second.assign(ids.begin() + static_cast<std::ptrdiff_t>(half), ids.end());
+    std::vector<Index>().swap(ids);
+    dissect(first);
+    dissect(second);
+    for (Index i : separator) result_.push_back(static_cast<int>(i));
+  }
+
+  const std::vector<Eigen::Vector3d>& points_;
+  const std::vector<Index>& offsets_;
+  const std::vector<Index>& neighbours_;
+  std::vector<std::uint8_t> side_;
+  std::vector<Index> stamp_;
+  Index current_ = 0;
+  std::vector<int> result_;
+};
 
 }  // namespace
 
@@ -159,9 +210,8 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
     if (!fixed[f]) unknown[f] = free_count++;
 
   // Hermitian system A u = b over the free faces: the real diagonal and, for each pair of
-  // neighbouring faces, the complex entry below the diagonal (column block < row block), in
-  // edge order. It is written out below as real 2x2 blocks [[re, -im], [im, re]], only the
-  // lower triangle, which is the part SparseCholesky reads.
+  // neighbouring faces, the complex entry below the diagonal (column < row), in edge order;
+  // only the lower triangle, which is the part SparseCholesky reads.
   struct Block {
     Index column, row;
     Complex value;
@@ -169,11 +219,8 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
   std::vector<double> diagonal(free_count, 0.0);
   std::vector<Block> blocks;
   blocks.reserve(surface.num_edges());
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * static_cast<Eigen::Index>(free_count));
-  auto add_rhs = [&](Index row, Complex value) {
-    rhs(2 * row) += value.real();
-    rhs(2 * row + 1) += value.imag();
-  };
+  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(free_count));
+  auto add_rhs = [&](Index row, Complex value) { rhs(row) += value; };
 
   for (Index e = 0; e < surface.num_edges(); ++e) {
     const Index f = surface.edge_faces[e][0];
@@ -181,7 +228,10 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
     if (g == invalid_index) continue;
     const Eigen::Vector3d edge = surface.positions[surface.edge_vertices[e][1]] - surface.positions[surface.edge_vertices[e][0]];
     const double distance = (centroids[f] - centroids[g]).norm();
-    const double weight = edge.norm() / std::max(distance, 1e-300);
+    // Faces folded onto each other (centroids that nearly coincide) would get an unbounded
+    // weight that swamps the rest of the system; a thousand times the edge's own weight
+    // on a regular mesh is the most any pair gets.
+    const double weight = edge.norm() / std::max({distance, 1e-3 * edge.norm(), 1e-300});
     // u_g ~ u_f * transport for a field that does not turn across the edge.
     const Complex transport = std::polar(1.0, 4.0 * (frames[g].angle_of(edge) - frames[f].angle_of(edge)));
     // weight * |u_f transport - u_g|^2
@@ -214,18 +264,33 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
 
   std::vector<Complex> power(face_count);
   if (free_count > 0) {
-    const fabcore::SparseMatrix matrix = lower_block_matrix(free_count, diagonal, blocks);
+    const fabcore::ComplexSparseMatrix matrix = lower_hermitian_matrix(free_count, diagonal, blocks);
+    // The neighbours of each free face, for the elimination order.
+    std::vector<Index> neighbour_offsets(static_cast<std::size_t>(free_count) + 1, 0);
+    for (const Block& b : blocks) ++neighbour_offsets[b.column + 1], ++neighbour_offsets[b.row + 1];
+    for (Index i = 0; i < free_count; ++i) neighbour_offsets[i + 1] += neighbour_offsets[i];
+    std::vector<Index> neighbours(neighbour_offsets.back());
+    {
+      std::vector<Index> fill(neighbour_offsets.begin(), neighbour_offsets.end() - 1);
+      for (const Block& b : blocks) neighbours[fill[b.column]++] = b.row, neighbours[fill[b.row]++] = b.column;
+    }
+    std::vector<Eigen::Vector3d> free_centroids(free_count);
+    for (Index f = 0; f < face_count; ++f)
+      if (!fixed[f]) free_centroids[unknown[f]] = centroids[f];
+    const std::vector<int> ordering = GeometricDissection(free_centroids, neighbour_offsets, neighbours).order();
+    // CHOLMOD keeps this ordering only when its factor is sparser than AMD's.
     fabcore::SparseCholesky solver;
     try {
-      solver.compute(matrix);
+      solver.analyse(matrix, ordering);
+      solver.factorise(matrix);
     } catch (const fabcore::NumericalError& error) {
       throw fabcore::NumericalError(std::string("cross-field: the smoothness system is not positive definite (") +
                                     error.what() + ")");
     }
-    const Eigen::VectorXd solution = solver.solve(rhs);
+    const Eigen::VectorXcd solution = solver.solve(rhs);
     if (!solution.allFinite()) throw fabcore::NumericalError("cross-field: the solve returned non-finite values");
     for (Index f = 0; f < face_count; ++f)
-      if (!fixed[f]) power[f] = Complex(solution(2 * unknown[f]), solution(2 * unknown[f] + 1));
+      if (!fixed[f]) power[f] = solution(unknown[f]);
   }
 
   CrossField field;

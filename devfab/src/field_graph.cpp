@@ -16,25 +16,26 @@ constexpr double pi = 3.14159265358979323846;
 
 struct TraceAccess {
   using Entry = TraceWorkspace::Entry;
+  using Label = TraceWorkspace::Label;
   static std::vector<Entry>& heap(TraceWorkspace& w) { return w.heap_; }
   static void start(TraceWorkspace& w, std::size_t nodes) {
-    if (w.distance_.size() != nodes) w.reset(nodes);
+    if (w.labels_.size() != nodes) w.reset(nodes);
     ++w.current_;
     if (w.current_ == invalid_index) {
-      std::fill(w.stamp_.begin(), w.stamp_.end(), 0);
+      for (Label& label : w.labels_) label.stamp = 0;
       w.current_ = 1;
     }
     w.heap_.clear();
   }
   static double distance(const TraceWorkspace& w, Index node) {
-    return w.stamp_[node] == w.current_ ? w.distance_[node] : std::numeric_limits<double>::infinity();
+    const Label& label = w.labels_[node];
+    return label.stamp == w.current_ ? label.distance : std::numeric_limits<double>::infinity();
   }
-  static void set(TraceWorkspace& w, Index node, double distance, Index parent) {
-    w.stamp_[node] = w.current_;
-    w.distance_[node] = distance;
-    w.parent_[node] = parent;
+  static const Label& label(const TraceWorkspace& w, Index node) { return w.labels_[node]; }
+  static void set(TraceWorkspace& w, Index node, double distance, double priority, Index parent) {
+    w.labels_[node] = {distance, priority, parent, w.current_};
   }
-  static Index parent(const TraceWorkspace& w, Index node) { return w.parent_[node]; }
+  static Index parent(const TraceWorkspace& w, Index node) { return w.labels_[node].parent; }
 };
 
 namespace {
@@ -53,31 +54,131 @@ Index diamond_corner(const TriangleSurface& surface, Index f, Index w, Index x) 
   return invalid_index;
 }
 
-// The edge of the diamond that a step between non-adjacent v and y crosses: the one that
-// joins their two common neighbours. Returns false when v and y are adjacent.
+// The edge of the diamond that a step between non-adjacent v and y crosses: the edge (w, x)
+// opposite v in a face around v whose neighbour across it has y as third corner (the way
+// the diamond arcs are made). Common neighbours of v and y alone can name a pair that is no
+// edge, where a vertex has few neighbours. w and x come in the order of v's fan. Returns
+// false when v and y are adjacent or no diamond joins them.
 bool diamond_edge(const TriangleSurface& surface, Index v, Index y, Index& w, Index& x) {
-  Index found[2];
-  int count = 0;
-  for (Index k = surface.ring_offsets[v]; k < surface.ring_offsets[v + 1]; ++k) {
-    const Index a = surface.ring_vertices[k];
-    if (a == y) return false;
-    for (Index j = surface.ring_offsets[y]; j < surface.ring_offsets[y + 1] && count < 2; ++j)
-      if (surface.ring_vertices[j] == a) found[count++] = a;
+  const Index begin = surface.ring_offsets[v], end = surface.ring_offsets[v + 1];
+  for (Index k = begin; k < end; ++k)
+    if (surface.ring_vertices[k] == y) return false;
+  for (Index k = begin; k < end; ++k) {
+    const Index f = surface.ring_faces[k];
+    if (f == invalid_index) continue;
+    const Index next = k + 1 < end ? k + 1 : begin;
+    if (diamond_corner(surface, f, surface.ring_vertices[k], surface.ring_vertices[next]) != y) continue;
+    w = surface.ring_vertices[std::min(k, next)];
+    x = surface.ring_vertices[std::max(k, next)];
+    return true;
   }
-  if (count < 2) return false;
-  w = found[0];
-  x = found[1];
-  return true;
+  return false;
 }
 
 }  // namespace
 
+namespace {
+
+// Plain Dijkstra over all nodes from `source`, along the arcs or (reverse) against them.
+std::vector<double> all_distances(std::size_t nodes, const std::vector<Index>& offsets, const std::vector<Index>& targets,
+                                  const std::vector<double>& costs, Index source) {
+  std::vector<double> distance(nodes, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, Index>;
+  std::vector<Item> heap;
+  distance[source] = 0.0;
+  heap.emplace_back(0.0, source);
+  const auto later = [](const Item& a, const Item& b) { return a > b; };
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const Item item = heap.back();
+    heap.pop_back();
+    if (item.first > distance[item.second]) continue;
+    for (Index a = offsets[item.second]; a < offsets[item.second + 1]; ++a) {
+      const double candidate = item.first + costs[a];
+      if (candidate < distance[targets[a]]) {
+        distance[targets[a]] = candidate;
+        heap.emplace_back(candidate, targets[a]);
+        std::push_heap(heap.begin(), heap.end(), later);
+      }
+    }
+  }
+  return distance;
+}
+
+}  // namespace
+
+// Landmarks: the four nodes of each of `count` vertices spread by farthest-point sampling
+// (in space), and the distances from and to each, one search per landmark and direction.
+void FieldGraph::compute_landmarks(std::size_t count) {
+  FieldGraph& graph = *this;
+  const TriangleSurface& surface = *graph.surface_;
+  const std::size_t vertex_count = surface.num_vertices();
+  graph.landmark_nodes_.clear();
+  graph.landmark_table_.clear();
+  if (count == 0 || vertex_count == 0) return;
+  std::vector<Index> chosen;
+  std::vector<double> nearest(vertex_count, std::numeric_limits<double>::infinity());
+  Index next = 0;
+  {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& p : surface.positions) centre += p;
+    centre /= static_cast<double>(vertex_count);
+    double farthest = -1.0;
+    for (Index v = 0; v < vertex_count; ++v) {
+      const double d = (surface.positions[v] - centre).squaredNorm();
+      if (d > farthest) farthest = d, next = v;
+    }
+  }
+  while (chosen.size() < std::min(count, vertex_count)) {
+    chosen.push_back(next);
+    double farthest = -1.0;
+    for (Index v = 0; v < vertex_count; ++v) {
+      nearest[v] = std::min(nearest[v], (surface.positions[v] - surface.positions[chosen.back()]).squaredNorm());
+      if (nearest[v] > farthest) farthest = nearest[v], next = v;
+    }
+    if (!(farthest > 0.0)) break;
+  }
+  for (Index v : chosen)
+    for (Index d = 0; d < 4; ++d) graph.landmark_nodes_.push_back(4 * v + d);
+
+  const std::size_t nodes = graph.num_nodes();
+  const std::size_t landmarks = graph.landmark_nodes_.size();
+  // The arcs reversed, for the distances to a landmark.
+  std::vector<Index> reverse_offsets(nodes + 1, 0), reverse_targets(graph.arc_targets_.size());
+  std::vector<double> reverse_costs(graph.arc_targets_.size());
+  for (Index t : graph.arc_targets_) ++reverse_offsets[t + 1];
+  for (std::size_t x = 0; x < nodes; ++x) reverse_offsets[x + 1] += reverse_offsets[x];
+  {
+    std::vector<Index> fill(reverse_offsets.begin(), reverse_offsets.end() - 1);
+    for (Index x = 0; x < nodes; ++x)
+      for (Index a = graph.arc_offsets_[x]; a < graph.arc_offsets_[x + 1]; ++a) {
+        const Index k = fill[graph.arc_targets_[a]]++;
+        reverse_targets[k] = x;
+        reverse_costs[k] = graph.arc_costs_[a];
+      }
+  }
+  // One column per landmark and direction, then gathered node by node.
+  std::vector<std::vector<float>> columns(2 * landmarks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long job = 0; job < static_cast<long>(2 * landmarks); ++job) {
+    const std::size_t l = static_cast<std::size_t>(job) / 2;
+    const std::vector<double> distance =
+        job % 2 == 0
+            ? all_distances(nodes, graph.arc_offsets_, graph.arc_targets_, graph.arc_costs_, graph.landmark_nodes_[l])
+            : all_distances(nodes, reverse_offsets, reverse_targets, reverse_costs, graph.landmark_nodes_[l]);
+    columns[job].assign(distance.begin(), distance.end());
+  }
+  graph.landmark_table_.resize(nodes * landmarks * 2);
+#pragma omp parallel for schedule(static)
+  for (long x = 0; x < static_cast<long>(nodes); ++x)
+    for (std::size_t j = 0; j < 2 * landmarks; ++j)
+      graph.landmark_table_[static_cast<std::size_t>(x) * 2 * landmarks + j] = columns[j][static_cast<std::size_t>(x)];
+}
+
 TraceWorkspace::TraceWorkspace(std::size_t nodes) { reset(nodes); }
 
 void TraceWorkspace::reset(std::size_t nodes) {
-  distance_.assign(nodes, 0.0);
-  parent_.assign(nodes, invalid_index);
-  stamp_.assign(nodes, 0);
+  labels_.assign(nodes, Label{0.0, 0.0, invalid_index, 0});
   heap_.clear();
   current_ = 0;
 }
@@ -171,23 +272,43 @@ FieldGraph::FieldGraph(const TriangleSurface& surface, const CrossField& field, 
       if (c < -cos_role) role_[4 * v + d] = 2;
     }
   }
+  compute_landmarks(std::min<std::size_t>(options.landmarks, 16));
 }
 
 namespace {
 
 using Entry = TraceAccess::Entry;
-// Orders the heap as a min-heap on the priority, ties broken by the node, so that the
-// settling order, and with it the path, is fully determined.
+
+// Min-heap order on the priority, ties broken by the node, so that the settling order, and
+// with it the path, is fully determined (any correct heap pops the same sequence).
+inline bool before(const Entry& a, const Entry& b) {
+  return a.priority < b.priority || (a.priority == b.priority && a.node < b.node);
+}
+
 struct Later {
-  bool operator()(const Entry& a, const Entry& b) const {
-    return a.priority > b.priority || (a.priority == b.priority && a.node > b.node);
+  bool operator()(const Entry& a, const Entry& b) const { return before(b, a); }
+};
+// A binary min-heap over the workspace's buffer.
+struct SearchHeap {
+  std::vector<Entry>& slots;
+  bool empty() const { return slots.empty(); }
+  void push(const Entry& entry) {
+    slots.push_back(entry);
+    std::push_heap(slots.begin(), slots.end(), Later{});
+  }
+  Entry pop() {
+    std::pop_heap(slots.begin(), slots.end(), Later{});
+    const Entry top = slots.back();
+    slots.pop_back();
+    return top;
   }
 };
 
 // Shortest path from the arcs of `source` until `is_target` accepts a settled node, as A*
 // with the lower bound `remaining(node)` of the cost still to go (zero gives Dijkstra). A
 // bound that never exceeds the straight-line distance is consistent here, because no arc
-// costs less than its chord.
+// costs less than its chord. An entry is stale when its node was pushed again since with a
+// lower priority (the bound of a node is fixed, so a lower priority is a lower distance).
 template <class IsTarget, class Remaining>
 TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost,
                       IsTarget is_target, Remaining remaining, bool loop) {
@@ -196,42 +317,34 @@ TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& wor
   if (source >= graph.num_nodes()) return path;
   const double limit = maximum_cost > 0.0 ? maximum_cost : std::numeric_limits<double>::infinity();
   TraceAccess::start(workspace, graph.num_nodes());
-  const auto& offsets = graph.arc_offsets();
-  const auto& targets = graph.arc_targets();
-  const auto& costs = graph.arc_costs();
-  std::vector<Entry>& heap = TraceAccess::heap(workspace);
-  auto push = [&heap](const Entry& entry) {
-    heap.push_back(entry);
-    std::push_heap(heap.begin(), heap.end(), Later{});
+  const Index* offsets = graph.arc_offsets().data();
+  const Index* targets = graph.arc_targets().data();
+  const double* costs = graph.arc_costs().data();
+  SearchHeap heap{TraceAccess::heap(workspace)};
+  auto relax = [&](Index t, double candidate, Index parent) {
+    if (candidate < TraceAccess::distance(workspace, t)) {
+      const double priority = candidate + remaining(t);
+      // A node that cannot reach a target (an infinite bound) is left out.
+      if (!(priority <= limit)) return;
+      TraceAccess::set(workspace, t, candidate, priority, parent);
+      heap.push({priority, t});
+    }
   };
   // The source is left unsettled so that a loop can arrive back at it.
-  for (Index a = offsets[source]; a < offsets[source + 1]; ++a) {
-    const Index t = targets[a];
-    if (t == source) continue;
-    if (costs[a] < TraceAccess::distance(workspace, t)) {
-      TraceAccess::set(workspace, t, costs[a], source);
-      push({costs[a] + remaining(t), costs[a], t});
-    }
-  }
+  for (Index a = offsets[source]; a < offsets[source + 1]; ++a)
+    if (targets[a] != source) relax(targets[a], costs[a], source);
   Index found = invalid_index;
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), Later{});
-    const Entry entry = heap.back();
-    heap.pop_back();
+    const Entry entry = heap.pop();
     if (entry.priority > limit) break;
-    if (entry.cost > TraceAccess::distance(workspace, entry.node)) continue;
+    const auto& label = TraceAccess::label(workspace, entry.node);
+    if (entry.priority > label.priority) continue;
     if (is_target(entry.node)) {
       found = entry.node;
       break;
     }
-    for (Index a = offsets[entry.node]; a < offsets[entry.node + 1]; ++a) {
-      const Index t = targets[a];
-      const double candidate = entry.cost + costs[a];
-      if (candidate < TraceAccess::distance(workspace, t)) {
-        TraceAccess::set(workspace, t, candidate, entry.node);
-        push({candidate + remaining(t), candidate, t});
-      }
-    }
+    const double cost = label.distance;
+    for (Index a = offsets[entry.node]; a < offsets[entry.node + 1]; ++a) relax(targets[a], cost + costs[a], entry.node);
   }
   if (found == invalid_index) return path;
   path.cost = TraceAccess::distance(workspace, found);
@@ -248,14 +361,67 @@ TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& wor
 
 }  // namespace
 
+namespace {
+
+// Lower bound of the way from a node back to the loop's source: the straight line, and by
+// the triangle inequality for each landmark l, d(x, s) >= d(x, l) - d(s, l) and
+// d(x, s) >= d(l, s) - d(l, x) (Goldberg and Harrelson 2005). The float table is exact to
+// 2^-24 relative, hence the small reduction that keeps each bound below the true one.
+// Infinity means the node cannot get back at all.
+class LoopBound {
+public:
+  LoopBound(const FieldGraph& graph, Index source)
+      : positions_(graph.surface().positions.data()), origin_(graph.surface().positions[source / 4]) {
+    const std::size_t landmarks = graph.num_landmarks();
+    for (std::size_t l = 0; l < landmarks; ++l) {
+      const float to = graph.distance_to_landmark(l, source);
+      const float from = graph.distance_from_landmark(l, source);
+      if (std::isfinite(to)) to_.push_back({2 * l + 1, static_cast<double>(to)});
+      if (std::isfinite(from)) from_.push_back({2 * l, static_cast<double>(from)});
+    }
+    if (landmarks > 0) table_ = &graph.distance_row(0);
+    stride_ = 2 * landmarks;
+  }
+
+  double operator()(Index node) const {
+    double bound = (positions_[node / 4] - origin_).norm();
+    if (table_ == nullptr) return bound;
+    const float* row = table_ + static_cast<std::size_t>(node) * stride_;
+    for (const Term& term : to_) {
+      const double to = row[term.slot];
+      if (!std::isfinite(to)) return std::numeric_limits<double>::infinity();
+      bound = std::max(bound, (to - term.source) - slack * (to + term.source));
+    }
+    for (const Term& term : from_) {
+      const double from = row[term.slot];
+      if (std::isfinite(from)) bound = std::max(bound, (term.source - from) - slack * (term.source + from));
+    }
+    return bound;
+  }
+
+private:
+  static constexpr double slack = 1.2e-7;
+  struct Term {
+    std::size_t slot;  // in a node's row of the table
+    double source;     // the source's distance to (or from) the landmark
+  };
+  const Eigen::Vector3d* positions_;
+  Eigen::Vector3d origin_;
+  const float* table_ = nullptr;
+  std::size_t stride_ = 0;
+  std::vector<Term> to_, from_;
+};
+
+}  // namespace
+
 TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {
-  // The way back is at least the straight line to the source: the search then stays in the
-  // region a loop of the current length can reach and return from.
-  const TriangleSurface& surface = graph.surface();
-  const Eigen::Vector3d origin = surface.positions[source / 4];
+  // The search stays in the region a loop of the current length can reach and return from.
+  if (source >= graph.num_nodes()) return run_search(graph, source, workspace, maximum_cost, [](Index) { return false; },
+                                                     [](Index) { return 0.0; }, true);
+  const LoopBound bound(graph, source);
   return run_search(
       graph, source, workspace, maximum_cost, [source](Index node) { return node == source; },
-      [&surface, &origin](Index node) { return (surface.positions[node / 4] - origin).norm(); }, true);
+      [&bound](Index node) { return bound(node); }, true);
 }
 
 TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {

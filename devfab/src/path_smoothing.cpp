@@ -7,6 +7,8 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <algorithm>
+
 namespace devfab {
 namespace {
 using Kernel = CGAL::Simple_cartesian<double>;
@@ -51,6 +53,99 @@ double SurfaceProjector::distance(const Eigen::Vector3d& point) const {
   return std::sqrt(impl_->tree.squared_distance(to_cgal(point)));
 }
 
+std::pair<Eigen::Vector3d, Index> SurfaceProjector::closest_point_and_face(const Eigen::Vector3d& point) const {
+  const auto found = impl_->tree.closest_point_and_primitive(to_cgal(point));
+  const Index face = static_cast<Index>(found.second - impl_->triangles.cbegin());
+  return {Eigen::Vector3d(found.first.x(), found.first.y(), found.first.z()), face};
+}
+
+namespace {
+
+// Where on a triangle its closest point to a query lies.
+enum class Feature { interior, edge, corner };
+struct TrianglePoint {
+  Eigen::Vector3d point;
+  Feature feature;
+  int index;  // the edge (from corner index to index + 1) or the corner
+};
+
+// Closest point of triangle (a, b, c) to p by the Voronoi regions of its corners, edges and
+// interior (Ericson 2005, Real-Time Collision Detection, 5.1.5).
+TrianglePoint closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return {a, Feature::corner, 0};
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return {b, Feature::corner, 1};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return {a + (d1 / (d1 - d3)) * ab, Feature::edge, 0};
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return {c, Feature::corner, 2};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return {a + (d2 / (d2 - d6)) * ac, Feature::edge, 2};
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return {b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b), Feature::edge, 1};
+  const double denominator = va + vb + vc;
+  if (!(denominator > 0.0)) {
+    // A degenerate triangle: the nearest of its corners.
+    const double da = ap.squaredNorm(), db = bp.squaredNorm(), dc = cp.squaredNorm();
+    if (da <= db && da <= dc) return {a, Feature::corner, 0};
+    return db <= dc ? TrianglePoint{b, Feature::corner, 1} : TrianglePoint{c, Feature::corner, 2};
+  }
+  const double v = vb / denominator, w = vc / denominator;
+  return {a + v * ab + w * ac, Feature::interior, 0};
+}
+
+TrianglePoint closest_on_face(const TriangleSurface& surface, const Eigen::Vector3d& p, Index f) {
+  const auto& t = surface.triangles[f];
+  return closest_on_triangle(p, surface.positions[t[0]], surface.positions[t[1]], surface.positions[t[2]]);
+}
+
+// closest_point_near with the caller's buffer for the faces reached (kept in the order
+// they are reached, so ties go to the first, whatever the thread).
+Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::Vector3d& point,
+                                   const Eigen::Vector3d& on_surface, Index& face, std::vector<Index>& reached) {
+  // The closest point is no farther from `point` than `on_surface` is, so it lies on a face
+  // that reaches into that ball; those connected to `face` are found across edges from it.
+  const double reach = (point - on_surface).squaredNorm() * (1.0 + 1e-9);
+  reached.assign(1, face);
+  TrianglePoint best = closest_on_face(surface, point, face);
+  double best_distance = (best.point - point).squaredNorm();
+  Index best_face = face;
+  for (std::size_t k = 0; k < reached.size(); ++k) {
+    const Index f = reached[k];
+    if (k > 0) {
+      const TrianglePoint candidate = closest_on_face(surface, point, f);
+      const double distance = (candidate.point - point).squaredNorm();
+      if (distance > reach) continue;
+      if (distance < best_distance) {
+        best = candidate;
+        best_distance = distance;
+        best_face = f;
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const Index e = surface.face_edges[f][i];
+      const Index g = surface.edge_faces[e][0] == f ? surface.edge_faces[e][1] : surface.edge_faces[e][0];
+      if (g != invalid_index && std::find(reached.begin(), reached.end(), g) == reached.end()) reached.push_back(g);
+    }
+  }
+  face = best_face;
+  return best.point;
+}
+
+}  // namespace
+
+Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::Vector3d& point,
+                                   const Eigen::Vector3d& on_surface, Index& face) {
+  std::vector<Index> reached;
+  return closest_point_near(surface, point, on_surface, face, reached);
+}
+
 std::vector<Eigen::Vector3d> smooth_path(const TriangleSurface& surface, const SurfaceProjector& projector,
                                          const TracedPath& path, const SmoothingOptions& options) {
   std::vector<Eigen::Vector3d> points = path_points(surface, path);
@@ -60,20 +155,37 @@ std::vector<Eigen::Vector3d> smooth_path(const TriangleSurface& surface, const S
     if (path.loop && !points.empty()) points.push_back(points.front());
     return points;
   }
+  // The face of each point, followed by the local searches below. Each point of the path
+  // lies on a face around the path vertex before it, and every face around that vertex is
+  // within the distance between the two: the search from the previous point's face finds it.
+  std::vector<Index> faces(count), moved_faces(count);
+  std::vector<Index> reached;
+  faces[0] = invalid_index;
+  const Index first = path.vertex(0);
+  for (Index k = surface.ring_offsets[first]; k < surface.ring_offsets[first + 1] && faces[0] == invalid_index; ++k)
+    faces[0] = surface.ring_faces[k];
+  if (faces[0] == invalid_index) faces[0] = projector.closest_point_and_face(points[0]).second;
+  for (std::size_t i = 1; i < count; ++i) {
+    faces[i] = faces[i - 1];
+    closest_point_near(surface, points[i], points[i - 1], faces[i], reached);
+  }
   std::vector<Eigen::Vector3d> moved(count);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     for (std::size_t i = 0; i < count; ++i) {
       const bool end = !path.loop && (i == 0 || i + 1 == count);
+      moved_faces[i] = faces[i];
       if (end) {
         moved[i] = points[i];
         continue;
       }
       const Eigen::Vector3d& before = points[(i + count - 1) % count];
       const Eigen::Vector3d& after = points[(i + 1) % count];
-      // The point before the move lies on the surface and close to the answer.
-      moved[i] = projector.closest_point(points[i] + options.step * (0.5 * (before + after) - points[i]), points[i]);
+      // The point before the move lies on the surface, on faces[i], close to the answer.
+      moved[i] = closest_point_near(surface, points[i] + options.step * (0.5 * (before + after) - points[i]),
+                                    points[i], moved_faces[i], reached);
     }
     points.swap(moved);
+    faces.swap(moved_faces);
   }
   if (path.loop) points.push_back(points.front());
   return points;

@@ -1,13 +1,17 @@
 // SparseCholesky on cotangent Laplacians of generated meshes (a jittered planar grid with
 // Dirichlet boundary, an icosphere with a mass shift) and on 3D grid Laplacians: residuals,
 // refactorisation against a fresh factorisation, multi-column solves, indefinite and
-// malformed input.
+// malformed input; every fill-reducing ordering and both numeric methods against a known
+// solution; complex Hermitian systems (a connection Laplacian) against their real form.
 #include "fabcore/sparse_cholesky.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <complex>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -429,6 +433,205 @@ TEST(SparseCholeskyTest, EmptyMatrixSolvesTrivially) {
   solver.compute(matrix);
   EXPECT_TRUE(solver.factorised());
   EXPECT_EQ(solver.solve(Eigen::VectorXd(0)).size(), 0);
+}
+
+// Dirichlet grid Laplacian with a known solution: b = A x for a random x.
+struct KnownSystem {
+  SparseMatrix matrix;
+  Eigen::VectorXd solution;
+  Eigen::VectorXd rhs;
+};
+
+KnownSystem known_grid_system() {
+  const TriangleMesh mesh = jittered_grid(30, 13);
+  KnownSystem system;
+  system.matrix = dirichlet_matrix(cotangent_operators(mesh).laplacian, mesh.boundary);
+  system.solution = random_matrix(system.matrix.rows(), 1, 17).col(0);
+  system.rhs = system.matrix * system.solution;
+  return system;
+}
+
+TEST(SparseCholeskyOrderingTest, EveryOrderingAndMethodSolvesTheKnownSystem) {
+  const KnownSystem system = known_grid_system();
+  using fabcore::CholeskyMethod;
+  using fabcore::CholeskyOrdering;
+  std::int64_t natural_nonzeros = 0, amd_nonzeros = 0;
+  for (const CholeskyOrdering ordering : {CholeskyOrdering::automatic, CholeskyOrdering::natural, CholeskyOrdering::amd,
+                                          CholeskyOrdering::metis, CholeskyOrdering::nested_dissection}) {
+    for (const CholeskyMethod method : {CholeskyMethod::simplicial, CholeskyMethod::supernodal}) {
+      fabcore::SparseCholesky solver({ordering, method});
+      solver.compute(system.matrix);
+      const Eigen::VectorXd x = solver.solve(system.rhs);
+      const double error = (x - system.solution).norm() / system.solution.norm();
+      EXPECT_LT(error, 1e-10) << "ordering " << static_cast<int>(ordering) << ", method " << static_cast<int>(method);
+      EXPECT_EQ(solver.supernodal(), method == CholeskyMethod::supernodal);
+      if (ordering == CholeskyOrdering::automatic) {
+        EXPECT_TRUE(solver.ordering_used() == CholeskyOrdering::amd ||
+                    solver.ordering_used() == CholeskyOrdering::metis);
+      } else {
+        EXPECT_EQ(solver.ordering_used(), ordering);
+      }
+      if (ordering == CholeskyOrdering::natural) natural_nonzeros = solver.factor_nonzeros();
+      if (ordering == CholeskyOrdering::amd) amd_nonzeros = solver.factor_nonzeros();
+    }
+  }
+  // A fill-reducing ordering does reduce the fill of a 2D grid.
+  std::printf("grid Laplacian, %ld unknowns: factor nonzeros natural %ld, AMD %ld\n",
+              static_cast<long>(system.matrix.rows()), static_cast<long>(natural_nonzeros),
+              static_cast<long>(amd_nonzeros));
+  EXPECT_LT(2 * amd_nonzeros, natural_nonzeros);
+}
+
+TEST(SparseCholeskyOrderingTest, GivenOrderingIsUsedAndChecked) {
+  const KnownSystem system = known_grid_system();
+  const int size = static_cast<int>(system.matrix.rows());
+  std::vector<int> reversed(static_cast<std::size_t>(size));
+  for (int k = 0; k < size; ++k) reversed[static_cast<std::size_t>(k)] = size - 1 - k;
+
+  fabcore::SparseCholesky given({fabcore::CholeskyOrdering::given, fabcore::CholeskyMethod::automatic});
+  given.analyse(system.matrix, reversed);
+  EXPECT_EQ(given.ordering_used(), fabcore::CholeskyOrdering::given);
+  given.factorise(system.matrix);
+  EXPECT_LT((given.solve(system.rhs) - system.solution).norm() / system.solution.norm(), 1e-10);
+
+  // With the automatic option CHOLMOD keeps the sparser of the given ordering and its own.
+  fabcore::SparseCholesky automatic, amd({fabcore::CholeskyOrdering::amd, fabcore::CholeskyMethod::automatic});
+  automatic.analyse(system.matrix, reversed);
+  amd.analyse(system.matrix);
+  EXPECT_LE(automatic.factor_nonzeros(), std::min(given.factor_nonzeros(), amd.factor_nonzeros()));
+  automatic.factorise(system.matrix);
+  EXPECT_LT((automatic.solve(system.rhs) - system.solution).norm() / system.solution.norm(), 1e-10);
+
+  std::vector<int> repeated = reversed;
+  repeated[3] = repeated[4];
+  EXPECT_THROW(automatic.analyse(system.matrix, repeated), fabcore::InputError);
+  EXPECT_THROW(automatic.analyse(system.matrix, std::vector<int>(reversed.begin() + 1, reversed.end())),
+               fabcore::InputError);
+  fabcore::SparseCholesky needs_ordering({fabcore::CholeskyOrdering::given, fabcore::CholeskyMethod::automatic});
+  EXPECT_THROW(needs_ordering.analyse(system.matrix), fabcore::InputError);
+}
+
+// Connection Laplacian of the jittered grid with a random unit phase per edge, plus a
+// shift: Hermitian positive definite, with its real symmetric 2n x 2n form.
+struct HermitianSystem {
+  fabcore::ComplexSparseMatrix matrix;
+  SparseMatrix real_form;
+};
+
+HermitianSystem connection_laplacian(int side, unsigned seed) {
+  using Complex = std::complex<double>;
+  const TriangleMesh mesh = jittered_grid(side, seed);
+  const SparseMatrix laplacian = cotangent_operators(mesh).laplacian;
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  std::vector<Eigen::Triplet<Complex, int>> entries;
+  std::vector<Triplet> real_entries;
+  auto add = [&](int row, int column, Complex value) {
+    entries.emplace_back(row, column, value);
+    real_entries.emplace_back(2 * row, 2 * column, value.real());
+    real_entries.emplace_back(2 * row + 1, 2 * column, value.imag());
+    real_entries.emplace_back(2 * row, 2 * column + 1, -value.imag());
+    real_entries.emplace_back(2 * row + 1, 2 * column + 1, value.real());
+  };
+  for (int column = 0; column < laplacian.outerSize(); ++column) {
+    for (SparseMatrix::InnerIterator it(laplacian, column); it; ++it) {
+      const int row = static_cast<int>(it.row());
+      if (row == column) {
+        add(row, row, Complex(it.value() + 0.05, 0.0));
+      } else if (row > column) {
+        const Complex value = it.value() * std::polar(1.0, angle(generator));
+        add(row, column, value);
+        add(column, row, std::conj(value));
+      }
+    }
+  }
+  const int size = static_cast<int>(laplacian.rows());
+  HermitianSystem system;
+  system.matrix.resize(size, size);
+  system.matrix.setFromTriplets(entries.begin(), entries.end());
+  system.real_form.resize(2 * size, 2 * size);
+  system.real_form.setFromTriplets(real_entries.begin(), real_entries.end());
+  return system;
+}
+
+Eigen::VectorXcd random_complex(Eigen::Index rows, unsigned seed) {
+  const Eigen::MatrixXd parts = random_matrix(rows, 2, seed);
+  Eigen::VectorXcd vector(rows);
+  vector.real() = parts.col(0);
+  vector.imag() = parts.col(1);
+  return vector;
+}
+
+TEST(SparseCholeskyComplexTest, HermitianSolveMatchesKnownSolutionAndRealForm) {
+  const HermitianSystem system = connection_laplacian(30, 21);
+  const Eigen::VectorXcd solution = random_complex(system.matrix.rows(), 22);
+  const Eigen::VectorXcd rhs = system.matrix * solution;
+  for (const auto ordering : {fabcore::CholeskyOrdering::automatic, fabcore::CholeskyOrdering::metis}) {
+    fabcore::SparseCholesky complex_solver({ordering, fabcore::CholeskyMethod::automatic});
+    complex_solver.compute(system.matrix);
+    EXPECT_TRUE(complex_solver.is_complex());
+    const Eigen::VectorXcd x = complex_solver.solve(rhs);
+    const double error = (x - solution).norm() / solution.norm();
+    std::printf("connection Laplacian, %ld complex unknowns: relative error %.3e\n",
+                static_cast<long>(system.matrix.rows()), error);
+    EXPECT_LT(error, 1e-10);
+    // The real form gives the same numbers (interleaved real and imaginary parts).
+    fabcore::SparseCholesky real_solver;
+    real_solver.compute(system.real_form);
+    Eigen::VectorXd interleaved(2 * rhs.size());
+    for (Eigen::Index i = 0; i < rhs.size(); ++i) interleaved(2 * i) = rhs(i).real(), interleaved(2 * i + 1) = rhs(i).imag();
+    const Eigen::VectorXd y = real_solver.solve(interleaved);
+    double difference = 0.0;
+    for (Eigen::Index i = 0; i < x.size(); ++i) difference = std::max(difference, std::abs(x(i) - std::complex<double>(y(2 * i), y(2 * i + 1))));
+    EXPECT_LT(difference, 1e-10 * solution.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(SparseCholeskyComplexTest, RefactorisationAndLowerTriangleOnly) {
+  const HermitianSystem system = connection_laplacian(15, 5);
+  const fabcore::ComplexSparseMatrix lower = system.matrix.triangularView<Eigen::Lower>();
+  fabcore::SparseCholesky solver;
+  solver.analyse(lower);
+  solver.factorise(lower);
+  const fabcore::ComplexSparseMatrix doubled = 2.0 * lower;
+  solver.factorise(doubled);
+  EXPECT_EQ(solver.refactorisations(), 1);
+  const Eigen::VectorXcd solution = random_complex(system.matrix.rows(), 6);
+  const Eigen::VectorXcd x = solver.solve(Eigen::VectorXcd(2.0 * (system.matrix * solution)));
+  EXPECT_LT((x - solution).norm() / solution.norm(), 1e-10);
+}
+
+TEST(SparseCholeskyComplexTest, MisusedComplexInputRaisesErrors) {
+  const HermitianSystem system = connection_laplacian(10, 3);
+  fabcore::SparseCholesky solver;
+  solver.compute(system.matrix);
+  // A real right-hand side on a complex factorisation.
+  EXPECT_THROW(solver.solve(Eigen::VectorXd::Ones(system.matrix.rows())), fabcore::InputError);
+  // A diagonal with an imaginary part is not Hermitian.
+  fabcore::ComplexSparseMatrix skewed = system.matrix;
+  skewed.coeffRef(4, 4) += std::complex<double>(0.0, 0.5);
+  EXPECT_THROW(solver.compute(skewed), fabcore::InputError);
+  // A real factorisation cannot take complex values of the same pattern without analysis.
+  fabcore::SparseCholesky real_solver;
+  real_solver.compute(system.real_form);
+  EXPECT_THROW(real_solver.factorise(system.matrix), fabcore::InputError);
+  // An indefinite Hermitian matrix fails at a pivot.
+  fabcore::ComplexSparseMatrix indefinite = system.matrix;
+  indefinite.coeffRef(7, 7) = -1.0;
+  EXPECT_THROW(solver.compute(indefinite), fabcore::NumericalError);
+  EXPECT_EQ(solver.failed_column(), 7);
+}
+
+TEST(SparseCholeskyComplexTest, ComplexRightHandSideOnRealFactorisation) {
+  const KnownSystem system = known_grid_system();
+  fabcore::SparseCholesky solver;
+  solver.compute(system.matrix);
+  Eigen::VectorXcd solution(system.solution.size());
+  solution.real() = system.solution;
+  solution.imag() = -2.0 * system.solution;
+  const Eigen::VectorXcd rhs = system.matrix.cast<std::complex<double>>() * solution;
+  const Eigen::VectorXcd x = solver.solve(rhs);
+  EXPECT_LT((x - solution).norm() / solution.norm(), 1e-10);
 }
 
 }  // namespace

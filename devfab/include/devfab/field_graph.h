@@ -3,8 +3,10 @@
 // turn of the vertex cross), arcs to the one-ring neighbours and to the far corners of the
 // diamonds around the vertex (two faces sharing an opposite edge) that lie ahead in that
 // direction, and costs that grow with the deviation from the field. Loops and border-to-border paths
-// are Dijkstra shortest paths; two paths cross tangentially when they share an edge or meet
-// at a vertex in non-orthogonal directions.
+// are shortest paths, searched by A*; a loop's lower bound of the way back comes from
+// landmark distances (Goldberg and Harrelson 2005, "ALT") besides the straight line. Two
+// paths cross tangentially when they share an edge or meet at a vertex in non-orthogonal
+// directions.
 #pragma once
 
 #include "devfab/cross_field.h"
@@ -20,6 +22,10 @@ struct GraphOptions {
   double maximum_angle_degrees = 50.0;
   // Arc cost = length * (1 + deviation_penalty * (angle / maximum angle)^2).
   double deviation_penalty = 4.0;
+  // Vertices whose four nodes serve as landmarks: the graph distances to and from them
+  // bound the rest of a loop's way from below, which keeps its search near the loop.
+  // 0 leaves the straight-line bound alone. At most 16.
+  std::size_t landmarks = 3;
 };
 
 struct TracedPath {
@@ -45,8 +51,16 @@ public:
   const TriangleSurface& surface() const { return *surface_; }
   // Straight-line distance from vertex v to the nearest boundary vertex (0 without boundary).
   double boundary_distance(Index v) const { return boundary_distance_[v]; }
+  // Landmark nodes and, for node x and landmark l, the graph distances from l to x and
+  // from x to l (rounded to float; infinity where there is no path).
+  std::size_t num_landmarks() const { return landmark_nodes_.size(); }
+  float distance_from_landmark(std::size_t l, Index x) const { return landmark_table_[(x * num_landmarks() + l) * 2]; }
+  float distance_to_landmark(std::size_t l, Index x) const { return landmark_table_[(x * num_landmarks() + l) * 2 + 1]; }
+  // The table itself: node x's row of 2 num_landmarks() floats starts at x * 2 num_landmarks().
+  const float& distance_row(std::size_t offset) const { return landmark_table_[offset]; }
 
 private:
+  void compute_landmarks(std::size_t count);
   const TriangleSurface* surface_;
   std::vector<Eigen::Vector3d> direction_;
   std::vector<Index> arc_offsets_;
@@ -54,10 +68,13 @@ private:
   std::vector<double> arc_costs_;
   std::vector<std::uint8_t> role_;
   std::vector<double> boundary_distance_;
+  std::vector<Index> landmark_nodes_;
+  std::vector<float> landmark_table_;  // node-major: per node, per landmark (from, to)
 };
 
-// Reusable search buffers (one per thread): a node's distance counts only when its stamp is
+// Reusable search buffers (one per thread): a node's label counts only when its stamp is
 // the current search's, so a new search clears nothing, and the heap keeps its capacity.
+// A node's distance, parent and stamp sit together, one cache line per visit.
 class TraceWorkspace {
 public:
   explicit TraceWorkspace(std::size_t nodes = 0);
@@ -65,14 +82,17 @@ public:
 
 private:
   friend struct TraceAccess;
+  struct Label {
+    double distance;
+    double priority;  // distance + lower bound of the rest, as last pushed
+    Index parent;
+    Index stamp;
+  };
   struct Entry {
-    double priority;  // cost so far + lower bound of the rest
-    double cost;
+    double priority;
     Index node;
   };
-  std::vector<double> distance_;
-  std::vector<Index> parent_;
-  std::vector<Index> stamp_;
+  std::vector<Label> labels_;
   std::vector<Entry> heap_;
   Index current_ = 0;
 };

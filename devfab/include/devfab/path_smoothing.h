@@ -1,6 +1,7 @@
 // Path smoothing (thesis 4.2.4): traced paths run along mesh edges and zig-zag; a few
 // steps of extrinsic Laplacian smoothing, each followed by re-projection onto the surface
-// (closest point through a CGAL AABB tree), straighten them while keeping them on it.
+// (closest point through a CGAL AABB tree for the start, then over the faces around each
+// point's last one), straighten them while keeping them on it.
 #pragma once
 
 #include "devfab/field_graph.h"
@@ -8,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace devfab {
@@ -24,11 +26,21 @@ public:
   // The same, faster when `hint` is a point of the surface near the answer.
   Eigen::Vector3d closest_point(const Eigen::Vector3d& point, const Eigen::Vector3d& hint) const;
   double distance(const Eigen::Vector3d& point) const;
+  // The closest point and the face it lies on.
+  std::pair<Eigen::Vector3d, Index> closest_point_and_face(const Eigen::Vector3d& point) const;
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The closest point to `point` among the faces connected to `face` (a face that
+// `on_surface` lies on) within the distance from `point` to `on_surface`, where the closest
+// point of the whole surface lies unless another sheet of it comes that near; `face`
+// becomes the face of the answer. Costs a few triangles for a point that moved a little
+// from `on_surface`, instead of a tree search.
+Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::Vector3d& point,
+                                   const Eigen::Vector3d& on_surface, Index& face);
 
 struct SmoothingOptions {
   int iterations = 10;
