@@ -290,8 +290,17 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
     PMP::split_long_edges(border, report.target_edge_length, mesh);
     auto constrained = mesh.add_property_map<EdgeHandle, bool>("e:devfab_constrained", false).first;
     for (EdgeHandle e : mesh.edges()) constrained[e] = mesh.is_border(e);
+    // Splits, collapses and flips first, without relaxation: CGAL 5.5's tangential
+    // relaxation can crash on the needles and caps of a raw mesh (seen on CGAL's
+    // b9_mesh.off); once they are gone, one iteration with relaxation evens the triangles.
     PMP::isotropic_remeshing(faces(mesh), report.target_edge_length, mesh,
                              CGAL::parameters::number_of_iterations(options.remesh_iterations)
+                                 .number_of_relaxation_steps(0)
+                                 .protect_constraints(true)
+                                 .edge_is_constrained_map(constrained));
+    mesh.collect_garbage();
+    PMP::isotropic_remeshing(faces(mesh), report.target_edge_length, mesh,
+                             CGAL::parameters::number_of_iterations(1)
                                  .protect_constraints(true)
                                  .edge_is_constrained_map(constrained));
     mesh.remove_property_map(constrained);
