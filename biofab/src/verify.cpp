@@ -1,6 +1,8 @@
 // Verification problems of `biofab verify` (see verify.h): the MLS patch test, uniaxial
-// tension of a block and the torsional mode of a free elastic sphere, each against its
-// analytic reference, driven through the public Simulation API only.
+// tension of a block, the torsional mode of a free elastic sphere, a cantilever under its
+// own weight, a settled fluid column, two coalescing drops and the zero-energy modes of the
+// nodal MLS integration, each against its analytic or exact reference, driven through the
+// public Simulation API only.
 #include "biofab/verify.h"
 
 #include "biofab/kernels.h"
@@ -10,14 +12,18 @@
 #include "biofab/simulation.h"
 
 #include "fabcore/error.h"
+#include "fabcore/kd_tree.h"
 #include "text_support.h"
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,6 +52,16 @@ EngineSettings quiet_settings(int threads) {
   settings.threads = threads;
   settings.medium.damping = 0.0;
   settings.medium.resistance = 0.0;
+  return settings;
+}
+
+// The static solid problems weight each particle's strain energy by its share of the
+// sampled volume (RestVolumes::Sampled): the exact quadrature weight of a regular lattice,
+// so that an affine deformation has exactly the continuum energy. The kernel volumes of the
+// engine default inflate the surface particles and stiffen small blocks and beams.
+EngineSettings solid_settings(int threads, RestVolumes volumes = RestVolumes::Sampled) {
+  EngineSettings settings = quiet_settings(threads);
+  settings.rest_volumes = volumes;
   return settings;
 }
 
@@ -266,7 +282,8 @@ constexpr double tension_young = 3.0;
 constexpr double tension_poisson = 0.45;
 constexpr double tension_volume_constant = 1.4;
 
-TensionMeasure tension_measure(int across, double volume_constant, double jitter, int threads) {
+TensionMeasure tension_measure(int across, double volume_constant, double jitter, int threads,
+                               RestVolumes volumes = RestVolumes::Sampled) {
   const int along = 2 * across;
   const double spacing = 1.0 / across;
   Vectors points;
@@ -285,7 +302,7 @@ TensionMeasure tension_measure(int across, double volume_constant, double jitter
   const double volume = along * spacing * 1.0;
   ParticleSystem particles;
   particles.add_spheroid(points, elastic_material(tension_young, tension_poisson, volume_constant), volume);
-  Simulation simulation(std::move(particles), quiet_settings(threads));
+  Simulation simulation(std::move(particles), solid_settings(threads, volumes));
 
   const std::size_t n = points.size();
   std::vector<char> fixed(3 * n, 0);
@@ -329,6 +346,7 @@ VerifyLevel tension_level(int level, int threads) {
   const double seconds = seconds_since(start);
   const TensionMeasure on = tension_measure(across[level], tension_volume_constant, 0.0, threads);
   const TensionMeasure jittered = tension_measure(across[level], 0.0, 0.25, threads);
+  const TensionMeasure kernel = tension_measure(across[level], 0.0, 0.0, threads, RestVolumes::Kernel);
   VerifyLevel result;
   result.level = level;
   result.particles = static_cast<std::size_t>(2 * across[level] * across[level] * across[level]);
@@ -342,7 +360,9 @@ VerifyLevel tension_level(int level, int threads) {
   result.details = "nu " + format("%.4f", off.poisson_ratio) + " (error " + format("%.2f", 100.0 * nu_error) +
                    " %); with volume term: E " + format("%.4f", on.young_modulus) + ", nu " +
                    format("%.4f", on.poisson_ratio) + "; jitter 0.25 (volume term off): E " +
-                   format("%.4f", jittered.young_modulus) + ", nu " + format("%.4f", jittered.poisson_ratio);
+                   format("%.4f", jittered.young_modulus) + ", nu " + format("%.4f", jittered.poisson_ratio) +
+                   "; kernel rest volumes: E " + format("%.4f", kernel.young_modulus) + ", nu " +
+                   format("%.4f", kernel.poisson_ratio);
   return result;
 }
 
@@ -361,7 +381,7 @@ constexpr double cantilever_gravity = 2e-5;
 constexpr double cantilever_length = 10.0;
 
 VerifyLevel cantilever_level(int level, int threads) {
-  static const int across[] = {3, 4, 6, 8, 10};
+  static const int across[] = {4, 6, 8, 10, 12};
   const int n = across[level];
   const double spacing = 1.0 / n;
   const int free_layers = 10 * n, clamped_layers = 2;
@@ -375,7 +395,7 @@ VerifyLevel cantilever_level(int level, int threads) {
   ParticleSystem particles;
   particles.add_spheroid(points, material, (free_layers + clamped_layers) * spacing);
   const std::vector<double> masses = particles.masses;
-  Simulation simulation(std::move(particles), quiet_settings(threads));
+  Simulation simulation(std::move(particles), solid_settings(threads));
   const std::size_t count = points.size();
   std::vector<char> fixed(3 * count, 0);
   Vectors weight(count, Eigen::Vector3d::Zero());
@@ -445,10 +465,62 @@ struct TorsionMeasure {
   double dt = 0.0;
   std::size_t steps = 0;
   std::size_t crossings = 0;
+  // Largest |angular velocity| of the upper hemisphere over the first and the last period.
+  double first_amplitude = 0.0, last_amplitude = 0.0;
+  // Mean non-affine fraction of the velocity field over the first and the last period.
+  double first_non_affine = 0.0, last_non_affine = 0.0;
+  double initial_non_affine = 0.0;  // of the analytic mode's velocity at the start
 };
 
+// Fraction of the relative velocities of each particle's `neighbours` nearest rest
+// neighbours that no local affine velocity field explains, sqrt(sum |residual|^2 / sum
+// |v_j - v_i|^2) over all particles: small for a smooth field (the residual is of order
+// (h k)^2), of order one for particle-scale zig-zag (zero-energy) motion.
+class NonAffineMeter {
+public:
+  NonAffineMeter(const Vectors& rest, std::size_t neighbours) : rest_(rest) {
+    const fabcore::KdTree tree(rest);
+    std::vector<fabcore::Neighbour> found;
+    offsets_.push_back(0);
+    for (const Eigen::Vector3d& point : rest) {
+      tree.knn(point, neighbours + 1, found);
+      for (const fabcore::Neighbour& neighbour : found)
+        if (rest[neighbour.index] != point) indices_.push_back(neighbour.index);
+      offsets_.push_back(indices_.size());
+    }
+  }
+
+  double operator()(const Vectors& velocities) const {
+    double residual = 0.0, total = 0.0;
+    for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
+      Eigen::Matrix3d moment = Eigen::Matrix3d::Zero(), cross = Eigen::Matrix3d::Zero();
+      for (std::size_t slot = offsets_[i]; slot < offsets_[i + 1]; ++slot) {
+        const Eigen::Vector3d offset = rest_[indices_[slot]] - rest_[i];
+        moment += offset * offset.transpose();
+        cross += (velocities[indices_[slot]] - velocities[i]) * offset.transpose();
+      }
+      const Eigen::Matrix3d gradient = cross * moment.inverse();
+      for (std::size_t slot = offsets_[i]; slot < offsets_[i + 1]; ++slot) {
+        const Eigen::Vector3d relative = velocities[indices_[slot]] - velocities[i];
+        residual += (relative - gradient * (rest_[indices_[slot]] - rest_[i])).squaredNorm();
+        total += relative.squaredNorm();
+      }
+    }
+    return total > 0.0 ? std::sqrt(residual / total) : 0.0;
+  }
+
+private:
+  const Vectors& rest_;
+  std::vector<std::size_t> offsets_;
+  std::vector<fabcore::Index> indices_;
+};
+
+// The sphere of `count` particles started with the mode's velocity and run for `periods`
+// analytic periods without damping; with `track_modes` the amplitude and non-affine
+// fraction of the first and last period are recorded as well.
 TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglass, double reference_period,
-                               int threads) {
+                               int threads, double periods = 3.0, bool track_modes = false,
+                               RestVolumes volumes = RestVolumes::Kernel) {
   const double radius = 1.0;
   const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
   SphereSampling sampling;
@@ -469,13 +541,13 @@ TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglas
                             : Eigen::Vector3d::Zero();
   }
   particles.velocities = velocities;
-  EngineSettings settings = quiet_settings(threads);
+  EngineSettings settings = solid_settings(threads, volumes);
   settings.hourglass_control = hourglass;
   Simulation simulation(std::move(particles), settings);
   TorsionMeasure result;
   result.dt = simulation.stable_time_step();
   // Three analytic periods: at least four zero crossings for a period up to 1.4 times longer.
-  result.steps = static_cast<std::size_t>(std::ceil(3.0 * reference_period / result.dt));
+  result.steps = static_cast<std::size_t>(std::ceil(periods * reference_period / result.dt));
 
   auto angular_velocity = [&]() {
     const ParticleSystem& state = simulation.particles();
@@ -491,13 +563,39 @@ TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglas
   };
   std::vector<double> crossings;
   double previous = angular_velocity();
+  const double end_time = static_cast<double>(result.steps) * result.dt;
+  std::unique_ptr<NonAffineMeter> meter;
+  if (track_modes) {
+    meter = std::make_unique<NonAffineMeter>(points, 15);
+    result.initial_non_affine = (*meter)(velocities);
+  }
+  // 32 samples of the non-affine fraction per period.
+  const auto sample_every = std::max<std::size_t>(1, static_cast<std::size_t>(reference_period / (32.0 * result.dt)));
+  std::size_t first_samples = 0, last_samples = 0;
   for (std::size_t s = 1; s <= result.steps; ++s) {
     simulation.step(result.dt);
     const double current = angular_velocity();
     if ((previous > 0.0) != (current > 0.0))
       crossings.push_back(simulation.time() - result.dt * current / (current - previous));
     previous = current;
+    if (!track_modes) continue;
+    const double t = simulation.time();
+    const bool first = t <= reference_period, last = t >= end_time - reference_period;
+    if (first) result.first_amplitude = std::max(result.first_amplitude, std::abs(current));
+    if (last) result.last_amplitude = std::max(result.last_amplitude, std::abs(current));
+    if ((first || last) && s % sample_every == 0) {
+      const double fraction = (*meter)(simulation.particles().velocities);
+      if (first) {
+        result.first_non_affine += fraction;
+        ++first_samples;
+      } else {
+        result.last_non_affine += fraction;
+        ++last_samples;
+      }
+    }
   }
+  if (first_samples > 0) result.first_non_affine /= static_cast<double>(first_samples);
+  if (last_samples > 0) result.last_non_affine /= static_cast<double>(last_samples);
   result.crossings = crossings.size();
   if (crossings.size() >= 2)
     result.period = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
@@ -518,6 +616,7 @@ VerifyLevel torsion_level(int level, int threads) {
   const double seconds = seconds_since(start);
   const TorsionMeasure jittered = torsion_measure(count, 0.25, 0.0, period, threads);
   const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads);
+  const TorsionMeasure sampled = torsion_measure(count, 0.0, 0.0, period, threads, 3.0, false, RestVolumes::Sampled);
   VerifyLevel result;
   result.level = level;
   result.particles = count;
@@ -533,13 +632,268 @@ VerifyLevel torsion_level(int level, int threads) {
                    format("%.4f", 2.0 * pi * radius / (plain.period * shear_speed)) +
                    "; jitter 0.25: period " + format("%.4f", jittered.period) + " (error " + relative(jittered.period) +
                    "), with hourglass control 0.1: " + format("%.4f", controlled.period) + " (error " +
-                   relative(controlled.period) + ")";
+                   relative(controlled.period) + "); sampled rest volumes: " + format("%.4f", sampled.period) +
+                   " (error " + relative(sampled.period) + ")";
+  return result;
+}
+
+
+// ---------------------------------------------------------------------------------------
+// hydrostatic: a fluid column (Model::Fluid) of height H = 1 and cross section 1/2 x 1/2 on
+// a regular lattice (n layers, spacing s = 1 / n) filling a closed box of fixed boundary
+// particles ("dynamic boundary particles", Crespo et al. 2007): the lattice points within
+// three spacings of the fluid, in the same spheroid, whose positions and velocities are
+// reset to rest after every step, so that they enter the density and pressure sums like
+// fluid particles. The fluid particles move vertically only (their horizontal coordinates
+// and velocities are reset as well): the hydrostatic state is a vertical compression, and
+// unconstrained the lattice does not come to rest (it rearranges under the load). The
+// rest density is 0.95 of the mass density, so the fluid is in compression everywhere
+// (p about 5 rho g H): at p < 0 the SPH lattice is tensile-unstable (Swegle et al. 1995),
+// and a free surface would add the tension of its truncated kernel sums. Elastic and
+// volume terms are off (E = 1e-4, k_v = 0), so the measured pressure is the equation of
+// state p_i = k (rho_i - rho0) alone. The column settles under gravity g = 1 with damping
+// 0.5 for 2 time units (overdamped: the slowest acoustic mode decays as exp(-14 t)); p is
+// fitted linearly in the height over the fluid particles at least one support radius from
+// the floor and the lid. Reference: the hydrostatic gradient dp/dy = -rho g of
+// p = p_top + rho g (H - y), rho = fluid mass / box volume = 1
+// (g H / k = 0.01, so the compressibility changes it by 0.5 % at most). The support radius
+// is the 33rd neighbour distance (2 s on the lattice, 27 particles in the support). At
+// equilibrium the SPH pressure force balances the weight, so on a lattice the gradient of
+// the equation-of-state pressure is rho g times sum_j W_ij s^3 / sum_j |W'_ij| x_ij^2 /
+// r_ij s^3 (lattice sums of poly6 and the spiky gradient): 1.056 with 33 neighbours, 1.114
+// with 27, 1.58 with the thesis' 15 and 1.0089 with 93 (2 sqrt 2 s), where the lattice
+// does not stay at rest (it drifts away from it exponentially even without gravity). This
+// factor depends on the neighbour count, not on the resolution. Even constrained to
+// vertical motion the 33-neighbour lattice keeps drifting slowly under the load (the
+// gradient after 6 time units differs from that after 2), so the column is not fully at
+// rest when it is measured.
+
+constexpr double hydrostatic_gravity = 1.0;
+constexpr double hydrostatic_stiffness = 100.0;
+constexpr double hydrostatic_viscosity = 0.01;
+constexpr double hydrostatic_damping = 0.5;
+constexpr int hydrostatic_wall_layers = 3;
+
+constexpr int hydrostatic_neighbours = 33;
+constexpr double hydrostatic_duration = 2.0;
+constexpr double hydrostatic_rest_density = 0.95;
+
+VerifyLevel hydrostatic_level(int level, int threads) {
+  static const int layers[] = {12, 14, 16, 20, 24};
+  const int n = layers[level];
+  const double spacing = 1.0 / n;
+  const int width = n / 2, walls = hydrostatic_wall_layers;
+  Vectors points;
+  std::vector<char> wall;
+  // The wall: lattice points within `walls` spacings of the fluid box, so that its edges and
+  // corners are rounded (their support radii, and with them the pair search radius, stay
+  // small).
+  const Eigen::Vector3d box(width * spacing, n * spacing, width * spacing);
+  for (int i = -walls; i < width + walls; ++i)
+    for (int j = -walls; j < n + walls; ++j)
+      for (int k = -walls; k < width + walls; ++k) {
+        const Eigen::Vector3d point((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing);
+        const Eigen::Vector3d outside = (-point).cwiseMax(point - box).cwiseMax(Eigen::Vector3d::Zero());
+        const bool is_wall = outside.squaredNorm() > 0.0;
+        if (is_wall && outside.norm() > walls * spacing) continue;
+        points.push_back(point);
+        wall.push_back(is_wall ? 1 : 0);
+
+      }
+  const Clock::time_point start = Clock::now();
+  Material material = elastic_material(1e-4, 0.0, 0.0);
+  material.stiffness = hydrostatic_stiffness;
+  material.rest_density = hydrostatic_rest_density;
+  material.density = 1.0;
+  material.viscosity = hydrostatic_viscosity;
+  ParticleSystem particles;
+  particles.add_spheroid(points, material, static_cast<double>(points.size()) * spacing * spacing * spacing);
+  EngineSettings settings = quiet_settings(threads);
+  settings.model = Model::Fluid;
+  settings.neighbours = hydrostatic_neighbours;
+  settings.gravity = Eigen::Vector3d(0.0, -hydrostatic_gravity, 0.0);
+  settings.medium.damping = hydrostatic_damping;
+  Simulation simulation(std::move(particles), settings);
+  const double dt = simulation.stable_time_step();
+  const auto steps = static_cast<std::size_t>(std::ceil(hydrostatic_duration / dt));
+  Vectors positions, velocities;
+  for (std::size_t step = 0; step < steps; ++step) {
+    simulation.step(dt);
+    positions = simulation.particles().positions;
+    velocities = simulation.particles().velocities;
+    for (std::size_t a = 0; a < points.size(); ++a) {
+      if (wall[a]) {
+        positions[a] = points[a];
+        velocities[a].setZero();
+      } else {
+        // Fluid particles move vertically only (the hydrostatic state is a vertical
+        // compression): the lattice cannot buckle or shear into another packing.
+        positions[a].x() = points[a].x();
+        positions[a].z() = points[a].z();
+        velocities[a].x() = velocities[a].z() = 0.0;
+      }
+    }
+    simulation.set_positions(positions);
+    simulation.set_velocities(velocities);
+  }
+  const std::vector<double> densities = simulation.particle_densities();
+  const std::vector<double>& support = simulation.support_radii();
+  double top = -std::numeric_limits<double>::infinity(), fastest = 0.0, largest_support = 0.0;
+  for (std::size_t a = 0; a < points.size(); ++a) {
+    if (wall[a]) continue;
+    top = std::max(top, positions[a].y());
+    fastest = std::max(fastest, velocities[a].norm());
+  }
+  for (std::size_t a = 0; a < points.size(); ++a)
+    if (!wall[a] && points[a].y() < 0.5) largest_support = std::max(largest_support, support[a]);
+  std::vector<double> heights, pressures;
+  for (std::size_t a = 0; a < points.size(); ++a) {
+    if (wall[a]) continue;
+    const double y = positions[a].y();
+    if (y < largest_support || y > top - largest_support) continue;
+    heights.push_back(y);
+    pressures.push_back(material.stiffness * (densities[a] - material.rest_density));
+  }
+  const double slope = fitted_slope(heights, pressures);
+  double mean_y = 0.0, mean_p = 0.0;
+  for (std::size_t a = 0; a < heights.size(); ++a) {
+    mean_y += heights[a] / static_cast<double>(heights.size());
+    mean_p += pressures[a] / static_cast<double>(heights.size());
+  }
+  const double reference = material.density * hydrostatic_gravity;
+  VerifyLevel result;
+  result.level = level;
+  result.particles = points.size();
+  result.spacing = spacing;
+  result.dt = dt;
+  result.steps = steps;
+  result.seconds = seconds_since(start);
+  result.reference = reference;
+  result.measured = -slope;
+  result.error = std::abs(-slope - reference) / reference;
+  result.details = std::to_string(heights.size()) + " fluid particles fitted, p at the lid y = 1: " +
+                   format("%.4f", mean_p + slope * (1.0 - mean_y)) + ", largest fluid speed " + format("%.2e", fastest);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------
+// modes: zero-energy (hourglass) modes of the nodal MLS integration. The torsion sphere on
+// the scene sampling (jitter 0.25) runs for 30 analytic periods without damping, without
+// and with hourglass control 0.1. Measured: the amplitude of the upper hemisphere's
+// angular velocity over the last period against the first (1 for a linear undamped mode;
+// energy leaking into other, spurious modes lowers it), and the particle disorder as the
+// non-affine fraction of the velocity field (NonAffineMeter) averaged over the first and
+// the last period. The error is 1 - amplitude ratio without hourglass control.
+
+constexpr double modes_periods = 30.0;
+
+VerifyLevel modes_level(int level, int threads) {
+  static const std::size_t counts[] = {250, 500, 1000, 2000, 4000};
+  const std::size_t count = counts[level];
+  const double radius = 1.0;
+  const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
+  const double shear_speed = std::sqrt(lame_mu(material) / material.density);
+  const double period = 2.0 * pi * radius / (torsion_root() * shear_speed);
+  const Clock::time_point start = Clock::now();
+  const TorsionMeasure plain = torsion_measure(count, 0.25, 0.0, period, threads, modes_periods, true);
+  const double seconds = seconds_since(start);
+  const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads, modes_periods, true);
+  VerifyLevel result;
+  result.level = level;
+  result.particles = count;
+  result.spacing = particle_spacing(radius, count);
+  result.dt = plain.dt;
+  result.steps = plain.steps;
+  result.seconds = seconds;
+  result.reference = 1.0;
+  result.measured = plain.last_amplitude / plain.first_amplitude;
+  result.error = std::abs(1.0 - result.measured);
+  result.details = "non-affine fraction of the mode " + format("%.4f", plain.initial_non_affine) + ", first period " +
+                   format("%.4f", plain.first_non_affine) + ", last period " +
+                   format("%.4f", plain.last_non_affine) + "; with hourglass control 0.1: amplitude ratio " +
+                   format("%.4f", controlled.last_amplitude / controlled.first_amplitude) + ", non-affine " +
+                   format("%.4f", controlled.first_non_affine) + " -> " + format("%.4f", controlled.last_non_affine) +
+                   "; periods " + format("%.4f", plain.period) + " / " + format("%.4f", controlled.period) +
+                   " (analytic " + format("%.4f", period) + ")";
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------
+// coalescence: two equal drops of radius a = 1 (the scene sampling, jitter 0.25), one
+// particle spacing apart, in the fluid model with the thesis' fluid parameters (figure
+// 5.2: S = 1, RD = 1, VC = 1) and the default attraction (strength 0.1, range 2 s), the
+// elastic and volume terms off (E = 1e-4, k_v = 0: a fluid without memory of its shape),
+// damping 0.01, run for 40 time units. Measured: the volume of the merged drop
+// (total_volume(), sum m_i / rho_i) as the radius of the sphere of that volume, against
+// 2^(1/3) a; printed besides: the radius of gyration sqrt(5/3 <|x - c|^2>) (the radius of
+// a uniform sphere with the same second moment), the ratio of the smallest to the largest
+// principal second moment (1 for a sphere) and the distance of the two drops' centres.
+
+constexpr double coalescence_duration = 40.0;
+
+VerifyLevel coalescence_level(int level, int threads) {
+  static const std::size_t counts[] = {50, 100, 200, 400, 800};
+  const std::size_t count = counts[level];
+  const double radius = 1.0;
+  const double spacing = particle_spacing(radius, count);
+  Material material = elastic_material(1e-4, 0.4, 0.0);
+  material.stiffness = 1.0;
+  material.rest_density = 1.0;
+  material.viscosity = 1.0;
+  const double volume = 4.0 / 3.0 * pi * radius * radius * radius;
+  ParticleSystem particles;
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::Vector3d centre((side == 0 ? -1.0 : 1.0) * (radius + 0.5 * spacing), 0.0, 0.0);
+    particles.add_spheroid(sample_sphere(centre, radius, count, spheroid_seed(1, static_cast<std::size_t>(side))),
+                           material, volume);
+  }
+  EngineSettings settings = quiet_settings(threads);
+  settings.model = Model::Fluid;
+  settings.medium.damping = 0.01;
+  settings.interactions.attraction = default_attraction(spacing);
+  const Clock::time_point start = Clock::now();
+  Simulation simulation(std::move(particles), settings);
+  const std::size_t steps = simulation.advance(coalescence_duration, 0.01);
+  const double merged_volume = simulation.total_volume();
+  const ParticleSystem& state = simulation.particles();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), first = centre, second = centre;
+  double mass = 0.0, first_mass = 0.0, second_mass = 0.0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    const double m = state.masses[i];
+    centre += m * state.positions[i];
+    mass += m;
+    (state.spheroid[i] == 0 ? first : second) += m * state.positions[i];
+    (state.spheroid[i] == 0 ? first_mass : second_mass) += m;
+  }
+  centre /= mass;
+  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    const Eigen::Vector3d offset = state.positions[i] - centre;
+    second_moment += state.masses[i] / mass * offset * offset.transpose();
+  }
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(second_moment).eigenvalues();
+  const double gyration = std::sqrt(5.0 / 3.0 * second_moment.trace());
+  const double reference = std::cbrt(2.0) * radius;
+  VerifyLevel result;
+  result.level = level;
+  result.particles = state.size();
+  result.spacing = spacing;
+  result.dt = simulation.time() / static_cast<double>(steps);
+  result.steps = steps;
+  result.seconds = seconds_since(start);
+  result.reference = reference;
+  result.measured = std::cbrt(3.0 * merged_volume / (4.0 * pi));
+  result.error = std::abs(result.measured - reference) / reference;
+  result.details = "volume " + format("%.4f", merged_volume) + " (2 x 4/3 pi a^3 = " + format("%.4f", 2.0 * volume) +
+                   "), radius of gyration " + format("%.4f", gyration) + ", moment ratio " +
+                   format("%.3f", moments(0) / moments(2)) + ", centre distance " +
+                   format("%.4f", (first / first_mass - second / second_mass).norm());
   return result;
 }
 
 }  // namespace
 
-std::vector<std::string> verification_problems() { return {"patch", "tension", "torsion", "cantilever"}; }
+std::vector<std::string> verification_problems() { return {"patch", "tension", "torsion", "cantilever", "hydrostatic", "coalescence", "modes"}; }
 
 std::string verification_problem_help() {
   return "        patch       MLS gradient of a linear displacement on regular, jittered and\n"
@@ -549,7 +903,13 @@ std::string verification_problem_help() {
          "        torsion     period of the l = 2 torsional mode of a free elastic sphere\n"
          "                    against 2 pi a / (2.5011 c_s)\n"
          "        cantilever  tip deflection of a clamped 1 x 1 x 10 beam under its own weight\n"
-         "                    against Euler-Bernoulli q L^4 / (8 E I)\n";
+         "                    against Euler-Bernoulli q L^4 / (8 E I)\n"
+         "        hydrostatic pressure gradient of a fluid column settled in a closed box of\n"
+         "                    boundary particles against rho g\n"
+         "        coalescence two touching fluid drops merged by the attraction: radius of the\n"
+         "                    sphere of the merged volume against 2^(1/3) a, and their shape\n"
+         "        modes       zero-energy modes: torsion amplitude of a jittered sphere after\n"
+         "                    30 periods, without and with hourglass control\n";
 }
 
 VerifyResult run_verification(const std::string& problem, int levels, int threads) {
@@ -573,41 +933,83 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
     } else if (problem == "torsion") {
       result.quantity = "period of the l = 2 torsional mode";
       result.levels.push_back(torsion_level(level, threads));
+    } else if (problem == "modes") {
+      result.quantity = "torsion amplitude after 30 periods / first period (jitter 0.25)";
+      result.levels.push_back(modes_level(level, threads));
+    } else if (problem == "coalescence") {
+      result.quantity = "radius of the sphere of the merged volume";
+      result.levels.push_back(coalescence_level(level, threads));
+    } else if (problem == "hydrostatic") {
+      result.quantity = "pressure gradient -dp/dy of the settled column";
+      result.levels.push_back(hydrostatic_level(level, threads));
     } else {
       result.quantity = "tip deflection of the clamped beam";
       result.levels.push_back(cantilever_level(level, threads));
     }
   }
   const VerifyLevel& finest = result.levels.back();
+  auto percent = [](double value) { return format("%.2f", 100.0 * value) + " %"; };
+  auto verdict = [](bool met) { return std::string(met ? "met" : "MISSED"); };
   if (problem == "patch") {
     result.notes.push_back("the error is round-off: its growth with resolution follows the conditioning of the "
                            "moment matrices of the surface set (thinner caps), not a discretisation order");
-    result.notes.push_back("target: error below 1e-10 (round-off): " +
-                           std::string(finest.error < 1e-10 ? "met" : "MISSED"));
+    result.notes.push_back("target: error below 1e-10 (round-off): " + verdict(finest.error < 1e-10));
   } else if (problem == "tension") {
     const Material material = elastic_material(tension_young, tension_poisson, tension_volume_constant);
     // With the volume term, 1/2 k_v (det F - 1)^2 ~ 1/2 k_v tr(eps)^2 adds k_v to lambda.
     const double lambda = lame_lambda(material) + tension_volume_constant;
     const double mu = lame_mu(material);
-    result.notes.push_back("target: E within 3 %, nu within 5 % (finest level: E error " +
-                           format("%.2f", 100.0 * finest.error) + " %)");
+    result.notes.push_back("rest volumes Sampled (v_i = m_i / density, the lattice cell), hourglass control off; the "
+                           "engine default kernel volumes inflate the surface particles and stiffen the block");
     result.notes.push_back("volume term k_v = 1.4 adds k_v to lambda at small strain: expected effective E " +
                            format("%.4f", mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu)) + ", nu " +
                            format("%.4f", lambda / (2.0 * (lambda + mu))));
+    // The level's details start with its measured nu.
+    const double nu = std::stod(finest.details.substr(finest.details.find(' ') + 1));
+    const double nu_error = std::abs(nu - tension_poisson) / tension_poisson;
+    result.notes.push_back("target: E within 3 %, nu within 5 % (finest level: E error " + percent(finest.error) +
+                           ", nu error " + percent(nu_error) + "): " + verdict(finest.error < 0.03 && nu_error < 0.05));
   } else if (problem == "cantilever") {
     // Timoshenko's shear deflection q L^2 / (2 kappa G A), kappa = 5/6, relative to Euler-Bernoulli.
     const double shear = 4.0 * cantilever_young * (1.0 / 12.0) /
                          (5.0 / 6.0 * lame_mu(elastic_material(cantilever_young, cantilever_poisson, 0.0)) *
                           cantilever_length * cantilever_length);
-    result.notes.push_back("E = 3, nu = 0.45, volume term off, rho = 1, g = 2e-5; Timoshenko shear adds " +
-                           format("%.2f", 100.0 * shear) + " % to the Euler-Bernoulli deflection");
-    result.notes.push_back("target: tip deflection within 5 % (finest level: error " +
-                           format("%.2f", 100.0 * finest.error) + " %)");
+    result.notes.push_back("E = 3, nu = 0.45, volume term off, rho = 1, g = 2e-5, rest volumes Sampled, hourglass "
+                           "control off; Timoshenko shear adds " + format("%.2f", 100.0 * shear) +
+                           " % to the Euler-Bernoulli deflection");
+    result.notes.push_back("the particle lattice has the second moment I (1 - 1/n^2) (n particles across) and the "
+                           "one-sided MLS gradient of the surface particles sees the strain of their neighbourhood's "
+                           "centroid: the beam is soft and converges from above");
+    result.notes.push_back("target: tip deflection within 5 % (finest level: error " + percent(finest.error) +
+                           "): " + verdict(finest.error < 0.05));
+  } else if (problem == "hydrostatic") {
+    result.notes.push_back("k = 100, rho0 = 0.95, rho = 1, viscosity 0.01, E = 1e-4, k_v = 0, g = 1, damping 0.5, "
+                           "neighbours 33, fluid moving vertically only, settled for 2 time units; measured p = k (rho_i - rho0)");
+    result.notes.push_back("SPH lattice sums predict -dp/dy = 1.056 rho g at this support radius (2 s) at any "
+                           "resolution: the error does not fall with resolution at a fixed neighbour count");
+    result.notes.push_back("the lattice does not come fully to rest (largest fluid speed in the details): the "
+                           "gradient also depends on the settling time");
+    result.notes.push_back("target: within 2 % (finest level: error " + percent(finest.error) +
+                           "): " + verdict(finest.error < 0.02));
+  } else if (problem == "coalescence") {
+    result.notes.push_back("fluid model, S = 1, RD = 1, VC = 1, E = 1e-4, k_v = 0, attraction 0.1 within 2 s, "
+                           "damping 0.01, 40 time units; the drops start one spacing apart");
+    result.notes.push_back("the model has no surface tension: the attraction (a uniform pull of each drop toward "
+                           "the other's centre) drives the drops into each other; the merged drop passes near a "
+                           "sphere and, run longer, flattens into a disc across the line of centres");
+    result.notes.push_back("target: radius within 3 % (finest level: error " + percent(finest.error) +
+                           "): " + verdict(finest.error < 0.03) + " for the merged volume; the shape is in the details");
+  } else if (problem == "modes") {
+    result.notes.push_back("E = 3, nu = 0.3, volume term off, kernel rest volumes, no damping; error = 1 - "
+                           "amplitude ratio without hourglass control");
+    result.notes.push_back("non-affine fraction: the part of the neighbours' relative velocities (15 nearest) that "
+                           "no local affine field explains; zig-zag (zero-energy) motion raises it toward 1");
   } else {
     result.notes.push_back("omega a / c_s analytic " + format("%.4f", torsion_root()) +
-                           " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off); error and order: regular lattice "
-                           "sphere (jitter 0), the scene default jitter 0.25 in the details");
-    result.notes.push_back("target: period within 5 % (finest level: error " + format("%.2f", 100.0 * finest.error) + " %)");
+                           " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off, kernel rest volumes); error and order: "
+                           "regular lattice sphere (jitter 0), the scene default jitter 0.25 in the details");
+    result.notes.push_back("target: period within 5 % (finest level: error " + percent(finest.error) +
+                           "): " + verdict(finest.error < 0.05));
   }
   return result;
 }

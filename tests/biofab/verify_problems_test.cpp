@@ -26,6 +26,13 @@ std::vector<std::string> lines(const std::string& text) {
   return result;
 }
 
+// The number after `label` in a level's details ("nu 0.4429 ..."), NaN when absent.
+double detail(const biofab::VerifyLevel& level, const std::string& label) {
+  const std::size_t at = level.details.find(label + " ");
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(level.details.substr(at + label.size() + 1));
+}
+
 void expect_csv(const biofab::VerifyResult& result) {
   const std::vector<std::string> rows = lines(biofab::convergence_csv(result));
   ASSERT_EQ(rows.size(), result.levels.size() + 1);
@@ -58,11 +65,15 @@ TEST(VerifyTension, YoungModulusApproachesTheMaterialsWithResolution) {
     EXPECT_DOUBLE_EQ(level.reference, 3.0);
     EXPECT_GT(level.steps, 0u);
   }
-  // Coarse blocks (4 and 6 particles across) are stiffer through their surface volumes; the
-  // error must fall with resolution, and the second level must be within 20 %.
+  // Sampled rest volumes: 4 and 6 particles across are 6.5 % and 1.9 % stiff on this build;
+  // the error must fall with resolution, and the second level must meet the 3 % target.
   EXPECT_LT(result.levels[1].error, result.levels[0].error);
-  EXPECT_LT(result.levels[1].error, 0.2);
+  EXPECT_LT(result.levels[1].error, 0.03) << result.levels[1].details;
   EXPECT_GT(biofab::observed_order(result.levels), 0.8);
+  // nu within 5 % of 0.45 at 6 across (1.6 % on this build).
+  EXPECT_NEAR(detail(result.levels[1], "nu"), 0.45, 0.05 * 0.45) << result.levels[1].details;
+  // The kernel volumes of the engine default make the same block stiffer.
+  EXPECT_GT(detail(result.levels[1], "kernel rest volumes: E"), result.levels[1].measured) << result.levels[1].details;
 }
 
 TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
@@ -93,10 +104,43 @@ TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
     EXPECT_LT(level.reference, 0.1);
     EXPECT_GT(level.steps, 0u);
   }
-  // The coarsest beam (3 particles thick) bends 22 % too far, the next one is within 5 %;
-  // finer beams settle about 10 % stiff, like the tension blocks (README, Verification).
-  EXPECT_LT(result.levels[0].error, 0.3) << result.levels[0].details;
-  EXPECT_LT(result.levels[1].error, 0.05) << result.levels[1].details;
+  // Sampled rest volumes: beams 4 and 6 particles thick bend 32 % and 13 % too far on this
+  // build (the lattice's second moment I (1 - 1/n^2) and one-sided surface gradients); the
+  // error falls with resolution from the soft side.
+  for (const biofab::VerifyLevel& level : result.levels) EXPECT_GT(level.measured, level.reference) << level.details;
+  EXPECT_LT(result.levels[1].error, result.levels[0].error);
+  EXPECT_LT(result.levels[1].error, 0.2) << result.levels[1].details;
+  EXPECT_GT(biofab::observed_order(result.levels), 0.8);
+}
+
+TEST(VerifyCoalescence, MergedDropsKeepTheirVolume) {
+  const biofab::VerifyResult result = biofab::run_verification("coalescence", 1, 1);
+  ASSERT_EQ(result.levels.size(), 1u);
+  expect_csv(result);
+  const biofab::VerifyLevel& level = result.levels[0];
+  EXPECT_NEAR(level.reference, std::cbrt(2.0), 1e-12);
+  // Radius of the sphere of the merged volume (50 particles per drop).
+  EXPECT_LT(level.error, 0.03) << level.details;
+  EXPECT_NEAR(detail(level, "volume"), 2.0 * 4.0 / 3.0 * 3.14159265358979, 0.03 * 8.3776) << level.details;
+  // The drops have run into each other: their centres started 2 a + s apart.
+  EXPECT_LT(detail(level, "centre distance"), 1.5) << level.details;
+}
+
+TEST(VerifyModes, HourglassControlKeepsMoreOfTheTorsionAmplitude) {
+  const biofab::VerifyResult result = biofab::run_verification("modes", 1, 1);
+  ASSERT_EQ(result.levels.size(), 1u);
+  expect_csv(result);
+  const biofab::VerifyLevel& level = result.levels[0];
+  EXPECT_DOUBLE_EQ(level.reference, 1.0);
+  // An undamped linear mode keeps its amplitude; on the jittered 250-particle sphere it
+  // loses most of it to other modes in 30 periods (0.12 on this build), less with
+  // hourglass control (0.36).
+  EXPECT_GT(level.measured, 0.0);
+  EXPECT_LT(level.measured, 0.9) << level.details;
+  EXPECT_GT(detail(level, "with hourglass control 0.1: amplitude ratio"), level.measured) << level.details;
+  const double mode = detail(level, "non-affine fraction of the mode");
+  EXPECT_GT(mode, 0.0);
+  EXPECT_LT(mode, detail(level, "first period")) << level.details;
 }
 
 TEST(VerifyOutput, ObservedOrderIsTheLeastSquaresSlope) {

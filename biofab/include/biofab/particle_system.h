@@ -17,8 +17,9 @@ struct ParticleSystem {
   std::vector<Eigen::Vector3d> velocities;      // empty means all zero
   std::vector<Eigen::Vector3d> rest_positions;  // empty means equal to positions
   std::vector<double> masses;
-  // Rest volume v_i of each particle. Filled by Simulation from the kernel density
-  // (Müller et al. 2004, v_i = m_i / rho_i); whatever is here before is replaced.
+  // Rest volume v_i of each particle. Filled by Simulation as EngineSettings::rest_volumes
+  // says (by default the kernel density of Müller et al. 2004, v_i = m_i / rho_i);
+  // whatever is here before is replaced.
   std::vector<double> rest_volumes;
   std::vector<std::uint32_t> spheroid;  // spheroid id per particle, indexes `materials`
   std::vector<Material> materials;      // one per spheroid
