@@ -604,12 +604,17 @@ TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglas
 
 constexpr double torsion_hourglass = 0.1;
 
+// c_s = sqrt(mu / rho) of the torsion sphere's material.
+double torsion_shear_speed() {
+  const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
+  return std::sqrt(lame_mu(material) / material.density);
+}
+
 VerifyLevel torsion_level(int level, int threads) {
   static const std::size_t counts[] = {400, 1200, 3600, 10800, 32400};
   const std::size_t count = counts[level];
   const double radius = 1.0;
-  const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
-  const double shear_speed = std::sqrt(lame_mu(material) / material.density);
+  const double shear_speed = torsion_shear_speed();
   const double period = 2.0 * pi * radius / (torsion_root() * shear_speed);
   const Clock::time_point start = Clock::now();
   const TorsionMeasure plain = torsion_measure(count, 0.0, 0.0, period, threads);
@@ -791,8 +796,7 @@ VerifyLevel modes_level(int level, int threads) {
   static const std::size_t counts[] = {250, 500, 1000, 2000, 4000};
   const std::size_t count = counts[level];
   const double radius = 1.0;
-  const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
-  const double shear_speed = std::sqrt(lame_mu(material) / material.density);
+  const double shear_speed = torsion_shear_speed();
   const double period = 2.0 * pi * radius / (torsion_root() * shear_speed);
   const Clock::time_point start = Clock::now();
   const TorsionMeasure plain = torsion_measure(count, 0.25, 0.0, period, threads, modes_periods, true);
