@@ -173,6 +173,12 @@ int verify_command(const std::vector<std::string>& arguments, std::ostream& out)
   return 0;
 }
 
+double total_seconds(const std::vector<std::pair<std::string, double>>& stages) {
+  double total = 0.0;
+  for (const auto& stage : stages) total += stage.second;
+  return total;
+}
+
 // The refusal of a fixed time step above the explicit limit, naming both; empty when the
 // step is within it or automatic.
 std::string time_step_excess(const Scene& scene, double stable) {
@@ -240,9 +246,9 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   morphology.view = scene.output.view;
 
   std::vector<MetricsRow> rows;
-  // Measured only with metrics.csv (a run without it pays nothing for them).
+  // Measured only with metrics.csv and output.accuracy (a run without them pays nothing).
   std::optional<AccuracyIndicators> indicators;
-  if (scene.output.metrics) indicators.emplace(simulation);
+  if (scene.output.metrics && scene.output.accuracy) indicators.emplace(simulation);
   std::size_t frame_steps = 0;
   double frame_dt = 0.0, frame_dt_over_stable = 0.0;
   auto record = [&](int frame) {
@@ -267,6 +273,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     }
     if (scene.output.metrics) {
       const Clock::time_point t0 = Clock::now();
+      const double engine_before = total_seconds(simulation.stage_seconds());
       MetricsRow row;
       row.frame = frame;
       row.time = simulation.time();
@@ -277,9 +284,11 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       row.total_volume = simulation.total_volume();
       row.momentum = simulation.linear_momentum();
       row.fluid = report.fluid;
-      row.indicators = indicators->measure(simulation, frame_steps, frame_dt, frame_dt_over_stable);
+      if (indicators) row.indicators = indicators->measure(simulation, frame_steps, frame_dt, frame_dt_over_stable);
       rows.push_back(std::move(row));
-      add_stage(stages, "metrics", seconds_since(t0));
+      // The diagnostics' force evaluations and pair searches show in the engine's stages;
+      // the metrics stage keeps the rest, so no second is counted twice.
+      add_stage(stages, "metrics", seconds_since(t0) - (total_seconds(simulation.stage_seconds()) - engine_before));
     }
   };
   auto finish = [&]() {

@@ -64,7 +64,11 @@ std::string metrics_csv(const std::vector<MetricsRow>& rows) {
     }
     text += "," + number(row.mean_density) + "," + number(row.kinetic_energy) + "," + number(row.total_volume) +
             "," + number(row.momentum.x()) + "," + number(row.momentum.y()) + "," + number(row.momentum.z());
-    const FrameIndicators& a = row.indicators;
+    if (!row.indicators) {
+      text += ",,,,,,,,,,\n";
+      continue;
+    }
+    const FrameIndicators& a = *row.indicators;
     text += "," + number(a.potential_energy) + "," + number(a.total_energy) + "," + number(a.energy_change_per_step) +
             "," + (row.fluid ? std::string() : number(a.volume_drift)) + "," +
             (row.fluid ? number(a.density_drift) : std::string()) + "," + number(a.momentum_drift) + "," +

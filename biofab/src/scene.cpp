@@ -462,9 +462,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   }
   if (root.contains("output")) {
     const Json& object = root["output"];
-    reader.check_keys(object, "output", {"particles", "metrics", "surface", "view"});
+    reader.check_keys(object, "output", {"particles", "metrics", "accuracy", "surface", "view"});
     if (object.contains("particles")) scene.output.particles = reader.boolean(object["particles"], "output.particles");
     if (object.contains("metrics")) scene.output.metrics = reader.boolean(object["metrics"], "output.metrics");
+    if (object.contains("accuracy")) scene.output.accuracy = reader.boolean(object["accuracy"], "output.accuracy");
     if (object.contains("view")) {
       scene.output.view = reader.vector3(object["view"], "output.view");
       if (scene.output.view.norm() == 0.0) reader.fail("output.view", object["view"], "must be a non-zero direction");

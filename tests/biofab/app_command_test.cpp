@@ -299,6 +299,28 @@ TEST_F(AppCommand, AccuracyIndicatorsOfAUniformlyDampedTranslation) {
   EXPECT_NEAR(ratio, dt / report["stable_dt"].get<double>(), 0.01 * ratio);
 }
 
+TEST_F(AppCommand, AccuracyIndicatorsCanBeSwitchedOff) {
+  // The same frames, with empty indicator columns and no `accuracy` in the report.
+  const std::string on = write_scene("on.json", tiny_scene(3));
+  const std::string off =
+      write_scene("off.json", tiny_scene(3, R"({"particles": true, "metrics": true, "accuracy": false})"));
+  ASSERT_EQ(run({"run", on, "--out", path("on"), "--quiet"}).status, 0);
+  ASSERT_EQ(run({"run", off, "--out", path("off"), "--quiet"}).status, 0);
+  EXPECT_EQ(read(path("on") + "/particles/frame_00003.ply"), read(path("off") + "/particles/frame_00003.ply"));
+  const auto with = lines(read(path("on") + "/metrics.csv"));
+  const auto without = lines(read(path("off") + "/metrics.csv"));
+  ASSERT_EQ(with.size(), without.size());
+  const int first = column_of("potential_energy");
+  for (std::size_t r = 1; r < with.size(); ++r) {
+    // The morphology and conservation columns agree; the indicator columns are empty.
+    std::size_t end = 0;  // the comma before column `first`
+    for (int c = 0; c < first; ++c) end = with[r].find(',', c == 0 ? 0 : end + 1);
+    EXPECT_EQ(without[r], with[r].substr(0, end) + ",,,,,,,,,,") << r;
+  }
+  EXPECT_TRUE(nlohmann::json::parse(read(path("on") + "/report.json")).contains("accuracy"));
+  EXPECT_FALSE(nlohmann::json::parse(read(path("off") + "/report.json")).contains("accuracy"));
+}
+
 TEST_F(AppCommand, AutomaticTimeStepSubStepsEachFrame) {
   // A stiff fluid whose stable step is below the frame time: frames keep their time, each is
   // sub-stepped within the limit.

@@ -32,7 +32,7 @@ struct MetricsRow {
   double total_volume = 0.0;
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
   bool fluid = false;  // volume_drift is left empty for the fluid model, density_drift for the solid
-  FrameIndicators indicators;
+  std::optional<FrameIndicators> indicators;  // absent (empty columns) with output.accuracy off
 };
 
 // Columns of metrics.csv. The doublet columns are empty for a single spheroid.

@@ -44,6 +44,9 @@ struct SurfaceSettings {  // "output.surface": false, true or an object
 struct OutputSettings {
   bool particles = true;                            // "particles": DIR/particles/frame_%05d.ply
   bool metrics = true;                              // "metrics": DIR/metrics.csv (and pairs.csv)
+  // "accuracy": the accuracy indicators in metrics.csv and report.json (indicators.h); they
+  // cost one energy evaluation and one neighbour search per frame.
+  bool accuracy = true;
   SurfaceSettings surface;                          // "surface"
   Eigen::Vector3d view = Eigen::Vector3d::UnitZ();  // "view": microscope direction for morphology
 };
