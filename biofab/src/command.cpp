@@ -249,6 +249,8 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   // Measured only with metrics.csv and output.accuracy (a run without them pays nothing).
   std::optional<AccuracyIndicators> indicators;
   if (scene.output.metrics && scene.output.accuracy) indicators.emplace(simulation);
+  double total_mass = 0.0;
+  for (double mass : simulation.particles().masses) total_mass += mass;
   std::size_t frame_steps = 0;
   double frame_dt = 0.0, frame_dt_over_stable = 0.0;
   auto record = [&](int frame) {
@@ -279,9 +281,10 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       row.time = simulation.time();
       const ParticleSystem& p = simulation.particles();
       row.pairs = measure_pairs(p.positions, p.spheroid, radii, pairs, morphology);
-      row.mean_density = simulation.mean_density();
-      row.kinetic_energy = simulation.kinetic_energy();
+      // One volume for both columns (for the fluid it takes a neighbour search).
       row.total_volume = simulation.total_volume();
+      row.mean_density = total_mass / row.total_volume;
+      row.kinetic_energy = simulation.kinetic_energy();
       row.momentum = simulation.linear_momentum();
       row.fluid = report.fluid;
       if (indicators) row.indicators = indicators->measure(simulation, frame_steps, frame_dt, frame_dt_over_stable);
@@ -333,7 +336,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       if (scene.time.automatic) {
         // Sub-steps at the stable limit (re-estimated before each), so frames keep their time.
         const double frame_time = scene.time.automatic_frame_time();
-        const double stable = simulation.stable_time_step();
+        const double stable = indicators ? simulation.stable_time_step() : 0.0;
         simulation.advance(frame_time, frame_time / scene.time.steps_per_frame);
         // The frame's mean sub-step against the limit at its start (advance() keeps every
         // sub-step within the limit re-estimated before it).
@@ -341,7 +344,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         if (stable > 0.0 && taken > 0) frame_dt_over_stable = frame_time / static_cast<double>(taken) / stable;
       } else {
         for (int s = 0; s < scene.time.steps_per_frame; ++s) {
-          const double stable = simulation.stable_time_step();
+          const double stable = indicators ? simulation.stable_time_step() : 0.0;
           if (stable > 0.0) frame_dt_over_stable = std::max(frame_dt_over_stable, scene.time.dt / stable);
           simulation.step(scene.time.dt);
         }

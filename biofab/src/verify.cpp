@@ -112,6 +112,22 @@ PatchSetError patch_error(const Vectors& points, double volume, int threads) {
   return result;
 }
 
+// A level's row of convergence.csv, with the relative error |measured - reference| / |reference|.
+VerifyLevel level_result(int level, std::size_t particles, double spacing, double dt, std::size_t steps,
+                         double seconds, double reference, double measured) {
+  VerifyLevel result;
+  result.level = level;
+  result.particles = particles;
+  result.spacing = spacing;
+  result.dt = dt;
+  result.steps = steps;
+  result.seconds = seconds;
+  result.reference = reference;
+  result.measured = measured;
+  result.error = std::abs(measured - reference) / std::abs(reference);
+  return result;
+}
+
 VerifyLevel patch_level(int level, int threads) {
   static const std::size_t counts[] = {250, 1000, 4000, 16000, 64000};
   const std::size_t count = counts[level];
@@ -347,15 +363,9 @@ VerifyLevel tension_level(int level, int threads) {
   const TensionMeasure on = tension_measure(across[level], tension_volume_constant, 0.0, threads);
   const TensionMeasure jittered = tension_measure(across[level], 0.0, 0.25, threads);
   const TensionMeasure kernel = tension_measure(across[level], 0.0, 0.0, threads, RestVolumes::Kernel);
-  VerifyLevel result;
-  result.level = level;
-  result.particles = static_cast<std::size_t>(2 * across[level] * across[level] * across[level]);
-  result.spacing = 1.0 / across[level];
-  result.steps = off.evaluations;
-  result.seconds = seconds;
-  result.reference = tension_young;
-  result.measured = off.young_modulus;
-  result.error = std::abs(off.young_modulus - tension_young) / tension_young;
+  VerifyLevel result =
+      level_result(level, static_cast<std::size_t>(2 * across[level] * across[level] * across[level]),
+                   1.0 / across[level], 0.0, off.evaluations, seconds, tension_young, off.young_modulus);
   const double nu_error = std::abs(off.poisson_ratio - tension_poisson) / tension_poisson;
   result.details = "nu " + format("%.4f", off.poisson_ratio) + " (error " + format("%.2f", 100.0 * nu_error) +
                    " %); with volume term: E " + format("%.4f", on.young_modulus) + ", nu " +
@@ -420,15 +430,8 @@ VerifyLevel cantilever_level(int level, int threads) {
   const double length = cantilever_length;
   const double reference =
       load * tip * tip * (6.0 * length * length - 4.0 * length * tip + tip * tip) / (24.0 * cantilever_young * inertia);
-  VerifyLevel result;
-  result.level = level;
-  result.particles = count;
-  result.spacing = spacing;
-  result.steps = solver.evaluations();
-  result.seconds = seconds_since(start);
-  result.reference = reference;
-  result.measured = deflection;
-  result.error = std::abs(deflection - reference) / reference;
+  VerifyLevel result =
+      level_result(level, count, spacing, 0.0, solver.evaluations(), seconds_since(start), reference, deflection);
   result.details = "q L^4 / (8 E I) = " + format("%.6g", load * std::pow(length, 4) / (8.0 * cantilever_young * inertia)) +
                    ", measured / Euler-Bernoulli " + format("%.4f", deflection / reference);
   return result;
@@ -622,16 +625,8 @@ VerifyLevel torsion_level(int level, int threads) {
   const TorsionMeasure jittered = torsion_measure(count, 0.25, 0.0, period, threads);
   const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads);
   const TorsionMeasure sampled = torsion_measure(count, 0.0, 0.0, period, threads, 3.0, false, RestVolumes::Sampled);
-  VerifyLevel result;
-  result.level = level;
-  result.particles = count;
-  result.spacing = particle_spacing(radius, count);
-  result.dt = plain.dt;
-  result.steps = plain.steps;
-  result.seconds = seconds;
-  result.reference = period;
-  result.measured = plain.period;
-  result.error = std::abs(plain.period - period) / period;
+  VerifyLevel result = level_result(level, count, particle_spacing(radius, count), plain.dt, plain.steps, seconds,
+                                    period, plain.period);
   auto relative = [&](double value) { return format("%.2f", 100.0 * std::abs(value - period) / period) + " %"; };
   result.details = std::to_string(plain.crossings) + " zero crossings, omega a / c_s " +
                    format("%.4f", 2.0 * pi * radius / (plain.period * shear_speed)) +
@@ -766,16 +761,8 @@ VerifyLevel hydrostatic_level(int level, int threads) {
     mean_p += pressures[a] / static_cast<double>(heights.size());
   }
   const double reference = material.density * hydrostatic_gravity;
-  VerifyLevel result;
-  result.level = level;
-  result.particles = points.size();
-  result.spacing = spacing;
-  result.dt = dt;
-  result.steps = steps;
-  result.seconds = seconds_since(start);
-  result.reference = reference;
-  result.measured = -slope;
-  result.error = std::abs(-slope - reference) / reference;
+  VerifyLevel result =
+      level_result(level, points.size(), spacing, dt, steps, seconds_since(start), reference, -slope);
   result.details = std::to_string(heights.size()) + " fluid particles fitted, p at the lid y = 1: " +
                    format("%.4f", mean_p + slope * (1.0 - mean_y)) + ", largest fluid speed " + format("%.2e", fastest);
   return result;
@@ -802,16 +789,8 @@ VerifyLevel modes_level(int level, int threads) {
   const TorsionMeasure plain = torsion_measure(count, 0.25, 0.0, period, threads, modes_periods, true);
   const double seconds = seconds_since(start);
   const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads, modes_periods, true);
-  VerifyLevel result;
-  result.level = level;
-  result.particles = count;
-  result.spacing = particle_spacing(radius, count);
-  result.dt = plain.dt;
-  result.steps = plain.steps;
-  result.seconds = seconds;
-  result.reference = 1.0;
-  result.measured = plain.last_amplitude / plain.first_amplitude;
-  result.error = std::abs(1.0 - result.measured);
+  VerifyLevel result = level_result(level, count, particle_spacing(radius, count), plain.dt, plain.steps, seconds,
+                                    1.0, plain.last_amplitude / plain.first_amplitude);
   result.details = "non-affine fraction of the mode " + format("%.4f", plain.initial_non_affine) + ", first period " +
                    format("%.4f", plain.first_non_affine) + ", last period " +
                    format("%.4f", plain.last_non_affine) + "; with hourglass control 0.1: amplitude ratio " +
@@ -878,16 +857,8 @@ VerifyLevel coalescence_level(int level, int threads) {
   const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(second_moment).eigenvalues();
   const double gyration = std::sqrt(5.0 / 3.0 * second_moment.trace());
   const double reference = std::cbrt(2.0) * radius;
-  VerifyLevel result;
-  result.level = level;
-  result.particles = state.size();
-  result.spacing = spacing;
-  result.dt = simulation.time() / static_cast<double>(steps);
-  result.steps = steps;
-  result.seconds = seconds_since(start);
-  result.reference = reference;
-  result.measured = std::cbrt(3.0 * merged_volume / (4.0 * pi));
-  result.error = std::abs(result.measured - reference) / reference;
+  VerifyLevel result = level_result(level, state.size(), spacing, simulation.time() / static_cast<double>(steps), steps,
+                                    seconds_since(start), reference, std::cbrt(3.0 * merged_volume / (4.0 * pi)));
   result.details = "volume " + format("%.4f", merged_volume) + " (2 x 4/3 pi a^3 = " + format("%.4f", 2.0 * volume) +
                    "), radius of gyration " + format("%.4f", gyration) + ", moment ratio " +
                    format("%.3f", moments(0) / moments(2)) + ", centre distance " +

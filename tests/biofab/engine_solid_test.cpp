@@ -14,14 +14,8 @@
 namespace biofab {
 namespace {
 
+using testing::block_system;
 using testing::jittered_block;
-
-ParticleSystem block_system(int nx, int ny, int nz, const Material& material, unsigned seed) {
-  ParticleSystem particles;
-  const auto points = jittered_block(nx, ny, nz, 1.0, 0.2, seed);
-  particles.add_spheroid(points, material, static_cast<double>(points.size()));
-  return particles;
-}
 
 EngineSettings quiet_settings() {
   EngineSettings settings;

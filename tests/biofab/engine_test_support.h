@@ -48,6 +48,14 @@ inline std::vector<Eigen::Vector3d> jittered_sphere(const Eigen::Vector3d& centr
   return points;
 }
 
+// One spheroid of jittered_block(nx, ny, nz, 1, 0.2, seed), each particle of volume 1.
+inline ParticleSystem block_system(int nx, int ny, int nz, const Material& material, unsigned seed) {
+  ParticleSystem particles;
+  const std::vector<Eigen::Vector3d> points = jittered_block(nx, ny, nz, 1.0, 0.2, seed);
+  particles.add_spheroid(points, material, static_cast<double>(points.size()));
+  return particles;
+}
+
 inline double sphere_volume(double radius) { return 4.0 / 3.0 * 3.14159265358979323846 * radius * radius * radius; }
 
 }  // namespace biofab::testing

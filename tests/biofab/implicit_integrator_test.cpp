@@ -20,14 +20,10 @@
 namespace biofab {
 namespace {
 
-using testing::jittered_block;
 using Vectors = std::vector<Eigen::Vector3d>;
 
 ParticleSystem block(int side, const Material& material, unsigned seed) {
-  ParticleSystem particles;
-  const Vectors points = jittered_block(side, side, side, 1.0, 0.2, seed);
-  particles.add_spheroid(points, material, static_cast<double>(points.size()));
-  return particles;
+  return testing::block_system(side, side, side, material, seed);
 }
 
 // Thesis material (YM 3, PR 0.45, VolC 1.4) made a thousand times stiffer and nearly
