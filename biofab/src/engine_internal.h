@@ -104,9 +104,11 @@ NeighbourTable find_pairs(const Vectors& positions, double radius, int threads);
 // Fluid terms of Müller et al. 2003 with pair support radius (h_i + h_j) / 2.
 void fluid_densities(const ParticleSystem& particles, const std::vector<double>& support_radii,
                      const NeighbourTable& pairs, int threads, std::vector<double>& densities);
+// gradient_correction: the kernel gradient correction of Bonet & Lok 1999 on the pressure
+// force (EngineSettings::gradient_correction).
 void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>& support_radii,
                       const NeighbourTable& pairs, const std::vector<double>& densities,
-                      int threads, Vectors& forces);
+                      bool gradient_correction, int threads, Vectors& forces);
 
 // Lennard-Jones between particles of different spheroids (capped, shifted, cut off).
 double lennard_jones_potential(const LennardJones& parameters, double r);

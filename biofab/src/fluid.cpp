@@ -2,14 +2,24 @@
 // state p = k (rho - rho0), the symmetric pressure force with the spiky gradient (eq. 4.6)
 // and viscosity with the Laplacian of the viscosity kernel (eq. 4.8). Each pair uses the
 // support radius (h_i + h_j) / 2, so both terms are antisymmetric in i and j and conserve
-// linear momentum.
+// linear momentum. With the kernel gradient correction of Bonet & Lok 1999 the pressure
+// force uses L_i grad W_ij, L_i = (sum_j V_j grad W_ij (x_j - x_i)^T)^-1 (V_j = m_j / rho_j),
+// which makes the SPH gradient of a linear pressure field exact; the pair term
+// -m_i m_j (p_i / rho_i^2 L_i + p_j / rho_j^2 L_j) grad W_ij stays antisymmetric.
 #include "engine_internal.h"
 
 #include "biofab/kernels.h"
 
+#include <Eigen/LU>
+
 #include <cstdint>
 
 namespace biofab::detail {
+
+namespace {
+// det(M) below this fraction of (tr M / 3)^3: the neighbours are (nearly) coplanar.
+constexpr double correction_determinant_floor = 1e-3;
+}  // namespace
 
 void fluid_densities(const ParticleSystem& particles, const std::vector<double>& support_radii,
                      const NeighbourTable& pairs, int threads, std::vector<double>& densities) {
@@ -29,9 +39,39 @@ void fluid_densities(const ParticleSystem& particles, const std::vector<double>&
   }
 }
 
+std::vector<Eigen::Matrix3d> gradient_corrections(const ParticleSystem& particles,
+                                                  const std::vector<double>& support_radii,
+                                                  const NeighbourTable& pairs,
+                                                  const std::vector<double>& densities, int threads) {
+  const auto n = static_cast<std::int64_t>(particles.size());
+  std::vector<Eigen::Matrix3d> corrections(particles.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    const Eigen::Vector3d& xi = particles.positions[i];
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+    for (Index slot = pairs.offsets[i]; slot < pairs.offsets[i + 1]; ++slot) {
+      const Index j = pairs.indices[slot];
+      const double h = 0.5 * (support_radii[i] + support_radii[j]);
+      const Eigen::Vector3d offset = xi - particles.positions[j];
+      // grad W_ij (x_j - x_i)^T = |W'| / r offset offset^T: symmetric, positive semi-definite.
+      moment -= (particles.masses[j] / densities[j]) * spiky_gradient(offset, h) * offset.transpose();
+    }
+    // A particle whose neighbours do not span three dimensions (a few isolated ones) keeps
+    // the plain gradient.
+    const double scale = moment.trace() / 3.0;
+    Eigen::Matrix3d inverse = Eigen::Matrix3d::Identity();
+    if (scale > 0.0 && moment.determinant() > correction_determinant_floor * scale * scale * scale) {
+      inverse = moment.inverse();
+    }
+    corrections[i] = inverse;
+  }
+  return corrections;
+}
+
 void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>& support_radii,
-                      const NeighbourTable& pairs, const std::vector<double>& densities, int threads,
-                      Vectors& forces) {
+                      const NeighbourTable& pairs, const std::vector<double>& densities,
+                      bool gradient_correction, int threads, Vectors& forces) {
   const std::size_t count = particles.size();
   std::vector<double> pressure_over_density2(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -39,6 +79,8 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
     const double pressure = material.stiffness * (densities[i] - material.rest_density);
     pressure_over_density2[i] = pressure / (densities[i] * densities[i]);
   }
+  std::vector<Eigen::Matrix3d> corrections;
+  if (gradient_correction) corrections = gradient_corrections(particles, support_radii, pairs, densities, threads);
   const auto n = static_cast<std::int64_t>(count);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < n; ++p) {
@@ -56,8 +98,13 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
       if (r >= h) continue;
       const double mj = particles.masses[j];
       // m_i * (-grad p / rho)_i, eq. 4.6.
-      pressure_force -= (mi * mj * (pressure_over_density2[i] + pressure_over_density2[j])) *
-                        spiky_gradient(offset, h);
+      const Eigen::Vector3d gradient = spiky_gradient(offset, h);
+      if (gradient_correction) {
+        pressure_force -= (mi * mj) * (pressure_over_density2[i] * (corrections[i] * gradient) +
+                                       pressure_over_density2[j] * (corrections[j] * gradient));
+      } else {
+        pressure_force -= (mi * mj * (pressure_over_density2[i] + pressure_over_density2[j])) * gradient;
+      }
       // m_i * (mu / rho_i) laplacian v, eq. 4.8, with the pair viscosity (mu_i + mu_j) / 2.
       const double viscosity = 0.5 * (viscosity_i + particles.materials[particles.spheroid[j]].viscosity);
       viscous_force += (viscosity * mi * mj / (densities[i] * densities[j]) * viscosity_laplacian(r, h)) *

@@ -314,7 +314,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   if (root.contains("engine")) {
     // Numerical choices of the engine; the defaults are the thesis' scheme.
     const Json& object = root["engine"];
-    reader.check_keys(object, "engine", {"integrator", "newton_iterations", "hourglass_control", "rest_volumes"});
+    reader.check_keys(object, "engine",
+                      {"integrator", "newton_iterations", "hourglass_control", "rest_volumes", "gradient_correction"});
     auto choice = [&](const char* key, const std::vector<std::string>& names) -> std::size_t {
       const Json& value = object[key];
       const std::string name = value.is_string() ? value.get<std::string>() : std::string();
@@ -335,6 +336,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       const std::size_t k = choice("rest_volumes", {"kernel", "normalised", "sampled"});
       scene.engine.rest_volumes = k == 0 ? RestVolumes::Kernel : k == 1 ? RestVolumes::Normalised : RestVolumes::Sampled;
     }
+    if (object.contains("gradient_correction"))
+      scene.engine.gradient_correction = reader.boolean(object["gradient_correction"], "engine.gradient_correction");
   }
   if (root.contains("material")) read_material(reader, root["material"], "material", scene.material);
 

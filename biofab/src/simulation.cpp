@@ -389,7 +389,8 @@ void Simulation::step(double dt) {
         fail("pressure", i, pressure, s.steps, s.time, lower_the_step);
       }
     }
-    detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.threads, s.forces);
+    detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.settings.gradient_correction,
+                             s.threads, s.forces);
     s.seconds[Fluid] += std::chrono::duration<double>(Clock::now() - start).count();
   }
   auto start = Clock::now();

@@ -639,47 +639,96 @@ VerifyLevel torsion_level(int level, int threads) {
 
 
 // ---------------------------------------------------------------------------------------
-// hydrostatic: a fluid column (Model::Fluid) of height H = 1 and cross section 1/2 x 1/2 on
-// a regular lattice (n layers, spacing s = 1 / n) filling a closed box of fixed boundary
-// particles ("dynamic boundary particles", Crespo et al. 2007): the lattice points within
-// three spacings of the fluid, in the same spheroid, whose positions and velocities are
-// reset to rest after every step, so that they enter the density and pressure sums like
-// fluid particles. The fluid particles move vertically only (their horizontal coordinates
-// and velocities are reset as well): the hydrostatic state is a vertical compression, and
-// unconstrained the lattice does not come to rest (it rearranges under the load). The
-// rest density is 0.95 of the mass density, so the fluid is in compression everywhere
-// (p about 5 rho g H): at p < 0 the SPH lattice is tensile-unstable (Swegle et al. 1995),
-// and a free surface would add the tension of its truncated kernel sums. Elastic and
-// volume terms are off (E = 1e-4, k_v = 0), so the measured pressure is the equation of
-// state p_i = k (rho_i - rho0) alone. The column settles under gravity g = 1 with damping
-// 0.5 for 2 time units (overdamped: the slowest acoustic mode decays as exp(-14 t)); p is
-// fitted linearly in the height over the fluid particles at least one support radius from
-// the floor and the lid. Reference: the hydrostatic gradient dp/dy = -rho g of
-// p = p_top + rho g (H - y), rho = fluid mass / box volume = 1
-// (g H / k = 0.01, so the compressibility changes it by 0.5 % at most). The support radius
-// is the 33rd neighbour distance (2 s on the lattice, 27 particles in the support). At
-// equilibrium the SPH pressure force balances the weight, so on a lattice the gradient of
-// the equation-of-state pressure is rho g times sum_j W_ij s^3 / sum_j |W'_ij| x_ij^2 /
-// r_ij s^3 (lattice sums of poly6 and the spiky gradient): 1.056 with 33 neighbours, 1.114
-// with 27, 1.58 with the thesis' 15 and 1.0089 with 93 (2 sqrt 2 s), where the lattice
-// does not stay at rest (it drifts away from it exponentially even without gravity). This
-// factor depends on the neighbour count, not on the resolution. Even constrained to
-// vertical motion the 33-neighbour lattice keeps drifting slowly under the load (the
-// gradient after 6 time units differs from that after 2), so the column is not fully at
-// rest when it is measured.
+// hydrostatic: a fluid column (Model::Fluid) of height H = 1 and cross section 1/2 x 1/2,
+// sampled on a regular lattice (n layers, spacing s = 1 / n), filling a closed box of fixed
+// boundary particles ("dynamic boundary particles", Crespo et al. 2007): the lattice points
+// within three spacings of the fluid, in the same spheroid, whose positions and velocities
+// are reset to rest after every step, so that they enter the density and pressure sums like
+// fluid particles. The rest density is 0.95 of the mass density, so the fluid is in
+// compression everywhere (p about 5 rho g H): at p < 0 the SPH fluid is tensile-unstable
+// (Swegle et al. 1995), and a free surface would add the tension of its truncated kernel
+// sums. Elastic and volume terms are off (E = 1e-4, k_v = 0), so the measured pressure is
+// the equation of state p_i = k (rho_i - rho0) alone. The pressure force uses the kernel
+// gradient correction (EngineSettings::gradient_correction) and 50 neighbours per support.
+// Under the load the lattice rearranges (a compressed simple cubic SPH lattice is not
+// stable); the column settles under gravity g = 1 with damping 0.5 for 10 time units, and p
+// is fitted linearly in the height over the fluid particles at least one support radius from
+// the floor and the lid, the slope averaged over the last 3 time units (every 0.1). Reference:
+// the hydrostatic gradient dp/dy = -rho g of p = p_top + rho g (H - y), rho = fluid mass /
+// box volume = 1 (g H / k = 0.01, so the compressibility changes it by 0.5 % at most).
+// Without the correction, at equilibrium on a lattice the gradient of the equation-of-state
+// pressure is rho g times sum_j W_ij s^3 / sum_j |W'_ij| x_ij^2 / r_ij s^3 (lattice sums of
+// poly6 and the spiky gradient), a bias that depends on the neighbour count, not on the
+// resolution; plain_lattice_bias() computes it.
 
 constexpr double hydrostatic_gravity = 1.0;
 constexpr double hydrostatic_stiffness = 100.0;
 constexpr double hydrostatic_viscosity = 0.01;
 constexpr double hydrostatic_damping = 0.5;
 constexpr int hydrostatic_wall_layers = 3;
-
-constexpr int hydrostatic_neighbours = 33;
-constexpr double hydrostatic_duration = 2.0;
+constexpr int hydrostatic_neighbours = 50;
+constexpr double hydrostatic_duration = 10.0;
+constexpr double hydrostatic_averaged = 3.0;  // the last time units, averaged
+constexpr double hydrostatic_sample_interval = 0.1;
 constexpr double hydrostatic_rest_density = 0.95;
 
+// The plain SPH pressure gradient over rho g on a regular lattice of spacing 1 with support
+// radius h: sum_j W_poly6(r_ij) / sum_j |W'_spiky(r_ij)| x_ij^2 / r_ij.
+double plain_lattice_bias(double h) {
+  const int reach = static_cast<int>(std::ceil(h));
+  double density = 0.0, gradient = 0.0;
+  for (int i = -reach; i <= reach; ++i)
+    for (int j = -reach; j <= reach; ++j)
+      for (int k = -reach; k <= reach; ++k) {
+        const Eigen::Vector3d offset(i, j, k);
+        density += poly6(offset.squaredNorm(), h);
+        gradient -= spiky_gradient(offset, h).x() * offset.x();
+      }
+  return density / gradient;
+}
+
+// The pressure and height samples of one state: fluid particles at least `margin` from the
+// floor and the top fluid particle.
+struct ColumnFit {
+  double slope = 0.0;
+  double lid_pressure = 0.0;
+  std::size_t fitted = 0;
+  double fastest = 0.0;
+};
+
+ColumnFit fit_column(const Simulation& simulation, const std::vector<char>& wall, double margin,
+                     double stiffness, double rest_density) {
+  const Vectors& positions = simulation.particles().positions;
+  const Vectors& velocities = simulation.particles().velocities;
+  const std::vector<double> densities = simulation.particle_densities();
+  ColumnFit fit;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < positions.size(); ++a) {
+    if (wall[a]) continue;
+    top = std::max(top, positions[a].y());
+    fit.fastest = std::max(fit.fastest, velocities[a].norm());
+  }
+  std::vector<double> heights, pressures;
+  for (std::size_t a = 0; a < positions.size(); ++a) {
+    if (wall[a]) continue;
+    const double y = positions[a].y();
+    if (y < margin || y > top - margin) continue;
+    heights.push_back(y);
+    pressures.push_back(stiffness * (densities[a] - rest_density));
+  }
+  fit.slope = fitted_slope(heights, pressures);
+  double mean_y = 0.0, mean_p = 0.0;
+  for (std::size_t a = 0; a < heights.size(); ++a) {
+    mean_y += heights[a] / static_cast<double>(heights.size());
+    mean_p += pressures[a] / static_cast<double>(heights.size());
+  }
+  fit.lid_pressure = mean_p + fit.slope * (1.0 - mean_y);
+  fit.fitted = heights.size();
+  return fit;
+}
+
 VerifyLevel hydrostatic_level(int level, int threads) {
-  static const int layers[] = {12, 14, 16, 20, 24};
+  static const int layers[] = {8, 10, 12, 14, 16};
   const int n = layers[level];
   const double spacing = 1.0 / n;
   const int width = n / 2, walls = hydrostatic_wall_layers;
@@ -698,7 +747,6 @@ VerifyLevel hydrostatic_level(int level, int threads) {
         if (is_wall && outside.norm() > walls * spacing) continue;
         points.push_back(point);
         wall.push_back(is_wall ? 1 : 0);
-
       }
   const Clock::time_point start = Clock::now();
   Material material = elastic_material(1e-4, 0.0, 0.0);
@@ -713,58 +761,46 @@ VerifyLevel hydrostatic_level(int level, int threads) {
   settings.neighbours = hydrostatic_neighbours;
   settings.gravity = Eigen::Vector3d(0.0, -hydrostatic_gravity, 0.0);
   settings.medium.damping = hydrostatic_damping;
+  settings.gradient_correction = true;
   Simulation simulation(std::move(particles), settings);
   const double dt = simulation.stable_time_step();
   const auto steps = static_cast<std::size_t>(std::ceil(hydrostatic_duration / dt));
+  const auto sample_every = static_cast<std::size_t>(std::max(1.0, std::round(hydrostatic_sample_interval / dt)));
+  const auto averaged_from = static_cast<std::size_t>((hydrostatic_duration - hydrostatic_averaged) / dt);
+  double largest_support = 0.0;
+  for (std::size_t a = 0; a < points.size(); ++a)
+    if (!wall[a] && points[a].y() < 0.5) largest_support = std::max(largest_support, simulation.support_radii()[a]);
   Vectors positions, velocities;
+  double slope_sum = 0.0, lid_sum = 0.0, fastest = 0.0;
+  std::size_t samples = 0, fitted = 0;
   for (std::size_t step = 0; step < steps; ++step) {
     simulation.step(dt);
     positions = simulation.particles().positions;
     velocities = simulation.particles().velocities;
     for (std::size_t a = 0; a < points.size(); ++a) {
-      if (wall[a]) {
-        positions[a] = points[a];
-        velocities[a].setZero();
-      } else {
-        // Fluid particles move vertically only (the hydrostatic state is a vertical
-        // compression): the lattice cannot buckle or shear into another packing.
-        positions[a].x() = points[a].x();
-        positions[a].z() = points[a].z();
-        velocities[a].x() = velocities[a].z() = 0.0;
-      }
+      if (!wall[a]) continue;
+      positions[a] = points[a];
+      velocities[a].setZero();
     }
     simulation.set_positions(positions);
     simulation.set_velocities(velocities);
-  }
-  const std::vector<double> densities = simulation.particle_densities();
-  const std::vector<double>& support = simulation.support_radii();
-  double top = -std::numeric_limits<double>::infinity(), fastest = 0.0, largest_support = 0.0;
-  for (std::size_t a = 0; a < points.size(); ++a) {
-    if (wall[a]) continue;
-    top = std::max(top, positions[a].y());
-    fastest = std::max(fastest, velocities[a].norm());
-  }
-  for (std::size_t a = 0; a < points.size(); ++a)
-    if (!wall[a] && points[a].y() < 0.5) largest_support = std::max(largest_support, support[a]);
-  std::vector<double> heights, pressures;
-  for (std::size_t a = 0; a < points.size(); ++a) {
-    if (wall[a]) continue;
-    const double y = positions[a].y();
-    if (y < largest_support || y > top - largest_support) continue;
-    heights.push_back(y);
-    pressures.push_back(material.stiffness * (densities[a] - material.rest_density));
-  }
-  const double slope = fitted_slope(heights, pressures);
-  double mean_y = 0.0, mean_p = 0.0;
-  for (std::size_t a = 0; a < heights.size(); ++a) {
-    mean_y += heights[a] / static_cast<double>(heights.size());
-    mean_p += pressures[a] / static_cast<double>(heights.size());
+    if (step + 1 >= averaged_from && (steps - 1 - step) % sample_every == 0) {
+      const ColumnFit fit =
+          fit_column(simulation, wall, largest_support, material.stiffness, material.rest_density);
+      slope_sum += fit.slope;
+      lid_sum += fit.lid_pressure;
+      fastest = std::max(fastest, fit.fastest);
+      fitted = fit.fitted;
+      ++samples;
+    }
   }
   const double reference = material.density * hydrostatic_gravity;
+  const double slope = slope_sum / static_cast<double>(samples);
   VerifyLevel result =
       level_result(level, points.size(), spacing, dt, steps, seconds_since(start), reference, -slope);
-  result.details = std::to_string(heights.size()) + " fluid particles fitted, p at the lid y = 1: " +
-                   format("%.4f", mean_p + slope * (1.0 - mean_y)) + ", largest fluid speed " + format("%.2e", fastest);
+  result.details = std::to_string(fitted) + " fluid particles fitted, " + std::to_string(samples) +
+                   " states averaged, p at the lid y = 1: " + format("%.4f", lid_sum / static_cast<double>(samples)) +
+                   ", largest fluid speed over them " + format("%.2e", fastest);
   return result;
 }
 
@@ -880,7 +916,7 @@ std::string verification_problem_help() {
          "        cantilever  tip deflection of a clamped 1 x 1 x 10 beam under its own weight\n"
          "                    against Euler-Bernoulli q L^4 / (8 E I)\n"
          "        hydrostatic pressure gradient of a fluid column settled in a closed box of\n"
-         "                    boundary particles against rho g\n"
+         "                    boundary particles against rho g (gradient correction on)\n"
          "        coalescence two touching fluid drops merged by the attraction: radius of the\n"
          "                    sphere of the merged volume against 2^(1/3) a, and their shape\n"
          "        modes       zero-energy modes: torsion amplitude of a jittered sphere after\n"
@@ -959,11 +995,14 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
                            "): " + verdict(finest.error < 0.05));
   } else if (problem == "hydrostatic") {
     result.notes.push_back("k = 100, rho0 = 0.95, rho = 1, viscosity 0.01, E = 1e-4, k_v = 0, g = 1, damping 0.5, "
-                           "neighbours 33, fluid moving vertically only, settled for 2 time units; measured p = k (rho_i - rho0)");
-    result.notes.push_back("SPH lattice sums predict -dp/dy = 1.056 rho g at this support radius (2 s) at any "
-                           "resolution: the error does not fall with resolution at a fixed neighbour count");
-    result.notes.push_back("the lattice does not come fully to rest (largest fluid speed in the details): the "
-                           "gradient also depends on the settling time");
+                           "neighbours 50, gradient correction on, settled for 10 time units, the gradient averaged "
+                           "over the last 3; measured p = k (rho_i - rho0)");
+    result.notes.push_back("without the gradient correction, SPH lattice sums give -dp/dy = " +
+                           format("%.4f", plain_lattice_bias(2.0)) + " rho g at h = 2 s (the 33rd neighbour) and " +
+                           format("%.4f", plain_lattice_bias(std::sqrt(5.0))) +
+                           " at h = sqrt(5) s (the 50th, this problem's) at any resolution");
+    result.notes.push_back("the column rearranges from the lattice as it settles: the error is that of a disordered "
+                           "packing and does not fall steadily with resolution");
     result.notes.push_back("target: within 2 % (finest level: error " + percent(finest.error) +
                            "): " + verdict(finest.error < 0.02));
   } else if (problem == "coalescence") {

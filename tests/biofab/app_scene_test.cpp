@@ -180,14 +180,17 @@ TEST(AppScene, EngineChoices) {
   EXPECT_EQ(defaults.engine.integrator, biofab::Integrator::Explicit);  // the thesis' scheme
   EXPECT_EQ(defaults.engine.rest_volumes, biofab::RestVolumes::Kernel);
   EXPECT_EQ(defaults.engine.hourglass_control, 0.0);
+  EXPECT_FALSE(defaults.engine.gradient_correction);
   const biofab::Scene scene = biofab::parse_scene(
       with(R"("engine": {"integrator": "implicit", "newton_iterations": 3, "hourglass_control": 0.1,
-                         "rest_volumes": "sampled"})"),
+                         "rest_volumes": "sampled", "gradient_correction": true})"),
       "scene.json");
   EXPECT_EQ(scene.engine.integrator, biofab::Integrator::Implicit);
   EXPECT_EQ(scene.engine.newton_iterations, 3);
   EXPECT_EQ(scene.engine.hourglass_control, 0.1);
   EXPECT_EQ(scene.engine.rest_volumes, biofab::RestVolumes::Sampled);
+  EXPECT_TRUE(scene.engine.gradient_correction);
+  expect_error(with(R"("engine": {"gradient_correction": 1})"), "engine.gradient_correction", "true or false");
   expect_error(with(R"("engine": {"integrator": "rk4"})"), "engine.integrator", "\"implicit\"");
   expect_error(with(R"("engine": {"newton_iterations": 0})"), "engine.newton_iterations", ">= 1");
   expect_error(with(R"("engine": {"hourglass_control": -1})"), "engine.hourglass_control", ">= 0");

@@ -348,5 +348,68 @@ TEST(EngineIntegration, StableStepKeepsAStiffBodyBounded) {
   EXPECT_LT(simulation.kinetic_energy() + simulation.potential_energy(), 1.5 * energy);
 }
 
+
+// A regular lattice of fluid particles whose masses grow linearly in y has a linear pressure
+// in its interior. The acceleration of the centre particle from rest is -(dp/dy) / rho_i;
+// the plain spiky gradient misses it by the lattice sum (0.956 at h = 2 s, 33 neighbours),
+// the kernel gradient correction (Bonet & Lok 1999) finds it to second order in the slope.
+TEST(EngineInteractions, GradientCorrectionMakesALinearPressureGradientExact) {
+  constexpr int side = 11, centre = side / 2;
+  constexpr double slope = 0.01;
+  Material material;
+  material.young_modulus = 1e-4;  // the equation of state alone
+  material.poisson_ratio = 0.0;
+  material.volume_constant = 0.0;
+  material.stiffness = 1.0;
+  material.rest_density = 0.5;
+  material.viscosity = 0.0;
+  const std::vector<Eigen::Vector3d> points = jittered_block(side, side, side, 1.0, 0.0, 1);
+  auto index = [](int i, int j, int k) { return static_cast<std::size_t>((i * side + j) * side + k); };
+  double relative_error[2] = {0.0, 0.0};
+  for (int corrected = 0; corrected < 2; ++corrected) {
+    ParticleSystem particles;
+    particles.add_spheroid(points, material, static_cast<double>(points.size()));
+    for (std::size_t a = 0; a < points.size(); ++a) particles.masses[a] = 1.0 + slope * (points[a].y() - centre);
+    EngineSettings settings;
+    settings.model = Model::Fluid;
+    settings.neighbours = 33;
+    settings.medium.damping = 0.0;
+    settings.gradient_correction = corrected == 1;
+    settings.threads = 1;
+    Simulation simulation(particles, settings);
+    const std::vector<double> densities = simulation.particle_densities();
+    auto pressure = [&](std::size_t a) { return material.stiffness * (densities[a] - material.rest_density); };
+    const std::size_t middle = index(centre, centre, centre);
+    const double gradient = 0.5 * (pressure(index(centre, centre + 1, centre)) - pressure(index(centre, centre - 1, centre)));
+    ASSERT_GT(gradient, 0.0);
+    const double dt = 1e-3;
+    simulation.step(dt);
+    const Eigen::Vector3d acceleration = simulation.particles().velocities[middle] / dt;
+    const double expected = -gradient / densities[middle];
+    relative_error[corrected] = std::abs(acceleration.y() - expected) / std::abs(expected);
+    EXPECT_LT(std::hypot(acceleration.x(), acceleration.z()), 1e-9 * std::abs(expected));
+  }
+  EXPECT_GT(relative_error[0], 0.03);  // the plain lattice-sum bias, 1 - 0.956
+  EXPECT_LT(relative_error[0], 0.06);
+  EXPECT_LT(relative_error[1], 1e-3);
+}
+
+// The corrected pressure pair term stays antisymmetric: momentum is conserved on a
+// disordered fluid as without the correction.
+TEST(EngineInteractions, GradientCorrectedFluidConservesLinearMomentum) {
+  Material material;
+  material.rest_density = 1.3;
+  ParticleSystem particles = two_spheroids(2.0, 0.3, material);
+  randomise_velocities(particles, 0.3, 33);
+  EngineSettings settings = all_interactions(Model::Fluid);
+  settings.gradient_correction = true;
+  Simulation simulation(particles, settings);
+  const Eigen::Vector3d linear = simulation.linear_momentum();
+  double scale = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) scale += particles.masses[i] * particles.velocities[i].norm();
+  for (int k = 0; k < 50; ++k) simulation.step(0.01);
+  EXPECT_LT((simulation.linear_momentum() - linear).norm(), 1e-10 * scale);
+}
+
 }  // namespace
 }  // namespace biofab
