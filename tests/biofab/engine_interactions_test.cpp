@@ -129,17 +129,22 @@ TEST(EngineInteractions, FreeBodyConservesMomentum) {
   EXPECT_LT((simulation.angular_momentum() - angular).norm(), 1e-10 * angular_scale);
 }
 
+// With and without the kernel gradient correction: its pressure pair term stays antisymmetric.
 TEST(EngineInteractions, FluidConservesLinearMomentum) {
   Material material;
   material.rest_density = 1.3;
   ParticleSystem particles = two_spheroids(2.0, 0.3, material);
   randomise_velocities(particles, 0.3, 32);
-  Simulation simulation(particles, all_interactions(Model::Fluid));
-  const Eigen::Vector3d linear = simulation.linear_momentum();
   double scale = 0.0;
   for (std::size_t i = 0; i < particles.size(); ++i) scale += particles.masses[i] * particles.velocities[i].norm();
-  for (int k = 0; k < 50; ++k) simulation.step(0.01);
-  EXPECT_LT((simulation.linear_momentum() - linear).norm(), 1e-10 * scale);
+  for (bool corrected : {false, true}) {
+    EngineSettings settings = all_interactions(Model::Fluid);
+    settings.gradient_correction = corrected;
+    Simulation simulation(particles, settings);
+    const Eigen::Vector3d linear = simulation.linear_momentum();
+    for (int k = 0; k < 50; ++k) simulation.step(0.01);
+    EXPECT_LT((simulation.linear_momentum() - linear).norm(), 1e-10 * scale) << "gradient correction " << corrected;
+  }
 }
 
 TEST(EngineInteractions, NearbySpheroidsWithAttractionApproach) {
@@ -392,23 +397,6 @@ TEST(EngineInteractions, GradientCorrectionMakesALinearPressureGradientExact) {
   EXPECT_GT(relative_error[0], 0.03);  // the plain lattice-sum bias, 1 - 0.956
   EXPECT_LT(relative_error[0], 0.06);
   EXPECT_LT(relative_error[1], 1e-3);
-}
-
-// The corrected pressure pair term stays antisymmetric: momentum is conserved on a
-// disordered fluid as without the correction.
-TEST(EngineInteractions, GradientCorrectedFluidConservesLinearMomentum) {
-  Material material;
-  material.rest_density = 1.3;
-  ParticleSystem particles = two_spheroids(2.0, 0.3, material);
-  randomise_velocities(particles, 0.3, 33);
-  EngineSettings settings = all_interactions(Model::Fluid);
-  settings.gradient_correction = true;
-  Simulation simulation(particles, settings);
-  const Eigen::Vector3d linear = simulation.linear_momentum();
-  double scale = 0.0;
-  for (std::size_t i = 0; i < particles.size(); ++i) scale += particles.masses[i] * particles.velocities[i].norm();
-  for (int k = 0; k < 50; ++k) simulation.step(0.01);
-  EXPECT_LT((simulation.linear_momentum() - linear).norm(), 1e-10 * scale);
 }
 
 }  // namespace
