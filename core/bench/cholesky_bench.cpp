@@ -8,6 +8,7 @@
 //   Cholesky2D/<ordering>/N           complex Hermitian
 //   Cholesky2D/<ordering>-real/N      its real symmetric 2N x 2N form
 #include "fabcore/sparse_cholesky.h"
+#include "hermitian_support.h"
 
 #include <benchmark/benchmark.h>
 
@@ -81,14 +82,7 @@ ConnectionLaplacian torus_connection_laplacian(int side) {
   std::mt19937 generator(7);
   std::uniform_real_distribution<double> angle(-3.14, 3.14);
   std::vector<Eigen::Triplet<Complex, int>> entries;
-  std::vector<Eigen::Triplet<double, int>> real_entries;
-  auto add = [&](int row, int column, Complex value) {
-    entries.emplace_back(row, column, value);
-    real_entries.emplace_back(2 * row, 2 * column, value.real());
-    real_entries.emplace_back(2 * row + 1, 2 * column, value.imag());
-    real_entries.emplace_back(2 * row, 2 * column + 1, -value.imag());
-    real_entries.emplace_back(2 * row + 1, 2 * column + 1, value.real());
-  };
+  auto add = [&](int row, int column, Complex value) { entries.emplace_back(row, column, value); };
   const auto index = [side](int i, int j) { return ((j + side) % side) * side + (i + side) % side; };
   for (int j = 0; j < side; ++j) {
     for (int i = 0; i < side; ++i) {
@@ -104,8 +98,7 @@ ConnectionLaplacian torus_connection_laplacian(int side) {
   ConnectionLaplacian system;
   system.complex_matrix.resize(size, size);
   system.complex_matrix.setFromTriplets(entries.begin(), entries.end());
-  system.real_form.resize(2 * size, 2 * size);
-  system.real_form.setFromTriplets(real_entries.begin(), real_entries.end());
+  system.real_form = fabcore::test_grids::real_symmetric_form(system.complex_matrix);
   return system;
 }
 

@@ -21,6 +21,22 @@
 
 namespace fabcore {
 
+namespace {
+
+// The exception for a failed CHOLMOD call at `stage`, from common.status.
+[[noreturn]] void throw_cholmod_failure(const cholmod_common& common, const char* stage) {
+  if (common.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
+  if (common.status == CHOLMOD_NOT_INSTALLED) {
+    throw InputError(std::string("SparseCholesky: CHOLMOD ") + stage +
+                     ": this CHOLMOD was built without the requested ordering (METIS); "
+                     "choose CholeskyOrdering::amd");
+  }
+  throw NumericalError(std::string("SparseCholesky: CHOLMOD ") + stage + " failed with status " +
+                       std::to_string(common.status));
+}
+
+}  // namespace
+
 struct SparseCholesky::Impl {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
@@ -88,16 +104,7 @@ struct SparseCholesky::Impl {
     return view;
   }
 
-  void throw_library_failure(const char* stage) const {
-    if (common.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
-    if (common.status == CHOLMOD_NOT_INSTALLED) {
-      throw InputError(std::string("SparseCholesky: CHOLMOD ") + stage +
-                       ": this CHOLMOD was built without the requested ordering (METIS); "
-                       "choose CholeskyOrdering::amd");
-    }
-    throw NumericalError(std::string("SparseCholesky: CHOLMOD ") + stage + " failed with status " +
-                         std::to_string(common.status));
-  }
+  void throw_library_failure(const char* stage) const { throw_cholmod_failure(common, stage); }
 };
 
 namespace {
@@ -355,11 +362,7 @@ void cholmod_solve_into(cholmod_factor* factor, cholmod_common& common, const do
   view.dtype = CHOLMOD_DOUBLE;
   common.status = CHOLMOD_OK;
   cholmod_dense* result = cholmod_solve(CHOLMOD_A, factor, &view, &common);
-  if (result == nullptr) {
-    if (common.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
-    throw NumericalError("SparseCholesky: CHOLMOD solve failed with status " +
-                         std::to_string(common.status));
-  }
+  if (result == nullptr) throw_cholmod_failure(common, "solve");
   std::memcpy(out, result->x,
               sizeof(double) * static_cast<size_t>(rows * columns) * (complex_values ? 2 : 1));
   cholmod_free_dense(&result, &common);

@@ -416,8 +416,11 @@ private:
 
 TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {
   // The search stays in the region a loop of the current length can reach and return from.
-  if (source >= graph.num_nodes()) return run_search(graph, source, workspace, maximum_cost, [](Index) { return false; },
-                                                     [](Index) { return 0.0; }, true);
+  if (source >= graph.num_nodes()) {  // no such node: no path (as run_search answers)
+    TracedPath none;
+    none.loop = true;
+    return none;
+  }
   const LoopBound bound(graph, source);
   return run_search(
       graph, source, workspace, maximum_cost, [source](Index node) { return node == source; },

@@ -44,11 +44,6 @@ Eigen::Vector3d SurfaceProjector::closest_point(const Eigen::Vector3d& point) co
   return {closest.x(), closest.y(), closest.z()};
 }
 
-Eigen::Vector3d SurfaceProjector::closest_point(const Eigen::Vector3d& point, const Eigen::Vector3d& hint) const {
-  const Kernel::Point_3 closest = impl_->tree.closest_point(to_cgal(point), to_cgal(hint));
-  return {closest.x(), closest.y(), closest.z()};
-}
-
 double SurfaceProjector::distance(const Eigen::Vector3d& point) const {
   return std::sqrt(impl_->tree.squared_distance(to_cgal(point)));
 }
@@ -61,46 +56,38 @@ std::pair<Eigen::Vector3d, Index> SurfaceProjector::closest_point_and_face(const
 
 namespace {
 
-// Where on a triangle its closest point to a query lies.
-enum class Feature { interior, edge, corner };
-struct TrianglePoint {
-  Eigen::Vector3d point;
-  Feature feature;
-  int index;  // the edge (from corner index to index + 1) or the corner
-};
-
 // Closest point of triangle (a, b, c) to p by the Voronoi regions of its corners, edges and
 // interior (Ericson 2005, Real-Time Collision Detection, 5.1.5).
-TrianglePoint closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                   const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return {a, Feature::corner, 0};
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
   const Eigen::Vector3d bp = p - b;
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return {b, Feature::corner, 1};
+  if (d3 >= 0.0 && d4 <= d3) return b;
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return {a + (d1 / (d1 - d3)) * ab, Feature::edge, 0};
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
   const Eigen::Vector3d cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return {c, Feature::corner, 2};
+  if (d6 >= 0.0 && d5 <= d6) return c;
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return {a + (d2 / (d2 - d6)) * ac, Feature::edge, 2};
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    return {b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b), Feature::edge, 1};
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   const double denominator = va + vb + vc;
   if (!(denominator > 0.0)) {
     // A degenerate triangle: the nearest of its corners.
     const double da = ap.squaredNorm(), db = bp.squaredNorm(), dc = cp.squaredNorm();
-    if (da <= db && da <= dc) return {a, Feature::corner, 0};
-    return db <= dc ? TrianglePoint{b, Feature::corner, 1} : TrianglePoint{c, Feature::corner, 2};
+    if (da <= db && da <= dc) return a;
+    return db <= dc ? b : c;
   }
   const double v = vb / denominator, w = vc / denominator;
-  return {a + v * ab + w * ac, Feature::interior, 0};
+  return a + v * ab + w * ac;
 }
 
-TrianglePoint closest_on_face(const TriangleSurface& surface, const Eigen::Vector3d& p, Index f) {
+Eigen::Vector3d closest_on_face(const TriangleSurface& surface, const Eigen::Vector3d& p, Index f) {
   const auto& t = surface.triangles[f];
   return closest_on_triangle(p, surface.positions[t[0]], surface.positions[t[1]], surface.positions[t[2]]);
 }
@@ -113,14 +100,14 @@ Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::
   // that reaches into that ball; those connected to `face` are found across edges from it.
   const double reach = (point - on_surface).squaredNorm() * (1.0 + 1e-9);
   reached.assign(1, face);
-  TrianglePoint best = closest_on_face(surface, point, face);
-  double best_distance = (best.point - point).squaredNorm();
+  Eigen::Vector3d best = closest_on_face(surface, point, face);
+  double best_distance = (best - point).squaredNorm();
   Index best_face = face;
   for (std::size_t k = 0; k < reached.size(); ++k) {
     const Index f = reached[k];
     if (k > 0) {
-      const TrianglePoint candidate = closest_on_face(surface, point, f);
-      const double distance = (candidate.point - point).squaredNorm();
+      const Eigen::Vector3d candidate = closest_on_face(surface, point, f);
+      const double distance = (candidate - point).squaredNorm();
       if (distance > reach) continue;
       if (distance < best_distance) {
         best = candidate;
@@ -135,7 +122,7 @@ Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::
     }
   }
   face = best_face;
-  return best.point;
+  return best;
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "fabcore/error.h"
+#include "hermitian_support.h"
 #include "test_grids.h"
 
 namespace {
@@ -525,14 +526,7 @@ HermitianSystem connection_laplacian(int side, unsigned seed) {
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> angle(-3.0, 3.0);
   std::vector<Eigen::Triplet<Complex, int>> entries;
-  std::vector<Triplet> real_entries;
-  auto add = [&](int row, int column, Complex value) {
-    entries.emplace_back(row, column, value);
-    real_entries.emplace_back(2 * row, 2 * column, value.real());
-    real_entries.emplace_back(2 * row + 1, 2 * column, value.imag());
-    real_entries.emplace_back(2 * row, 2 * column + 1, -value.imag());
-    real_entries.emplace_back(2 * row + 1, 2 * column + 1, value.real());
-  };
+  auto add = [&](int row, int column, Complex value) { entries.emplace_back(row, column, value); };
   for (int column = 0; column < laplacian.outerSize(); ++column) {
     for (SparseMatrix::InnerIterator it(laplacian, column); it; ++it) {
       const int row = static_cast<int>(it.row());
@@ -549,8 +543,7 @@ HermitianSystem connection_laplacian(int side, unsigned seed) {
   HermitianSystem system;
   system.matrix.resize(size, size);
   system.matrix.setFromTriplets(entries.begin(), entries.end());
-  system.real_form.resize(2 * size, 2 * size);
-  system.real_form.setFromTriplets(real_entries.begin(), real_entries.end());
+  system.real_form = fabcore::test_grids::real_symmetric_form(system.matrix);
   return system;
 }
 
@@ -566,6 +559,12 @@ TEST(SparseCholeskyComplexTest, HermitianSolveMatchesKnownSolutionAndRealForm) {
   const HermitianSystem system = connection_laplacian(30, 21);
   const Eigen::VectorXcd solution = random_complex(system.matrix.rows(), 22);
   const Eigen::VectorXcd rhs = system.matrix * solution;
+  // The real form gives the same numbers (interleaved real and imaginary parts).
+  fabcore::SparseCholesky real_solver;
+  real_solver.compute(system.real_form);
+  Eigen::VectorXd interleaved(2 * rhs.size());
+  for (Eigen::Index i = 0; i < rhs.size(); ++i) interleaved(2 * i) = rhs(i).real(), interleaved(2 * i + 1) = rhs(i).imag();
+  const Eigen::VectorXd y = real_solver.solve(interleaved);
   for (const auto ordering : {fabcore::CholeskyOrdering::automatic, fabcore::CholeskyOrdering::metis}) {
     fabcore::SparseCholesky complex_solver({ordering, fabcore::CholeskyMethod::automatic});
     complex_solver.compute(system.matrix);
@@ -575,12 +574,6 @@ TEST(SparseCholeskyComplexTest, HermitianSolveMatchesKnownSolutionAndRealForm) {
     std::printf("connection Laplacian, %ld complex unknowns: relative error %.3e\n",
                 static_cast<long>(system.matrix.rows()), error);
     EXPECT_LT(error, 1e-10);
-    // The real form gives the same numbers (interleaved real and imaginary parts).
-    fabcore::SparseCholesky real_solver;
-    real_solver.compute(system.real_form);
-    Eigen::VectorXd interleaved(2 * rhs.size());
-    for (Eigen::Index i = 0; i < rhs.size(); ++i) interleaved(2 * i) = rhs(i).real(), interleaved(2 * i + 1) = rhs(i).imag();
-    const Eigen::VectorXd y = real_solver.solve(interleaved);
     double difference = 0.0;
     for (Eigen::Index i = 0; i < x.size(); ++i) difference = std::max(difference, std::abs(x(i) - std::complex<double>(y(2 * i), y(2 * i + 1))));
     EXPECT_LT(difference, 1e-10 * solution.cwiseAbs().maxCoeff());

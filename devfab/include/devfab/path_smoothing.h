@@ -23,8 +23,6 @@ public:
   SurfaceProjector& operator=(SurfaceProjector&&) noexcept;
 
   Eigen::Vector3d closest_point(const Eigen::Vector3d& point) const;
-  // The same, faster when `hint` is a point of the surface near the answer.
-  Eigen::Vector3d closest_point(const Eigen::Vector3d& point, const Eigen::Vector3d& hint) const;
   double distance(const Eigen::Vector3d& point) const;
   // The closest point and the face it lies on.
   std::pair<Eigen::Vector3d, Index> closest_point_and_face(const Eigen::Vector3d& point) const;
