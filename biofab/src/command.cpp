@@ -281,13 +281,16 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       row.time = simulation.time();
       const ParticleSystem& p = simulation.particles();
       row.pairs = measure_pairs(p.positions, p.spheroid, radii, pairs, morphology);
-      // One volume for both columns (for the fluid it takes a neighbour search).
-      row.total_volume = simulation.total_volume();
+      // One volume for both columns and the indicators (for the fluid it takes a neighbour search).
+      const StateMeasures measured = measure_state(simulation);
+      row.total_volume = measured.total_volume;
       row.mean_density = total_mass / row.total_volume;
-      row.kinetic_energy = simulation.kinetic_energy();
-      row.momentum = simulation.linear_momentum();
+      row.kinetic_energy = measured.kinetic_energy;
+      row.momentum = measured.momentum;
       row.fluid = report.fluid;
-      if (indicators) row.indicators = indicators->measure(simulation, frame_steps, frame_dt, frame_dt_over_stable);
+      if (indicators) {
+        row.indicators = indicators->measure(simulation, measured, frame_steps, frame_dt, frame_dt_over_stable);
+      }
       rows.push_back(std::move(row));
       // The diagnostics' force evaluations and pair searches show in the engine's stages;
       // the metrics stage keeps the rest, so no second is counted twice.
@@ -336,23 +339,24 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       if (scene.time.automatic) {
         // Sub-steps at the stable limit (re-estimated before each), so frames keep their time.
         const double frame_time = scene.time.automatic_frame_time();
-        const double stable = indicators ? simulation.stable_time_step() : 0.0;
-        simulation.advance(frame_time, frame_time / scene.time.steps_per_frame);
-        // The frame's mean sub-step against the limit at its start (advance() keeps every
-        // sub-step within the limit re-estimated before it).
-        const std::size_t taken = simulation.steps() - steps_before;
-        if (stable > 0.0 && taken > 0) frame_dt_over_stable = frame_time / static_cast<double>(taken) / stable;
+        Simulation::StepRange range;
+        simulation.advance(frame_time, frame_time / scene.time.steps_per_frame, 1.0, &range);
+        frame_dt_over_stable = range.largest_over_stable;
+        report.dt_min = std::min(report.dt_min, range.smallest);
+        report.dt_max = std::max(report.dt_max, range.largest);
       } else {
         for (int s = 0; s < scene.time.steps_per_frame; ++s) {
           const double stable = indicators ? simulation.stable_time_step() : 0.0;
           if (stable > 0.0) frame_dt_over_stable = std::max(frame_dt_over_stable, scene.time.dt / stable);
           simulation.step(scene.time.dt);
         }
+        report.dt_min = report.dt_max = scene.time.dt;
       }
       frame_steps = simulation.steps() - steps_before;
-      frame_dt = frame_steps > 0 ? (simulation.time() - time_before) / static_cast<double>(frame_steps) : 0.0;
-      report.dt_min = std::min(report.dt_min, frame_dt);
-      report.dt_max = std::max(report.dt_max, frame_dt);
+      // The frame's mean sub-step (the fixed dt itself without sub-stepping).
+      frame_dt = !scene.time.automatic ? scene.time.dt
+                 : frame_steps > 0     ? (simulation.time() - time_before) / static_cast<double>(frame_steps)
+                                       : 0.0;
       record(frame);
       report.frames = frame;
       progress.update(frame, simulation.time());

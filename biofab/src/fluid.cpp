@@ -16,11 +16,6 @@
 
 namespace biofab::detail {
 
-namespace {
-// det(M) below this fraction of (tr M / 3)^3: the neighbours are (nearly) coplanar.
-constexpr double correction_determinant_floor = 1e-3;
-}  // namespace
-
 void fluid_densities(const ParticleSystem& particles, const std::vector<double>& support_radii,
                      const NeighbourTable& pairs, int threads, std::vector<double>& densities) {
   const auto n = static_cast<std::int64_t>(particles.size());
@@ -39,6 +34,12 @@ void fluid_densities(const ParticleSystem& particles, const std::vector<double>&
   }
 }
 
+namespace {
+
+// det(M) below this fraction of (tr M / 3)^3: the neighbours are (nearly) coplanar.
+constexpr double correction_determinant_floor = 1e-3;
+
+// L_i of Bonet & Lok 1999 for every particle (the identity where M_i is near singular).
 std::vector<Eigen::Matrix3d> gradient_corrections(const ParticleSystem& particles,
                                                   const std::vector<double>& support_radii,
                                                   const NeighbourTable& pairs,
@@ -68,6 +69,8 @@ std::vector<Eigen::Matrix3d> gradient_corrections(const ParticleSystem& particle
   }
   return corrections;
 }
+
+}  // namespace
 
 void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>& support_radii,
                       const NeighbourTable& pairs, const std::vector<double>& densities,

@@ -11,18 +11,6 @@ namespace biofab {
 
 namespace {
 
-// Mass-weighted mean density sum m_i rho_i / sum m_i.
-double weighted_density(const Simulation& simulation) {
-  const std::vector<double> densities = simulation.particle_densities();
-  const std::vector<double>& masses = simulation.particles().masses;
-  double weighted = 0.0, mass = 0.0;
-  for (std::size_t i = 0; i < densities.size(); ++i) {
-    weighted += masses[i] * densities[i];
-    mass += masses[i];
-  }
-  return weighted / mass;
-}
-
 double momentum_magnitude(const ParticleSystem& particles) {
   double sum = 0.0;
   for (std::size_t i = 0; i < particles.size(); ++i) sum += particles.masses[i] * particles.velocities[i].norm();
@@ -30,6 +18,26 @@ double momentum_magnitude(const ParticleSystem& particles) {
 }
 
 }  // namespace
+
+StateMeasures measure_state(const Simulation& simulation) {
+  const ParticleSystem& p = simulation.particles();
+  StateMeasures state;
+  if (simulation.settings().model == Model::Fluid) {
+    const std::vector<double> densities = simulation.particle_densities();
+    double weighted = 0.0, mass = 0.0;
+    for (std::size_t i = 0; i < densities.size(); ++i) {
+      state.total_volume += p.masses[i] / densities[i];
+      weighted += p.masses[i] * densities[i];
+      mass += p.masses[i];
+    }
+    state.weighted_density = weighted / mass;
+  } else {
+    state.total_volume = simulation.total_volume();
+  }
+  state.kinetic_energy = simulation.kinetic_energy();
+  state.momentum = simulation.linear_momentum();
+  return state;
+}
 
 std::vector<std::size_t> neighbour_counts(const std::vector<Eigen::Vector3d>& positions,
                                           const std::vector<std::uint32_t>& spheroid,
@@ -53,24 +61,28 @@ std::vector<std::size_t> neighbour_counts(const std::vector<Eigen::Vector3d>& po
 AccuracyIndicators::AccuracyIndicators(const Simulation& simulation)
     : fluid_(simulation.settings().model == Model::Fluid) {
   const ParticleSystem& p = simulation.particles();
-  if (fluid_) density0_ = weighted_density(simulation);
-  else volume0_ = simulation.total_volume();
-  momentum0_ = simulation.linear_momentum();
   rest_counts_ = neighbour_counts(p.rest_positions, p.spheroid, simulation.support_radii());
   summary_.smallest_stable_dt = simulation.stable_time_step();
 }
 
-FrameIndicators AccuracyIndicators::measure(const Simulation& simulation, std::size_t steps, double dt,
-                                            double dt_over_stable) {
+FrameIndicators AccuracyIndicators::measure(const Simulation& simulation, const StateMeasures& state,
+                                            std::size_t steps, double dt, double dt_over_stable) {
   const ParticleSystem& p = simulation.particles();
+  if (first_) {
+    volume0_ = state.total_volume;
+    density0_ = state.weighted_density;
+    momentum0_ = state.momentum;
+  }
   FrameIndicators frame;
   frame.potential_energy = simulation.potential_energy();
-  frame.total_energy = simulation.kinetic_energy() + frame.potential_energy;
+  const Eigen::Vector3d& gravity = simulation.settings().gravity;
+  for (std::size_t i = 0; i < p.size(); ++i) frame.potential_energy -= p.masses[i] * gravity.dot(p.positions[i]);
+  frame.total_energy = state.kinetic_energy + frame.potential_energy;
   if (!first_ && steps > 0) frame.energy_change_per_step = (frame.total_energy - energy_) / static_cast<double>(steps);
   energy_ = frame.total_energy;
-  if (fluid_) frame.density_drift = weighted_density(simulation) / density0_ - 1.0;
-  else frame.volume_drift = simulation.total_volume() / volume0_ - 1.0;
-  frame.momentum_drift = (simulation.linear_momentum() - momentum0_).norm();
+  if (fluid_) frame.density_drift = state.weighted_density / density0_ - 1.0;
+  else frame.volume_drift = state.total_volume / volume0_ - 1.0;
+  frame.momentum_drift = (state.momentum - momentum0_).norm();
   const std::vector<std::size_t> counts = neighbour_counts(p.positions, p.spheroid, simulation.support_radii());
   for (std::size_t i = 0; i < counts.size(); ++i) {
     const std::size_t change = counts[i] > rest_counts_[i] ? counts[i] - rest_counts_[i] : rest_counts_[i] - counts[i];

@@ -26,18 +26,21 @@ std::vector<double> compute_rest_volumes(const ParticleSystem& particles, const 
     }
     volumes[i] = particles.masses[i] / density;
   }
-  if (mode == RestVolumes::Normalised) {
-    const std::size_t spheroids = particles.num_spheroids();
-    std::vector<double> kernel_volume(spheroids, 0.0), target_volume(spheroids, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t s = particles.spheroid[i];
-      kernel_volume[s] += volumes[i];
-      target_volume[s] += particles.masses[i] / particles.materials[s].density;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t s = particles.spheroid[i];
-      volumes[i] *= target_volume[s] / kernel_volume[s];
-    }
+  if (mode == RestVolumes::Normalised) volumes = scaled_to_sampled_volume(particles, std::move(volumes));
+  return volumes;
+}
+
+std::vector<double> scaled_to_sampled_volume(const ParticleSystem& particles, std::vector<double> volumes) {
+  const std::size_t spheroids = particles.num_spheroids();
+  std::vector<double> sum(spheroids, 0.0), sampled(spheroids, 0.0);
+  for (std::size_t i = 0; i < volumes.size(); ++i) {
+    const std::uint32_t s = particles.spheroid[i];
+    sum[s] += volumes[i];
+    sampled[s] += particles.masses[i] / particles.materials[s].density;
+  }
+  for (std::size_t i = 0; i < volumes.size(); ++i) {
+    const std::uint32_t s = particles.spheroid[i];
+    volumes[i] *= sampled[s] / sum[s];
   }
   return volumes;
 }

@@ -13,4 +13,7 @@ namespace biofab::detail {
 std::vector<double> compute_rest_volumes(const ParticleSystem& particles, const std::vector<double>& support_radii,
                                          const NeighbourTable& neighbours, RestVolumes mode);
 
+// `volumes` scaled per spheroid to sum to its sampled volume, sum m_i / density.
+std::vector<double> scaled_to_sampled_volume(const ParticleSystem& particles, std::vector<double> volumes);
+
 }  // namespace biofab::detail

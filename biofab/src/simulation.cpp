@@ -5,6 +5,7 @@
 
 #include "engine_internal.h"
 #include "implicit.h"
+#include "rest_volumes.h"
 
 #include "fabcore/error.h"
 
@@ -330,19 +331,7 @@ Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : stat
   s.solid.build(s.particles, s.settings.neighbours, s.settings.rest_volumes,
                 s.settings.hourglass_control);
   s.particles.rest_volumes = s.solid.rest_volumes();
-  {
-    std::vector<double> kernel(s.particles.num_spheroids(), 0.0), sampled(s.particles.num_spheroids(), 0.0);
-    for (std::size_t i = 0; i < s.particles.size(); ++i) {
-      const std::uint32_t k = s.particles.spheroid[i];
-      kernel[k] += s.particles.rest_volumes[i];
-      sampled[k] += s.particles.masses[i] / s.particles.materials[k].density;
-    }
-    s.diagnostic_volumes.resize(s.particles.size());
-    for (std::size_t i = 0; i < s.particles.size(); ++i) {
-      const std::uint32_t k = s.particles.spheroid[i];
-      s.diagnostic_volumes[i] = s.particles.rest_volumes[i] * sampled[k] / kernel[k];
-    }
-  }
+  s.diagnostic_volumes = detail::scaled_to_sampled_volume(s.particles, s.particles.rest_volumes);
   for (double h : s.solid.support_radii()) s.largest_support = std::max(s.largest_support, h);
   {
     Eigen::Vector3d low = s.particles.rest_positions.front(), high = low;
@@ -464,7 +453,7 @@ void Simulation::step(double dt) {
   ++s.steps;
 }
 
-std::size_t Simulation::advance(double duration, double max_dt, double safety) {
+std::size_t Simulation::advance(double duration, double max_dt, double safety, StepRange* range) {
   if (!(std::isfinite(duration) && duration >= 0.0)) throw fabcore::InputError("duration: must be a finite number >= 0");
   if (!(std::isfinite(max_dt) && max_dt > 0.0)) throw fabcore::InputError("max_dt: must be a finite number > 0");
   if (!(std::isfinite(safety) && safety > 0.0)) throw fabcore::InputError("safety: must be a finite number > 0");
@@ -483,6 +472,11 @@ std::size_t Simulation::advance(double duration, double max_dt, double safety) {
     const double pieces = std::ceil(remaining / limit * (1.0 - 1e-12));
     const double dt = remaining / std::max(1.0, pieces);
     step(dt);
+    if (range != nullptr) {
+      range->smallest = std::min(range->smallest, dt);
+      range->largest = std::max(range->largest, dt);
+      range->largest_over_stable = std::max(range->largest_over_stable, dt / stable);
+    }
     remaining -= dt;
     ++taken;
   }

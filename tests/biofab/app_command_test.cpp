@@ -239,12 +239,14 @@ TEST_F(AppCommand, CheckHelpVersionAndArguments) {
   EXPECT_NE(progress.err.find("frame 3/3"), std::string::npos) << progress.err;
 }
 
-double field(const std::string& row, int column) {
+std::string text_field(const std::string& row, int column) {
   std::istringstream in(row);
   std::string value;
   for (int c = 0; c <= column; ++c) std::getline(in, value, ',');
-  return std::stod(value);
+  return value;
 }
+
+double field(const std::string& row, int column) { return std::stod(text_field(row, column)); }
 
 int column_of(const std::string& name) {
   std::istringstream in(biofab::metrics_header);
@@ -299,6 +301,24 @@ TEST_F(AppCommand, AccuracyIndicatorsOfAUniformlyDampedTranslation) {
   EXPECT_NEAR(ratio, dt / report["stable_dt"].get<double>(), 0.01 * ratio);
 }
 
+TEST_F(AppCommand, EnergyIndicatorCountsGravity) {
+  // A free spheroid falling rigidly without damping: symplectic Euler under a constant g
+  // changes the kinetic plus gravitational energy by exactly -M |g|^2 dt^2 / 2 per step.
+  const double g = 2.0, dt = 0.005;
+  const std::string scene = write_scene("fall.json", R"({"spheroids": [{"center": [0, 0, 0], "radius": 1,
+    "particles": 60}], "gravity": [0, -2, 0], "medium": {"damping": 0},
+    "time": {"dt": 0.005, "frames": 3, "steps_per_frame": 2}, "output": {"particles": false}})");
+  const Result result = run({"run", scene, "--out", path("out"), "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto rows = lines(read(path("out") + "/metrics.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  const double mass = field(rows[1], column_of("mean_density")) * field(rows[1], column_of("total_volume"));
+  for (int frame = 1; frame <= 3; ++frame) {
+    const std::string& row = rows[static_cast<std::size_t>(frame) + 1];
+    EXPECT_NEAR(field(row, column_of("energy_change_per_step")), -0.5 * mass * g * g * dt * dt, 1e-9 * mass) << frame;
+  }
+}
+
 TEST_F(AppCommand, AccuracyIndicatorsCanBeSwitchedOff) {
   // The same frames, with empty indicator columns and no `accuracy` in the report.
   const std::string on = write_scene("on.json", tiny_scene(3));
@@ -335,7 +355,8 @@ TEST_F(AppCommand, AutomaticTimeStepSubStepsEachFrame) {
     const std::string& row = rows[static_cast<std::size_t>(frame) + 1];
     EXPECT_NEAR(field(row, column_of("time")), 0.05 * frame, 1e-12);
     EXPECT_LT(field(row, column_of("dt")), 0.05);
-    EXPECT_TRUE(rows[1].find(",,") != std::string::npos);  // volume_drift is empty for the fluid
+    EXPECT_EQ(text_field(row, column_of("volume_drift")), "");  // a solid's indicator
+    EXPECT_NE(text_field(row, column_of("density_drift")), "");
   }
   const nlohmann::json report = nlohmann::json::parse(read(path("out") + "/report.json"));
   EXPECT_EQ(report["dt_mode"], "auto");

@@ -12,12 +12,24 @@
 
 namespace biofab {
 
+// The conserved quantities of the current state, measured once per frame for the metrics
+// row and the indicators (for the fluid, one density pass gives both the volume and the
+// mean density).
+struct StateMeasures {
+  double total_volume = 0.0;      // Simulation::total_volume()
+  double weighted_density = 0.0;  // fluid: sum m_i rho_i / sum m_i; solid: 0 (not measured)
+  double kinetic_energy = 0.0;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+};
+StateMeasures measure_state(const Simulation& simulation);
+
 struct FrameIndicators {
-  double potential_energy = 0.0;  // Simulation::potential_energy()
+  // Simulation::potential_energy() plus that of gravity, -sum m_i g . x_i
+  double potential_energy = 0.0;
   double total_energy = 0.0;      // kinetic + potential
   // (total energy - that of the previous frame) / steps of the frame; 0 for frame 0. The
-  // model is dissipative (damping, plasticity) except for attraction and gravity, so a
-  // large positive value is a warning sign.
+  // model is dissipative (damping, plasticity) except for the attraction, so a large
+  // positive value without attraction is a warning sign.
   double energy_change_per_step = 0.0;
   double volume_drift = 0.0;     // solid: total volume / that of frame 0 - 1
   double density_drift = 0.0;    // fluid: mass-weighted mean density / that of frame 0 - 1
@@ -52,11 +64,13 @@ std::vector<std::size_t> neighbour_counts(const std::vector<Eigen::Vector3d>& po
 
 class AccuracyIndicators {
 public:
-  // Records the reference state (frame 0) of `simulation`.
+  // Records the rest neighbourhoods of `simulation`.
   explicit AccuracyIndicators(const Simulation& simulation);
-  // Indicators of the current state after `steps` steps (of mean length `dt`, largest ratio
-  // to the stable step `dt_over_stable`) since the last call; updates the run's summary.
-  FrameIndicators measure(const Simulation& simulation, std::size_t steps, double dt, double dt_over_stable);
+  // Indicators of the current state, whose measure_state() is `state`, after `steps` steps
+  // (of mean length `dt`, largest ratio to the stable step `dt_over_stable`) since the last
+  // call; the first call's state is the reference of the drifts. Updates the run's summary.
+  FrameIndicators measure(const Simulation& simulation, const StateMeasures& state, std::size_t steps, double dt,
+                          double dt_over_stable);
   const RunIndicators& summary() const { return summary_; }
 
 private:

@@ -32,6 +32,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -195,8 +196,14 @@ public:
   // Advances by `duration` in sub-steps no longer than max_dt nor than
   // safety * stable_time_step(), re-estimated before each sub-step (what is left is split
   // evenly). Returns the number of sub-steps. Throws what step() throws, and
-  // fabcore::NumericalError when the stable time step is not positive.
-  std::size_t advance(double duration, double max_dt, double safety = 1.0);
+  // fabcore::NumericalError when the stable time step is not positive. When `taken` is not
+  // null, its extremes are widened by every sub-step.
+  struct StepRange {
+    double smallest = std::numeric_limits<double>::infinity();
+    double largest = 0.0;
+    double largest_over_stable = 0.0;  // dt / the stable step estimated before it
+  };
+  std::size_t advance(double duration, double max_dt, double safety = 1.0, StepRange* taken = nullptr);
 
   double time() const;
   std::size_t steps() const;
