@@ -18,6 +18,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -70,11 +71,16 @@ Run simulate(bool stiff, Integrator integrator, int newton_iterations) {
   return run;
 }
 
-// The explicit reference of each scene, computed once.
-const Run& reference(bool stiff) {
+// The explicit run of each scene, kept by its benchmark as the reference of the implicit
+// ones (and run here only when the explicit benchmark was filtered out).
+std::map<bool, Run>& explicit_runs() {
   static std::map<bool, Run> runs;
-  auto found = runs.find(stiff);
-  if (found == runs.end()) found = runs.emplace(stiff, simulate(stiff, Integrator::Explicit, 1)).first;
+  return runs;
+}
+
+const Run& reference(bool stiff) {
+  auto found = explicit_runs().find(stiff);
+  if (found == explicit_runs().end()) found = explicit_runs().emplace(stiff, simulate(stiff, Integrator::Explicit, 1)).first;
   return found->second;
 }
 
@@ -85,6 +91,7 @@ void explicit_run(benchmark::State& state, bool stiff) {
     benchmark::DoNotOptimize(run.positions.data());
   }
   state.counters["steps"] = static_cast<double>(run.steps);
+  explicit_runs()[stiff] = std::move(run);
 }
 
 void implicit_run(benchmark::State& state, bool stiff) {

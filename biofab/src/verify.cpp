@@ -55,6 +55,23 @@ EngineSettings quiet_settings(int threads) {
   return settings;
 }
 
+// A fluid without memory of its shape (Model::Fluid; elastic and volume terms off: E = 1e-4,
+// nu = 0, k_v = 0) with the equation of state p = k (rho - rho0) and viscosity mu.
+Material fluid_material(double stiffness, double rest_density, double viscosity) {
+  Material material = elastic_material(1e-4, 0.0, 0.0);
+  material.stiffness = stiffness;
+  material.rest_density = rest_density;
+  material.viscosity = viscosity;
+  return material;
+}
+
+EngineSettings fluid_settings(int threads, double damping) {
+  EngineSettings settings = quiet_settings(threads);
+  settings.model = Model::Fluid;
+  settings.medium.damping = damping;
+  return settings;
+}
+
 // The static solid problems weight each particle's strain energy by its share of the
 // sampled volume (RestVolumes::Sampled): the exact quadrature weight of a regular lattice,
 // so that an affine deformation has exactly the continuum energy. The kernel volumes of the
@@ -366,8 +383,8 @@ VerifyLevel tension_level(int level, int threads) {
   VerifyLevel result =
       level_result(level, static_cast<std::size_t>(2 * across[level] * across[level] * across[level]),
                    1.0 / across[level], 0.0, off.evaluations, seconds, tension_young, off.young_modulus);
-  const double nu_error = std::abs(off.poisson_ratio - tension_poisson) / tension_poisson;
-  result.details = "nu " + format("%.4f", off.poisson_ratio) + " (error " + format("%.2f", 100.0 * nu_error) +
+  result.second_error = std::abs(off.poisson_ratio - tension_poisson) / tension_poisson;
+  result.details = "nu " + format("%.4f", off.poisson_ratio) + " (error " + format("%.2f", 100.0 * result.second_error) +
                    " %); with volume term: E " + format("%.4f", on.young_modulus) + ", nu " +
                    format("%.4f", on.poisson_ratio) + "; jitter 0.25 (volume term off): E " +
                    format("%.4f", jittered.young_modulus) + ", nu " + format("%.4f", jittered.poisson_ratio) +
@@ -749,18 +766,12 @@ VerifyLevel hydrostatic_level(int level, int threads) {
         wall.push_back(is_wall ? 1 : 0);
       }
   const Clock::time_point start = Clock::now();
-  Material material = elastic_material(1e-4, 0.0, 0.0);
-  material.stiffness = hydrostatic_stiffness;
-  material.rest_density = hydrostatic_rest_density;
-  material.density = 1.0;
-  material.viscosity = hydrostatic_viscosity;
+  const Material material = fluid_material(hydrostatic_stiffness, hydrostatic_rest_density, hydrostatic_viscosity);
   ParticleSystem particles;
   particles.add_spheroid(points, material, static_cast<double>(points.size()) * spacing * spacing * spacing);
-  EngineSettings settings = quiet_settings(threads);
-  settings.model = Model::Fluid;
+  EngineSettings settings = fluid_settings(threads, hydrostatic_damping);
   settings.neighbours = hydrostatic_neighbours;
   settings.gravity = Eigen::Vector3d(0.0, -hydrostatic_gravity, 0.0);
-  settings.medium.damping = hydrostatic_damping;
   settings.gradient_correction = true;
   Simulation simulation(std::move(particles), settings);
   const double dt = simulation.stable_time_step();
@@ -842,11 +853,12 @@ VerifyLevel modes_level(int level, int threads) {
 // particle spacing apart, in the fluid model with the thesis' fluid parameters (figure
 // 5.2: S = 1, RD = 1, VC = 1) and the default attraction (strength 0.1, range 2 s), the
 // elastic and volume terms off (E = 1e-4, k_v = 0: a fluid without memory of its shape),
-// damping 0.01, run for 40 time units. Measured: the volume of the merged drop
-// (total_volume(), sum m_i / rho_i) as the radius of the sphere of that volume, against
-// 2^(1/3) a; printed besides: the radius of gyration sqrt(5/3 <|x - c|^2>) (the radius of
-// a uniform sphere with the same second moment), the ratio of the smallest to the largest
-// principal second moment (1 for a sphere) and the distance of the two drops' centres.
+// damping 0.01, run for 40 time units. Measured: the radius of the merged drop's shape,
+// sqrt(5/3 (<|x - c|^2> + s^2 / 4)) (the radius of a uniform sphere with the same second
+// moment, each particle a cube of the spacing), against 2^(1/3) a; printed besides: the
+// merged volume (total_volume(), sum m_i / rho_i) and the radius of the sphere of that
+// volume, the ratio of the smallest to the largest principal second moment (1 for a
+// sphere) and the distance of the two drops' centres.
 
 constexpr double coalescence_duration = 40.0;
 
@@ -855,10 +867,7 @@ VerifyLevel coalescence_level(int level, int threads) {
   const std::size_t count = counts[level];
   const double radius = 1.0;
   const double spacing = particle_spacing(radius, count);
-  Material material = elastic_material(1e-4, 0.4, 0.0);
-  material.stiffness = 1.0;
-  material.rest_density = 1.0;
-  material.viscosity = 1.0;
+  const Material material = fluid_material(1.0, 1.0, 1.0);
   const double volume = 4.0 / 3.0 * pi * radius * radius * radius;
   ParticleSystem particles;
   for (int side = 0; side < 2; ++side) {
@@ -866,9 +875,7 @@ VerifyLevel coalescence_level(int level, int threads) {
     particles.add_spheroid(sample_sphere(centre, radius, count, spheroid_seed(1, static_cast<std::size_t>(side))),
                            material, volume);
   }
-  EngineSettings settings = quiet_settings(threads);
-  settings.model = Model::Fluid;
-  settings.medium.damping = 0.01;
+  EngineSettings settings = fluid_settings(threads, 0.01);
   settings.interactions.attraction = default_attraction(spacing);
   const Clock::time_point start = Clock::now();
   Simulation simulation(std::move(particles), settings);
@@ -891,12 +898,15 @@ VerifyLevel coalescence_level(int level, int threads) {
     second_moment += state.masses[i] / mass * offset * offset.transpose();
   }
   const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(second_moment).eigenvalues();
-  const double gyration = std::sqrt(5.0 / 3.0 * second_moment.trace());
+  // Each particle stands for a cube of the spacing, whose own second moment s^2 / 4 the
+  // point cloud lacks: with it a sampled uniform sphere gives its radius.
+  const double shape_radius = std::sqrt(5.0 / 3.0 * (second_moment.trace() + 0.25 * spacing * spacing));
   const double reference = std::cbrt(2.0) * radius;
   VerifyLevel result = level_result(level, state.size(), spacing, simulation.time() / static_cast<double>(steps), steps,
-                                    seconds_since(start), reference, std::cbrt(3.0 * merged_volume / (4.0 * pi)));
+                                    seconds_since(start), reference, shape_radius);
   result.details = "volume " + format("%.4f", merged_volume) + " (2 x 4/3 pi a^3 = " + format("%.4f", 2.0 * volume) +
-                   "), radius of gyration " + format("%.4f", gyration) + ", moment ratio " +
+                   "), radius of the sphere of that volume " +
+                   format("%.4f", std::cbrt(3.0 * merged_volume / (4.0 * pi))) + ", moment ratio " +
                    format("%.3f", moments(0) / moments(2)) + ", centre distance " +
                    format("%.4f", (first / first_mass - second / second_mass).norm());
   return result;
@@ -918,7 +928,7 @@ std::string verification_problem_help() {
          "        hydrostatic pressure gradient of a fluid column settled in a closed box of\n"
          "                    boundary particles against rho g (gradient correction on)\n"
          "        coalescence two touching fluid drops merged by the attraction: radius of the\n"
-         "                    sphere of the merged volume against 2^(1/3) a, and their shape\n"
+         "                    merged drop's second moment against 2^(1/3) a, and its volume\n"
          "        modes       zero-energy modes: torsion amplitude of a jittered sphere after\n"
          "                    30 periods, without and with hourglass control\n";
 }
@@ -948,7 +958,7 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
       result.quantity = "torsion amplitude after 30 periods / first period (jitter 0.25)";
       result.levels.push_back(modes_level(level, threads));
     } else if (problem == "coalescence") {
-      result.quantity = "radius of the sphere of the merged volume";
+      result.quantity = "radius of the merged drop's shape (its second moment)";
       result.levels.push_back(coalescence_level(level, threads));
     } else if (problem == "hydrostatic") {
       result.quantity = "pressure gradient -dp/dy of the settled column";
@@ -975,9 +985,7 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
     result.notes.push_back("volume term k_v = 1.4 adds k_v to lambda at small strain: expected effective E " +
                            format("%.4f", mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu)) + ", nu " +
                            format("%.4f", lambda / (2.0 * (lambda + mu))));
-    // The level's details start with its measured nu.
-    const double nu = std::stod(finest.details.substr(finest.details.find(' ') + 1));
-    const double nu_error = std::abs(nu - tension_poisson) / tension_poisson;
+    const double nu_error = finest.second_error;
     result.notes.push_back("target: E within 3 %, nu within 5 % (finest level: E error " + percent(finest.error) +
                            ", nu error " + percent(nu_error) + "): " + verdict(finest.error < 0.03 && nu_error < 0.05));
   } else if (problem == "cantilever") {
@@ -1012,7 +1020,8 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
                            "the other's centre) drives the drops into each other; the merged drop passes near a "
                            "sphere and, run longer, flattens into a disc across the line of centres");
     result.notes.push_back("target: radius within 3 % (finest level: error " + percent(finest.error) +
-                           "): " + verdict(finest.error < 0.03) + " for the merged volume; the shape is in the details");
+                           "): " + verdict(finest.error < 0.03) +
+                           " at 40 time units; the drop is not round (moment ratio in the details)");
   } else if (problem == "modes") {
     result.notes.push_back("E = 3, nu = 0.3, volume term off, kernel rest volumes, no damping; error = 1 - "
                            "amplitude ratio without hourglass control");

@@ -45,12 +45,6 @@ EngineSettings all_interactions(Model model) {
   return settings;
 }
 
-double largest_norm(const std::vector<Eigen::Vector3d>& vectors) {
-  double largest = 0.0;
-  for (const auto& v : vectors) largest = std::max(largest, v.norm());
-  return largest;
-}
-
 TEST(EngineInteractions, LennardJonesAndAdhesionForcesAreTheExactGradient) {
   Material material;
   material.volume_constant = 0.0;
@@ -66,7 +60,7 @@ TEST(EngineInteractions, LennardJonesAndAdhesionForcesAreTheExactGradient) {
   EXPECT_GT(simulation.adhesion_links(), 0u);
   const std::vector<Eigen::Vector3d> base = simulation.particles().positions;
   const auto forces = simulation.conservative_forces();
-  const double scale = largest_norm(forces);
+  const double scale = testing::largest_norm(forces);
   ASSERT_GT(scale, 0.0);
   double worst = 0.0;
   const double delta = 1e-6;
@@ -101,13 +95,13 @@ TEST(EngineInteractions, LennardJonesIsCappedAndCutOff) {
   const auto forces = simulation.conservative_forces();
   for (const auto& f : forces) EXPECT_TRUE(f.allFinite());
   // Each particle sees at most a handful of pairs, each bounded by the cap.
-  EXPECT_LT(largest_norm(forces), 20 * bound);
+  EXPECT_LT(testing::largest_norm(forces), 20 * bound);
   // Two far-apart spheroids do not interact at all.
   ParticleSystem far = two_spheroids(2.0, 3.0, Material{});
   EngineSettings only_lj;
   only_lj.interactions.lennard_jones = lj;
   Simulation separated(far, only_lj);
-  EXPECT_EQ(largest_norm(separated.conservative_forces()), 0.0);
+  EXPECT_EQ(testing::largest_norm(separated.conservative_forces()), 0.0);
 }
 
 TEST(EngineInteractions, FreeBodyConservesMomentum) {
@@ -152,19 +146,9 @@ TEST(EngineInteractions, NearbySpheroidsWithAttractionApproach) {
   EngineSettings settings;
   settings.interactions.attraction = default_attraction(1.0);
   Simulation simulation(particles, settings);
-  const auto centre_distance = [&]() {
-    Eigen::Vector3d centre[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    double mass[2] = {0.0, 0.0};
-    const ParticleSystem& p = simulation.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      centre[p.spheroid[i]] += p.masses[i] * p.positions[i];
-      mass[p.spheroid[i]] += p.masses[i];
-    }
-    return (centre[1] / mass[1] - centre[0] / mass[0]).norm();
-  };
-  const double before = centre_distance();
+  const double before = testing::centre_distance(simulation.particles());
   for (int k = 0; k < 100; ++k) simulation.step(0.01);
-  const double after = centre_distance();
+  const double after = testing::centre_distance(simulation.particles());
   // Constant pull a = strength / 2 on each spheroid (equal masses), with damping 0.01.
   EXPECT_LT(after, before - 0.01);
   EXPECT_LT(simulation.linear_momentum().norm(), 1e-12 * simulation.particles().size());

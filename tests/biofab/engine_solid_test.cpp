@@ -23,12 +23,6 @@ EngineSettings quiet_settings() {
   return settings;
 }
 
-double largest_norm(const std::vector<Eigen::Vector3d>& vectors) {
-  double largest = 0.0;
-  for (const auto& v : vectors) largest = std::max(largest, v.norm());
-  return largest;
-}
-
 TEST(EngineSolid, MlsGradientIsExactForLinearDisplacement) {
   ParticleSystem particles = block_system(6, 6, 6, Material{}, 1);
   Simulation simulation(particles, quiet_settings());
@@ -56,7 +50,7 @@ TEST(EngineSolid, RigidMotionHasNoElasticOrVolumeForce) {
   std::vector<Eigen::Vector3d> stretched = particles.rest_positions;
   for (auto& x : stretched) x.x() *= 1.01;
   simulation.set_positions(stretched);
-  const double scale = largest_norm(simulation.conservative_forces());
+  const double scale = testing::largest_norm(simulation.conservative_forces());
   const double energy_scale = simulation.potential_energy();
   ASSERT_GT(scale, 0.0);
 
@@ -65,7 +59,7 @@ TEST(EngineSolid, RigidMotionHasNoElasticOrVolumeForce) {
   std::vector<Eigen::Vector3d> moved = particles.rest_positions;
   for (auto& x : moved) x = rotation * x + Eigen::Vector3d(3.0, -2.0, 1.0);
   simulation.set_positions(moved);
-  EXPECT_LT(largest_norm(simulation.conservative_forces()), 1e-10 * scale);
+  EXPECT_LT(testing::largest_norm(simulation.conservative_forces()), 1e-10 * scale);
   EXPECT_LT(std::abs(simulation.potential_energy()), 1e-10 * energy_scale);
 }
 
@@ -73,7 +67,7 @@ TEST(EngineSolid, RigidMotionHasNoElasticOrVolumeForce) {
 void expect_forces_match_energy(Simulation& simulation, double tolerance) {
   const std::vector<Eigen::Vector3d> base = simulation.particles().positions;
   const std::vector<Eigen::Vector3d> forces = simulation.conservative_forces();
-  const double scale = largest_norm(forces);
+  const double scale = testing::largest_norm(forces);
   ASSERT_GT(scale, 0.0);
   const double delta = 1e-6;
   double worst = 0.0;

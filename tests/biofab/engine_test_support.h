@@ -4,6 +4,7 @@
 #include "biofab/particle_system.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -57,5 +58,23 @@ inline ParticleSystem block_system(int nx, int ny, int nz, const Material& mater
 }
 
 inline double sphere_volume(double radius) { return 4.0 / 3.0 * 3.14159265358979323846 * radius * radius * radius; }
+
+// The largest Euclidean norm among `vectors` (0 for none).
+inline double largest_norm(const std::vector<Eigen::Vector3d>& vectors) {
+  double largest = 0.0;
+  for (const Eigen::Vector3d& v : vectors) largest = std::max(largest, v.norm());
+  return largest;
+}
+
+// Distance between the mass centres of spheroids 0 and 1.
+inline double centre_distance(const ParticleSystem& p) {
+  Eigen::Vector3d centre[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  double mass[2] = {0.0, 0.0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    centre[p.spheroid[i]] += p.masses[i] * p.positions[i];
+    mass[p.spheroid[i]] += p.masses[i];
+  }
+  return (centre[1] / mass[1] - centre[0] / mass[0]).norm();
+}
 
 }  // namespace biofab::testing

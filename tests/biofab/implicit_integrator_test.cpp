@@ -42,12 +42,6 @@ EngineSettings settings_for(Integrator integrator) {
   return settings;
 }
 
-double largest_norm(const Vectors& vectors) {
-  double largest = 0.0;
-  for (const auto& v : vectors) largest = std::max(largest, v.norm());
-  return largest;
-}
-
 double largest_difference(const Vectors& a, const Vectors& b) {
   double largest = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) largest = std::max(largest, (a[i] - b[i]).norm());
@@ -102,7 +96,7 @@ void check_stiffness_against_forces(double hourglass) {
     const Eigen::Vector3d derivative = (forces_plus[i] - forces_minus[i]) / (2.0 * step);
     error = std::max(error, (product[i] + derivative).norm());
   }
-  const double scale = largest_norm(product);
+  const double scale = testing::largest_norm(product);
   std::printf("hourglass %.2f: |K d| max %.6g, |K d + df/dx d| max %.3g\n", hourglass, scale, error);
   ASSERT_GT(scale, 0.0);
   // Central differences: O(step^2) truncation plus round-off |f| eps / step.
@@ -119,9 +113,9 @@ TEST(ImplicitIntegrator, StiffnessVanishesOnRigidMotionAtRest) {
   const Vectors translation(particles.size(), Eigen::Vector3d(1.0, -2.0, 0.5));
   Vectors stretch;
   for (const auto& x : particles.rest_positions) stretch.push_back(Eigen::Vector3d(x.x(), 0.0, 0.0));
-  const double scale = largest_norm(simulation.stiffness_product(stretch));
+  const double scale = testing::largest_norm(simulation.stiffness_product(stretch));
   ASSERT_GT(scale, 0.0);
-  EXPECT_LT(largest_norm(simulation.stiffness_product(translation)), 1e-9 * scale);
+  EXPECT_LT(testing::largest_norm(simulation.stiffness_product(translation)), 1e-9 * scale);
 }
 
 struct StiffRun {
@@ -143,7 +137,7 @@ TEST(ImplicitIntegrator, StiffBlockIsStableAtTheThesisStep) {
   run.initial_energy = simulation.kinetic_energy() + simulation.potential_energy();
   double mass = 0.0;
   for (double m : simulation.particles().masses) mass += m;
-  run.momentum_scale = mass * largest_norm(simulation.particles().velocities);
+  run.momentum_scale = mass * testing::largest_norm(simulation.particles().velocities);
   for (int step = 0; step < 300; ++step) {
     simulation.step(0.01);
     const double energy = simulation.kinetic_energy() + simulation.potential_energy();
@@ -347,7 +341,7 @@ TEST(ImplicitIntegrator, GravityResistanceAndDampingMatchTheExplicitScheme) {
   std::printf("falling block: momentum z %.15g, expected %.15g\n", momentum.z(), mass * velocity);
   EXPECT_NEAR(momentum.z(), mass * velocity, 1e-10 * mass * std::abs(velocity));
   EXPECT_LT(std::hypot(momentum.x(), momentum.y()), 1e-10 * mass * std::abs(velocity));
-  EXPECT_LT(largest_norm(simulation.conservative_forces()), 1e-8);  // it fell without deforming
+  EXPECT_LT(testing::largest_norm(simulation.conservative_forces()), 1e-8);  // it fell without deforming
 }
 
 // Two stiff spheroids (outer lattice layers about one spacing apart) pulled together with
@@ -369,28 +363,17 @@ TEST(ImplicitIntegrator, StiffSpheroidsFuseStablyWithExplicitInteractions) {
   settings.interactions.adhesion->contact_distance = 1.2 * spacing;
   Simulation simulation(particles, settings);
   ASSERT_GE(simulation.stable_time_step(), 0.01);
-  double gap_before = 0.0;
   double mass = 0.0;
   for (std::size_t i = 0; i < particles.size(); ++i) mass += particles.masses[i];
-  auto centre_distance = [&]() {
-    Eigen::Vector3d centres[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    double masses[2] = {0.0, 0.0};
-    const ParticleSystem& p = simulation.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      centres[p.spheroid[i]] += p.masses[i] * p.positions[i];
-      masses[p.spheroid[i]] += p.masses[i];
-    }
-    return (centres[1] / masses[1] - centres[0] / masses[0]).norm();
-  };
-  gap_before = centre_distance();
+  const double gap_before = testing::centre_distance(simulation.particles());
   double largest_momentum = 0.0;
   double fastest = 0.0;
   for (int step = 0; step < 100; ++step) {
     simulation.step(0.01);
     largest_momentum = std::max(largest_momentum, simulation.linear_momentum().norm());
-    fastest = std::max(fastest, largest_norm(simulation.particles().velocities));
+    fastest = std::max(fastest, testing::largest_norm(simulation.particles().velocities));
   }
-  const double gap_after = centre_distance();
+  const double gap_after = testing::centre_distance(simulation.particles());
   std::printf("stiff spheroids: centre distance %.6g -> %.6g, largest |momentum| %.3g (mass %.3g, fastest %.3g), "
               "%zu adhesion links\n",
               gap_before, gap_after, largest_momentum, mass, fastest, simulation.adhesion_links());

@@ -113,20 +113,23 @@ TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
   EXPECT_GT(biofab::observed_order(result.levels), 0.8);
 }
 
-TEST(VerifyCoalescence, MergedDropsKeepTheirVolume) {
+TEST(VerifyCoalescence, MergedDropsKeepTheirVolumeAndComeNearASphere) {
   const biofab::VerifyResult result = biofab::run_verification("coalescence", 1, 1);
   ASSERT_EQ(result.levels.size(), 1u);
   expect_csv(result);
   const biofab::VerifyLevel& level = result.levels[0];
   EXPECT_NEAR(level.reference, std::cbrt(2.0), 1e-12);
-  // Radius of the sphere of the merged volume (50 particles per drop).
-  EXPECT_LT(level.error, 0.03) << level.details;
+  // The radius of the merged drop's second moment (50 particles per drop; 2.8 % small on
+  // this build): two drops that had not merged would give about 1.7 a.
+  EXPECT_LT(level.error, 0.05) << level.details;
+  EXPECT_NEAR(detail(level, "radius of the sphere of that volume"), std::cbrt(2.0), 0.01 * std::cbrt(2.0))
+      << level.details;
   EXPECT_NEAR(detail(level, "volume"), 2.0 * 4.0 / 3.0 * 3.14159265358979, 0.03 * 8.3776) << level.details;
   // The drops have run into each other: their centres started 2 a + s apart.
   EXPECT_LT(detail(level, "centre distance"), 1.5) << level.details;
 }
 
-TEST(VerifyModes, HourglassControlKeepsMoreOfTheTorsionAmplitude) {
+TEST(VerifyModes, CoarsestSphereLosesTheTorsionAmplitudeLessWithHourglassControl) {
   const biofab::VerifyResult result = biofab::run_verification("modes", 1, 1);
   ASSERT_EQ(result.levels.size(), 1u);
   expect_csv(result);
@@ -135,7 +138,7 @@ TEST(VerifyModes, HourglassControlKeepsMoreOfTheTorsionAmplitude) {
   // An undamped linear mode keeps its amplitude; on the jittered 250-particle sphere it
   // loses most of it to other modes in 30 periods (0.12 on this build), less with
   // hourglass control (0.36).
-  EXPECT_GT(level.measured, 0.0);
+  EXPECT_GT(level.measured, 0.05) << level.details;
   EXPECT_LT(level.measured, 0.9) << level.details;
   EXPECT_GT(detail(level, "with hourglass control 0.1: amplitude ratio"), level.measured) << level.details;
   const double mode = detail(level, "non-affine fraction of the mode");

@@ -20,6 +20,9 @@ struct VerifyLevel {
   double error = 0.0;     // relative error of `measured` against `reference`
   double reference = 0.0;
   double measured = 0.0;
+  // Relative error of the problem's second target quantity where it has one (tension:
+  // Poisson's ratio), else 0.
+  double second_error = 0.0;
   std::string details;  // further measured figures of the level, for the printed table
 };
 
