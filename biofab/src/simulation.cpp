@@ -234,9 +234,10 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
   const double dt2 = dt * dt;
   Vectors external(n);
   for (std::size_t i = 0; i < n; ++i) external[i] = explicit_forces[i] + p.masses[i] * settings.gravity;
-  auto potential = [&](const Vectors& y, Vectors& forces) {
-    forces.assign(n, Eigen::Vector3d::Zero());
-    const double energy = solid_terms(y, false, &forces, true);
+  // The incremental potential at y, and into *forces (unless null) the solid's forces there.
+  auto potential = [&](const Vectors& y, Vectors* forces) {
+    if (forces != nullptr) forces->assign(n, Eigen::Vector3d::Zero());
+    const double energy = solid_terms(y, false, forces, true);
     double inertia = 0.0, drag = 0.0, work = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d displacement = y[i] - start_positions[i];
@@ -247,7 +248,7 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
     return inertia / (2.0 * dt2) + resistance * drag / (2.0 * dt) - work + energy;
   };
   Vectors x = start_positions, trial(n), forces, trial_forces;
-  double value = potential(x, forces);
+  double value = potential(x, &forces);
   const double tolerance = 1e-9 * largest_support;
   Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(n));
   for (int iteration = 0; iteration < settings.newton_iterations; ++iteration) {
@@ -287,12 +288,14 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
     double step_length = 1.0;
     bool accepted = false;
     double trial_value = value;
+    // The last iteration's forces are not used: its trials need the energy only.
+    Vectors* const trial_forces_wanted = iteration + 1 < settings.newton_iterations ? &trial_forces : nullptr;
     for (int halving = 0; halving < 30 && !accepted; ++halving) {
       if (halving > 0) step_length *= 0.5;
       for (std::size_t i = 0; i < n; ++i) {
         trial[i] = x[i] + step_length * change.segment<3>(3 * static_cast<Eigen::Index>(i));
       }
-      trial_value = potential(trial, trial_forces);
+      trial_value = potential(trial, trial_forces_wanted);
       const double round_off = 1e-12 * (std::abs(value) + std::abs(trial_value));
       accepted = trial_value <= value + 1e-4 * step_length * slope + round_off;
     }
@@ -302,7 +305,7 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
       if (iteration > 0) break;
       step_length = 1.0;
       for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + change.segment<3>(3 * static_cast<Eigen::Index>(i));
-      trial_value = potential(trial, trial_forces);
+      trial_value = potential(trial, trial_forces_wanted);
     }
     x.swap(trial);
     forces.swap(trial_forces);

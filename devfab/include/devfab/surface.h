@@ -63,6 +63,8 @@ struct PrepareOptions {
   double target_edge_fraction = 0.01;
   // Surfaces with fewer faces are remeshed too: too coarse for curvature at any scale.
   std::size_t minimum_faces = 500;
+  // Iterations of splits, collapses and flips without tangential relaxation; one more with
+  // relaxation follows (CGAL 5.5's relaxation can crash on a raw mesh's needles and caps).
   int remesh_iterations = 3;
   bool allow_remesh = true;
   bool force_remesh = false;
