@@ -657,50 +657,56 @@ VerifyLevel torsion_level(int level, int threads) {
 
 // ---------------------------------------------------------------------------------------
 // hydrostatic: a fluid column (Model::Fluid) of height H = 1 and cross section 1/2 x 1/2,
-// sampled on a regular lattice (n layers, spacing s = 1 / n), filling a closed box of fixed
-// boundary particles ("dynamic boundary particles", Crespo et al. 2007): the lattice points
-// within three spacings of the fluid, in the same spheroid, whose positions and velocities
-// are reset to rest after every step, so that they enter the density and pressure sums like
-// fluid particles. The rest density is 0.95 of the mass density, so the fluid is in
-// compression everywhere (p about 5 rho g H): at p < 0 the SPH fluid is tensile-unstable
-// (Swegle et al. 1995), and a free surface would add the tension of its truncated kernel
-// sums. Elastic and volume terms are off (E = 1e-4, k_v = 0), so the measured pressure is
-// the equation of state p_i = k (rho_i - rho0) alone. The pressure force uses the kernel
-// gradient correction (EngineSettings::gradient_correction) and 50 neighbours per support.
-// Under the load the lattice rearranges (a compressed simple cubic SPH lattice is not
-// stable); the column settles under gravity g = 1 with damping 0.5 for 10 time units, and p
-// is fitted linearly in the height over the fluid particles at least one support radius from
-// the floor and the lid, the slope averaged over the last 3 time units (every 0.1). Reference:
-// the hydrostatic gradient dp/dy = -rho g of p = p_top + rho g (H - y), rho = fluid mass /
-// box volume = 1 (g H / k = 0.01, so the compressibility changes it by 0.5 % at most).
-// Without the correction, at equilibrium on a lattice the gradient of the equation-of-state
-// pressure is rho g times sum_j W_ij s^3 / sum_j |W'_ij| x_ij^2 / r_ij s^3 (lattice sums of
-// poly6 and the spiky gradient), a bias that depends on the neighbour count, not on the
-// resolution; plain_lattice_bias() computes it.
+// sampled on a face-centred cubic lattice (n cubes of side 1/n up the height, four points
+// per cube: mean spacing s = 1 / (4^(1/3) n)), filling a closed box of fixed boundary
+// particles ("dynamic boundary particles", Crespo et al. 2007): the lattice points within
+// three mean spacings of the fluid, in the same spheroid, whose positions and velocities are
+// reset to rest after every step, so that they enter the density and pressure sums like
+// fluid particles. The close-packed lattice keeps its order under the load; a compressed
+// simple cubic SPH lattice does not, and the disordered packing it collapses into leaves
+// errors of several per cent that change from one resolution to the next. The rest density
+// is 0.95 of the mass density, so the fluid is in compression everywhere (p about 5 rho g H):
+// at p < 0 the SPH fluid is tensile-unstable (Swegle et al. 1995). Elastic and volume terms
+// are off (E = 1e-4, k_v = 0), so the measured pressure is the equation of state
+// p_i = k (rho_i - rho0) alone. The pressure force uses the kernel gradient correction
+// (EngineSettings::gradient_correction) and 50 neighbours per support. The column settles
+// under gravity g = 1 with damping 0.1 (near the critical damping of its slowest mode) for 3
+// time units, and p is fitted linearly in the height over the fluid particles at least one
+// support radius from the floor and the lid, the slope averaged over the last time unit
+// (every 0.1). Reference: the hydrostatic gradient dp/dy = -rho g of p = p_top + rho g (H - y),
+// rho = fluid mass / box volume = 1 (g H / k = 0.01, so the compressibility changes it by
+// 0.5 % at most). Without the correction, at equilibrium on the lattice the gradient of the
+// equation-of-state pressure is rho g times sum_j W_ij / sum_j |W'_ij| y_ij^2 / r_ij (lattice
+// sums of poly6 and the spiky gradient), a bias that depends on the neighbour count, not on
+// the resolution; plain_lattice_bias() computes it.
 
 constexpr double hydrostatic_gravity = 1.0;
 constexpr double hydrostatic_stiffness = 100.0;
 constexpr double hydrostatic_viscosity = 0.01;
-constexpr double hydrostatic_damping = 0.5;
-constexpr int hydrostatic_wall_layers = 3;
+constexpr double hydrostatic_damping = 0.1;
+constexpr double hydrostatic_wall_reach = 3.0;  // mean spacings
 constexpr int hydrostatic_neighbours = 50;
-constexpr double hydrostatic_duration = 10.0;
-constexpr double hydrostatic_averaged = 3.0;  // the last time units, averaged
+constexpr double hydrostatic_duration = 3.0;
+constexpr double hydrostatic_averaged = 1.0;  // the last time units, averaged
 constexpr double hydrostatic_sample_interval = 0.1;
 constexpr double hydrostatic_rest_density = 0.95;
 
-// The plain SPH pressure gradient over rho g on a regular lattice of spacing 1 with support
-// radius h: sum_j W_poly6(r_ij) / sum_j |W'_spiky(r_ij)| x_ij^2 / r_ij.
+// The unit cell of the face-centred cubic lattice.
+const Eigen::Vector3d fcc_basis[4] = {{0.0, 0.0, 0.0}, {0.5, 0.5, 0.0}, {0.5, 0.0, 0.5}, {0.0, 0.5, 0.5}};
+
+// The plain SPH pressure gradient over rho g on the face-centred cubic lattice of cube side 1
+// with support radius h: sum_j W_poly6(r_ij) / sum_j |W'_spiky(r_ij)| y_ij^2 / r_ij.
 double plain_lattice_bias(double h) {
-  const int reach = static_cast<int>(std::ceil(h));
+  const int reach = static_cast<int>(std::ceil(h)) + 1;
   double density = 0.0, gradient = 0.0;
   for (int i = -reach; i <= reach; ++i)
     for (int j = -reach; j <= reach; ++j)
-      for (int k = -reach; k <= reach; ++k) {
-        const Eigen::Vector3d offset(i, j, k);
-        density += poly6(offset.squaredNorm(), h);
-        gradient -= spiky_gradient(offset, h).x() * offset.x();
-      }
+      for (int k = -reach; k <= reach; ++k)
+        for (const Eigen::Vector3d& corner : fcc_basis) {
+          const Eigen::Vector3d offset = Eigen::Vector3d(i, j, k) + corner;
+          density += poly6(offset.squaredNorm(), h);
+          gradient -= spiky_gradient(offset, h).y() * offset.y();
+        }
   return density / gradient;
 }
 
@@ -744,27 +750,42 @@ ColumnFit fit_column(const Simulation& simulation, const std::vector<char>& wall
   return fit;
 }
 
-VerifyLevel hydrostatic_level(int level, int threads) {
-  static const int layers[] = {8, 10, 12, 14, 16};
-  const int n = layers[level];
-  const double spacing = 1.0 / n;
-  const int width = n / 2, walls = hydrostatic_wall_layers;
+// The points of a face-centred cubic lattice of cube side `cell` (four points per cube, the
+// mean spacing cell / 4^(1/3)) offset by cell / 4 from the origin, within `reach` of the box
+// [0, box]: those inside the box, and those outside (`outside` set) within `reach` of it.
+struct BoxLattice {
   Vectors points;
-  std::vector<char> wall;
-  // The wall: lattice points within `walls` spacings of the fluid box, so that its edges and
-  // corners are rounded (their support radii, and with them the pair search radius, stay
+  std::vector<char> outside;
+};
+
+BoxLattice fcc_box_lattice(const Eigen::Vector3d& box, double cell, double reach) {
+  const Eigen::Vector3i low = (-Eigen::Vector3d::Constant(reach / cell + 1.0)).array().floor().cast<int>();
+  const Eigen::Vector3i high = ((box.array() + reach) / cell + 1.0).ceil().cast<int>();
+  BoxLattice lattice;
+  for (int i = low.x(); i <= high.x(); ++i)
+    for (int j = low.y(); j <= high.y(); ++j)
+      for (int k = low.z(); k <= high.z(); ++k)
+        for (const Eigen::Vector3d& corner : fcc_basis) {
+          const Eigen::Vector3d point = cell * (Eigen::Vector3d(i, j, k) + corner + Eigen::Vector3d::Constant(0.25));
+          const Eigen::Vector3d beyond = (-point).cwiseMax(point - box).cwiseMax(Eigen::Vector3d::Zero());
+          const double distance = beyond.norm();
+          if (distance > reach) continue;
+          lattice.points.push_back(point);
+          lattice.outside.push_back(distance > 0.0 ? 1 : 0);
+        }
+  return lattice;
+}
+
+VerifyLevel hydrostatic_level(int level, int threads) {
+  static const int cells[] = {4, 6, 8, 10, 12};
+  const int n = cells[level];
+  const double spacing = 1.0 / (n * std::cbrt(4.0));
+  // The wall: lattice points within three mean spacings of the fluid box, so that its edges
+  // and corners are rounded (their support radii, and with them the pair search radius, stay
   // small).
-  const Eigen::Vector3d box(width * spacing, n * spacing, width * spacing);
-  for (int i = -walls; i < width + walls; ++i)
-    for (int j = -walls; j < n + walls; ++j)
-      for (int k = -walls; k < width + walls; ++k) {
-        const Eigen::Vector3d point((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing);
-        const Eigen::Vector3d outside = (-point).cwiseMax(point - box).cwiseMax(Eigen::Vector3d::Zero());
-        const bool is_wall = outside.squaredNorm() > 0.0;
-        if (is_wall && outside.norm() > walls * spacing) continue;
-        points.push_back(point);
-        wall.push_back(is_wall ? 1 : 0);
-      }
+  const BoxLattice lattice = fcc_box_lattice(Eigen::Vector3d(0.5, 1.0, 0.5), 1.0 / n, hydrostatic_wall_reach * spacing);
+  const Vectors& points = lattice.points;
+  const std::vector<char>& wall = lattice.outside;
   const Clock::time_point start = Clock::now();
   const Material material = fluid_material(hydrostatic_stiffness, hydrostatic_rest_density, hydrostatic_viscosity);
   ParticleSystem particles;
@@ -1002,15 +1023,12 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
     result.notes.push_back("target: tip deflection within 5 % (finest level: error " + percent(finest.error) +
                            "): " + verdict(finest.error < 0.05));
   } else if (problem == "hydrostatic") {
-    result.notes.push_back("k = 100, rho0 = 0.95, rho = 1, viscosity 0.01, E = 1e-4, k_v = 0, g = 1, damping 0.5, "
-                           "neighbours 50, gradient correction on, settled for 10 time units, the gradient averaged "
-                           "over the last 3; measured p = k (rho_i - rho0)");
+    result.notes.push_back("face-centred cubic lattice, k = 100, rho0 = 0.95, rho = 1, viscosity 0.01, E = 1e-4, "
+                           "k_v = 0, g = 1, damping 0.1, neighbours 50, gradient correction on, settled for 3 time "
+                           "units, the gradient averaged over the last 1; measured p = k (rho_i - rho0)");
     result.notes.push_back("without the gradient correction, SPH lattice sums give -dp/dy = " +
-                           format("%.4f", plain_lattice_bias(2.0)) + " rho g at h = 2 s (the 33rd neighbour) and " +
-                           format("%.4f", plain_lattice_bias(std::sqrt(5.0))) +
-                           " at h = sqrt(5) s (the 50th, this problem's) at any resolution");
-    result.notes.push_back("the column rearranges from the lattice as it settles: the error is that of a disordered "
-                           "packing and does not fall steadily with resolution");
+                           format("%.4f", plain_lattice_bias(std::sqrt(2.0))) +
+                           " rho g at h = sqrt(2) a (the 50th neighbour, this problem's) at any resolution");
     result.notes.push_back("target: within 2 % (finest level: error " + percent(finest.error) +
                            "): " + verdict(finest.error < 0.02));
   } else if (problem == "coalescence") {

@@ -113,6 +113,22 @@ TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
   EXPECT_GT(biofab::observed_order(result.levels), 0.8);
 }
 
+TEST(VerifyHydrostatic, SettledColumnHasTheHydrostaticGradient) {
+  const biofab::VerifyResult result = biofab::run_verification("hydrostatic", 2, 1);
+  ASSERT_EQ(result.levels.size(), 2u);
+  expect_csv(result);
+  for (const biofab::VerifyLevel& level : result.levels) {
+    EXPECT_DOUBLE_EQ(level.reference, 1.0);  // rho g
+    EXPECT_GT(level.measured, level.reference) << level.details;
+    // Settled: the fluid barely moves over the averaging window (1e-6 on this build).
+    EXPECT_LT(detail(level, "largest fluid speed over them"), 1e-4) << level.details;
+  }
+  // 4 and 6 cubes up the height: 14.7 % and 1.97 % above rho g on this build, the error
+  // falling with resolution; 16 and 108 fluid particles fitted.
+  EXPECT_LT(result.levels[1].error, 0.025) << result.levels[1].details;
+  EXPECT_LT(result.levels[1].error, 0.5 * result.levels[0].error);
+}
+
 TEST(VerifyCoalescence, MergedDropsKeepTheirVolumeAndComeNearASphere) {
   const biofab::VerifyResult result = biofab::run_verification("coalescence", 1, 1);
   ASSERT_EQ(result.levels.size(), 1u);
