@@ -70,6 +70,11 @@ public:
   std::size_t ill_conditioned() const { return ill_conditioned_; }
 
 private:
+  // E_i - E_p,i: the Green strain of F minus the plastic strain.
+  Eigen::Matrix3d elastic_strain(std::size_t i, const Eigen::Matrix3d& f) const;
+  // St Venant-Kirchhoff second Piola-Kirchhoff stress lambda tr(E) I + 2 mu E of a strain E.
+  Eigen::Matrix3d kirchhoff_stress(std::size_t i, const Eigen::Matrix3d& strain) const;
+
   Vectors rest_positions_;
   std::vector<double> support_radii_;
   std::vector<double> rest_volumes_;

@@ -202,6 +202,14 @@ Eigen::Matrix3d SolidElasticity::deformation_gradient(std::size_t i, const Vecto
   return f;
 }
 
+Eigen::Matrix3d SolidElasticity::elastic_strain(std::size_t i, const Eigen::Matrix3d& f) const {
+  return 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity()) - plastic_strains_[i];
+}
+
+Eigen::Matrix3d SolidElasticity::kirchhoff_stress(std::size_t i, const Eigen::Matrix3d& strain) const {
+  return lambda_[i] * strain.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * strain;
+}
+
 void SolidElasticity::compute_stresses(const Vectors& positions, bool include_volume_term,
                                        bool update_plasticity, int threads, std::vector<double>* energies) {
   const auto n = static_cast<std::int64_t>(size());
@@ -210,10 +218,8 @@ void SolidElasticity::compute_stresses(const Vectors& positions, bool include_vo
   for (std::int64_t p = 0; p < n; ++p) {
     const auto i = static_cast<std::size_t>(p);
     const Eigen::Matrix3d f = deformation_gradient(i, positions);
-    const Eigen::Matrix3d strain = 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
-    const Eigen::Matrix3d elastic = strain - plastic_strains_[i];
-    const Eigen::Matrix3d sigma =
-        lambda_[i] * elastic.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * elastic;
+    const Eigen::Matrix3d elastic = elastic_strain(i, f);
+    const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic);
     Eigen::Matrix3d piola = f * sigma;
     double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
     if (include_volume_term && volume_constant_[i] > 0.0) {
@@ -252,10 +258,7 @@ bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, bo
   // dP = dF S + F dS + k_v ((cof F : dF) cof F + (det F - 1) d cof F), with
   // dS = lambda tr(dE) I + 2 mu dE and dE = sym(F^T dF).
   const Eigen::Matrix3d f = deformation_gradient(i, positions);
-  const Eigen::Matrix3d strain = 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
-  const Eigen::Matrix3d elastic = strain - plastic_strains_[i];
-  const Eigen::Matrix3d sigma =
-      lambda_[i] * elastic.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * elastic;
+  const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic_strain(i, f));
   const bool volume = include_volume_term && volume_constant_[i] > 0.0;
   const Eigen::Matrix3d cof = cofactor(f);
   const double excess = f.determinant() - 1.0;
@@ -263,8 +266,7 @@ bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, bo
     Eigen::Matrix3d df = Eigen::Matrix3d::Zero();
     df(column % 3, column / 3) = 1.0;
     const Eigen::Matrix3d dstrain = 0.5 * (df.transpose() * f + f.transpose() * df);
-    const Eigen::Matrix3d dsigma =
-        lambda_[i] * dstrain.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * dstrain;
+    const Eigen::Matrix3d dsigma = kirchhoff_stress(i, dstrain);  // linear in the strain
     Eigen::Matrix3d dp = df * sigma + f * dsigma;
     if (volume) {
       Eigen::Matrix3d dcof;
@@ -315,9 +317,7 @@ void SolidElasticity::flow_plasticity(const Vectors& positions, int threads) {
   for (std::int64_t p = 0; p < n; ++p) {
     const auto i = static_cast<std::size_t>(p);
     if (!(creep_[i] > 0.0)) continue;
-    const Eigen::Matrix3d f = deformation_gradient(i, positions);
-    const Eigen::Matrix3d elastic =
-        0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity()) - plastic_strains_[i];
+    const Eigen::Matrix3d elastic = elastic_strain(i, deformation_gradient(i, positions));
     if (elastic.allFinite()) plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
   }
 }
