@@ -670,8 +670,9 @@ VerifyLevel torsion_level(int level, int threads) {
 // are off (E = 1e-4, k_v = 0), so the measured pressure is the equation of state
 // p_i = k (rho_i - rho0) alone. The pressure force uses the kernel gradient correction
 // (EngineSettings::gradient_correction) and 50 neighbours per support. The column settles
-// under gravity g = 1 with damping 0.1 (near the critical damping of its slowest mode) for 3
-// time units, and p is fitted linearly in the height over the fluid particles at least one
+// under gravity g = 1 with damping 0.1 for 3 time units (at 8 cubes the fluid speed is
+// below 1e-5 by t = 2; with damping 0.5 the slope is still approaching the same value at
+// t = 11), and p is fitted linearly in the height over the fluid particles at least one
 // support radius from the floor and the lid, the slope averaged over the last time unit
 // (every 0.1). Reference: the hydrostatic gradient dp/dy = -rho g of p = p_top + rho g (H - y),
 // rho = fluid mass / box volume = 1 (g H / k = 0.01, so the compressibility changes it by
