@@ -114,6 +114,12 @@ void fluid_densities(const ParticleSystem& particles, const std::vector<double>&
 void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>& support_radii,
                       const NeighbourTable& pairs, const std::vector<double>& densities,
                       bool gradient_correction, int threads, Vectors& forces);
+// Surface tension of Akinci et al. 2013 between fluid particles whose materials have
+// surface_tension > 0 (pair coefficient the mean of the two).
+bool has_surface_tension(const ParticleSystem& particles);
+void add_surface_tension(const ParticleSystem& particles, const std::vector<double>& support_radii,
+                         const NeighbourTable& pairs, const std::vector<double>& densities, int threads,
+                         Vectors& forces);
 
 // Lennard-Jones between particles of different spheroids (capped, shifted, cut off).
 double lennard_jones_potential(const LennardJones& parameters, double r);

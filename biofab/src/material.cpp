@@ -51,6 +51,8 @@ void validate(const Material& m, const std::string& where) {
           "must be a finite number > 0");
   require(std::isfinite(m.viscosity) && m.viscosity >= 0.0, where, "viscosity",
           "must be a finite number >= 0");
+  require(std::isfinite(m.surface_tension) && m.surface_tension >= 0.0, where, "surface_tension",
+          "must be a finite number >= 0");
   require(std::isfinite(m.density) && m.density > 0.0, where, "density", "must be a finite number > 0");
 }
 

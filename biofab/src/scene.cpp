@@ -123,7 +123,7 @@ private:
 void read_material(const Reader& reader, const Json& object, const std::string& path, Material& material) {
   reader.check_keys(object, path,
                     {"young_modulus", "poisson_ratio", "volume_constant", "plastic_limit", "plastic_max",
-                     "plastic_creep", "stiffness", "rest_density", "viscosity", "density"});
+                     "plastic_creep", "stiffness", "rest_density", "viscosity", "surface_tension", "density"});
   for (const auto& item : object.items()) {
     const std::string& key = item.key();
     const Json& value = item.value();
@@ -149,6 +149,8 @@ void read_material(const Reader& reader, const Json& object, const std::string& 
       material.rest_density = reader.positive(value, where);
     } else if (key == "viscosity") {
       material.viscosity = reader.non_negative(value, where);
+    } else if (key == "surface_tension") {
+      material.surface_tension = reader.non_negative(value, where);
     } else if (key == "density") {
       material.density = reader.positive(value, where);
     }

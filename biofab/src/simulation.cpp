@@ -3,6 +3,7 @@
 // NaN/Inf detection, a stable time step estimate and fixed-order diagnostics.
 #include "biofab/simulation.h"
 
+#include "biofab/kernels.h"
 #include "engine_internal.h"
 #include "implicit.h"
 #include "rest_volumes.h"
@@ -383,6 +384,9 @@ void Simulation::step(double dt) {
     }
     detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.settings.gradient_correction,
                              s.threads, s.forces);
+    if (detail::has_surface_tension(p)) {
+      detail::add_surface_tension(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.threads, s.forces);
+    }
     s.seconds[Fluid] += std::chrono::duration<double>(Clock::now() - start).count();
   }
   auto start = Clock::now();
@@ -519,6 +523,11 @@ double Simulation::stable_time_step() const {
       speed = std::max(speed, std::sqrt(material.stiffness));
       const double kinematic = material.viscosity / material.rest_density;
       if (kinematic > 0.0) limit = std::min(limit, 0.125 * smoothing * smoothing / kinematic);
+      // Capillary waves (Brackbill et al. 1992): dt < sqrt(rho h^3 / (2 pi sigma)).
+      if (material.surface_tension > 0.0) {
+        limit = std::min(limit, std::sqrt(material.rest_density * smoothing * smoothing * smoothing /
+                                          (2.0 * pi * material.surface_tension)));
+      }
     }
     if (speed + fastest > 0.0) limit = std::min(limit, 0.25 * smoothing / (speed + fastest));
     if (s.largest_acceleration > 0.0) limit = std::min(limit, 0.25 * std::sqrt(smoothing / s.largest_acceleration));

@@ -871,38 +871,74 @@ VerifyLevel modes_level(int level, int threads) {
 }
 
 // ---------------------------------------------------------------------------------------
-// coalescence: two equal drops of radius a = 1 (the scene sampling, jitter 0.25), one
-// particle spacing apart, in the fluid model with the thesis' fluid parameters (figure
-// 5.2: S = 1, RD = 1, VC = 1) and the default attraction (strength 0.1, range 2 s), the
-// elastic and volume terms off (E = 1e-4, k_v = 0: a fluid without memory of its shape),
-// damping 0.01, run for 40 time units. Measured: the radius of the merged drop's shape,
-// sqrt(5/3 (<|x - c|^2> + s^2 / 4)) (the radius of a uniform sphere with the same second
-// moment, each particle a cube of the spacing), against 2^(1/3) a; printed besides: the
-// merged volume (total_volume(), sum m_i / rho_i) and the radius of the sphere of that
-// volume, the ratio of the smallest to the largest principal second moment (1 for a
-// sphere) and the distance of the two drops' centres.
+// coalescence: two equal drops of radius a = 1, cut from a face-centred cubic lattice of n
+// cubes across the diameter, touching at the start, in the fluid model with surface
+// tension (Akinci et al. 2013, sigma = 1.5) and a stiff equation of state (k = 100, rho0
+// the drops' mean initial density within a / 2 of their centres, so that they start at
+// rest), viscosity 0.3, damping 0.01, no attraction, for 10 time units. Surface tension
+// merges the drops and rounds the merged one. Measured: the radius of the merged drop's
+// shape, sqrt(5/3 (<|x - c|^2> + s^2 / 4)) (the radius of a uniform sphere with the same
+// second moment, each particle a cube of the spacing s), against 2^(1/3) a_N, a_N the
+// radius of the sphere of the N lattice cells of one drop (a_N -> a with n). Printed
+// besides: the ratio of the smallest to the largest principal second moment (1 for a
+// sphere), the distance of the two drops' centres, the merged volume sum m_i / rho_i and
+// the centre's density over rho0 (the Laplace pressure 2 sigma / R over k compresses it).
 
-constexpr double coalescence_duration = 40.0;
+constexpr double coalescence_duration = 10.0;
+constexpr double coalescence_stiffness = 100.0;
+constexpr double coalescence_viscosity = 0.3;
+constexpr double coalescence_surface_tension = 1.5;
+constexpr double coalescence_damping = 0.01;
+
+// Face-centred cubic lattice points (cube side `cell`, offset cell / 4) within `radius` of `centre`.
+Vectors fcc_ball(const Eigen::Vector3d& centre, double radius, double cell) {
+  const int reach = static_cast<int>(std::ceil(radius / cell)) + 1;
+  Vectors points;
+  for (int i = -reach; i <= reach; ++i)
+    for (int j = -reach; j <= reach; ++j)
+      for (int k = -reach; k <= reach; ++k)
+        for (const Eigen::Vector3d& corner : fcc_basis) {
+          const Eigen::Vector3d offset = cell * (Eigen::Vector3d(i, j, k) + corner + Eigen::Vector3d::Constant(0.25));
+          if (offset.norm() < radius) points.push_back(centre + offset);
+        }
+  return points;
+}
 
 VerifyLevel coalescence_level(int level, int threads) {
-  static const std::size_t counts[] = {50, 100, 200, 400, 800};
-  const std::size_t count = counts[level];
+  static const int cubes[] = {4, 5, 6, 7, 8};
   const double radius = 1.0;
-  const double spacing = particle_spacing(radius, count);
-  const Material material = fluid_material(1.0, 1.0, 1.0);
-  const double volume = 4.0 / 3.0 * pi * radius * radius * radius;
-  ParticleSystem particles;
-  for (int side = 0; side < 2; ++side) {
-    const Eigen::Vector3d centre((side == 0 ? -1.0 : 1.0) * (radius + 0.5 * spacing), 0.0, 0.0);
-    particles.add_spheroid(sample_sphere(centre, radius, count, spheroid_seed(1, static_cast<std::size_t>(side))),
-                           material, volume);
-  }
-  EngineSettings settings = fluid_settings(threads, 0.01);
-  settings.interactions.attraction = default_attraction(spacing);
+  const double cell = 2.0 * radius / cubes[level];
+  const double spacing = cell / std::cbrt(4.0);
   const Clock::time_point start = Clock::now();
-  Simulation simulation(std::move(particles), settings);
-  const std::size_t steps = simulation.advance(coalescence_duration, 0.01);
-  const double merged_volume = simulation.total_volume();
+  const Vectors drop[2] = {fcc_ball(Eigen::Vector3d(-radius, 0.0, 0.0), radius, cell),
+                           fcc_ball(Eigen::Vector3d(radius, 0.0, 0.0), radius, cell)};
+  const double drop_volume = static_cast<double>(drop[0].size()) * spacing * spacing * spacing;
+  Material material = fluid_material(coalescence_stiffness, 1.0, coalescence_viscosity);
+  material.surface_tension = coalescence_surface_tension;
+  EngineSettings settings = fluid_settings(threads, coalescence_damping);
+  auto build = [&](const Material& fluid) {
+    ParticleSystem particles;
+    for (const Vectors& points : drop) particles.add_spheroid(points, fluid, drop_volume);
+    return particles;
+  };
+  // rho0: the mean density of the particles within a / 2 of either centre at the start.
+  {
+    const Simulation probe(build(material), settings);
+    const std::vector<double> densities = probe.particle_densities();
+    double sum = 0.0;
+    std::size_t inner = 0;
+    for (std::size_t i = 0; i < densities.size(); ++i) {
+      const Eigen::Vector3d& x = probe.particles().positions[i];
+      if ((x - Eigen::Vector3d(x.x() < 0.0 ? -radius : radius, 0.0, 0.0)).norm() >= 0.5 * radius) continue;
+      sum += densities[i];
+      ++inner;
+    }
+    material.rest_density = sum / static_cast<double>(inner);
+  }
+  Simulation simulation(build(material), settings);
+  const double dt = simulation.stable_time_step();
+  const auto steps = static_cast<std::size_t>(std::ceil(coalescence_duration / dt));
+  for (std::size_t step = 0; step < steps; ++step) simulation.step(dt);
   const ParticleSystem& state = simulation.particles();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(), first = centre, second = centre;
   double mass = 0.0, first_mass = 0.0, second_mass = 0.0;
@@ -923,14 +959,24 @@ VerifyLevel coalescence_level(int level, int threads) {
   // Each particle stands for a cube of the spacing, whose own second moment s^2 / 4 the
   // point cloud lacks: with it a sampled uniform sphere gives its radius.
   const double shape_radius = std::sqrt(5.0 / 3.0 * (second_moment.trace() + 0.25 * spacing * spacing));
-  const double reference = std::cbrt(2.0) * radius;
-  VerifyLevel result = level_result(level, state.size(), spacing, simulation.time() / static_cast<double>(steps), steps,
-                                    seconds_since(start), reference, shape_radius);
-  result.details = "volume " + format("%.4f", merged_volume) + " (2 x 4/3 pi a^3 = " + format("%.4f", 2.0 * volume) +
-                   "), radius of the sphere of that volume " +
-                   format("%.4f", std::cbrt(3.0 * merged_volume / (4.0 * pi))) + ", moment ratio " +
-                   format("%.3f", moments(0) / moments(2)) + ", centre distance " +
-                   format("%.4f", (first / first_mass - second / second_mass).norm());
+  const double reference = std::cbrt(2.0 * 3.0 * drop_volume / (4.0 * pi));
+  const std::vector<double> densities = simulation.particle_densities();
+  double centre_density = 0.0;
+  std::size_t inner = 0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    if ((state.positions[i] - centre).norm() >= 0.5 * reference) continue;
+    centre_density += densities[i];
+    ++inner;
+  }
+  centre_density /= static_cast<double>(std::max<std::size_t>(inner, 1)) * material.rest_density;
+  VerifyLevel result = level_result(level, state.size(), spacing, dt, steps, seconds_since(start), reference,
+                                    shape_radius);
+  result.second_error = 1.0 - moments(0) / moments(2);
+  result.details = "moment ratio " + format("%.3f", moments(0) / moments(2)) + ", centre distance " +
+                   format("%.4f", (first / first_mass - second / second_mass).norm()) + ", volume " +
+                   format("%.4f", simulation.total_volume()) + " (2 N s^3 = " + format("%.4f", 2.0 * drop_volume) +
+                   "), centre density / rho0 " + format("%.4f", centre_density) + ", rho0 " +
+                   format("%.4f", material.rest_density);
   return result;
 }
 
@@ -949,8 +995,8 @@ std::string verification_problem_help() {
          "                    against Euler-Bernoulli q L^4 / (8 E I)\n"
          "        hydrostatic pressure gradient of a fluid column settled in a closed box of\n"
          "                    boundary particles against rho g (gradient correction on)\n"
-         "        coalescence two touching fluid drops merged by the attraction: radius of the\n"
-         "                    merged drop's second moment against 2^(1/3) a, and its volume\n"
+         "        coalescence two touching fluid drops merged by surface tension: radius of the\n"
+         "                    merged drop's second moment against 2^(1/3) a, and its roundness\n"
          "        modes       zero-energy modes: torsion amplitude of a jittered sphere after\n"
          "                    30 periods, without and with hourglass control\n";
 }
@@ -1033,14 +1079,16 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
     result.notes.push_back("target: within 2 % (finest level: error " + percent(finest.error) +
                            "): " + verdict(finest.error < 0.02));
   } else if (problem == "coalescence") {
-    result.notes.push_back("fluid model, S = 1, RD = 1, VC = 1, E = 1e-4, k_v = 0, attraction 0.1 within 2 s, "
-                           "damping 0.01, 40 time units; the drops start one spacing apart");
-    result.notes.push_back("the model has no surface tension: the attraction (a uniform pull of each drop toward "
-                           "the other's centre) drives the drops into each other; the merged drop passes near a "
-                           "sphere and, run longer, flattens into a disc across the line of centres");
-    result.notes.push_back("target: radius within 3 % (finest level: error " + percent(finest.error) +
-                           "): " + verdict(finest.error < 0.03) +
-                           " at 40 time units; the drop is not round (moment ratio in the details)");
+    result.notes.push_back("fluid model, k = 100, rho0 the drops' initial interior density, viscosity 0.3, "
+                           "surface tension 1.5 (Akinci et al. 2013), E = 1e-4, k_v = 0, damping 0.01, no attraction, "
+                           "10 time units; the drops start touching");
+    result.notes.push_back("without surface tension the thesis' fluid keeps any shape its particles settle in; the "
+                           "thesis attraction (a uniform pull of each drop toward the other's centre) flattens the "
+                           "merged drop into a disc across the line of centres");
+    const double ratio = 1.0 - finest.second_error;
+    result.notes.push_back("target: radius within 3 % and round, moment ratio at least 0.9 (finest level: error " +
+                           percent(finest.error) + ", moment ratio " + format("%.3f", ratio) +
+                           "): " + verdict(finest.error < 0.03 && ratio >= 0.9));
   } else if (problem == "modes") {
     result.notes.push_back("E = 3, nu = 0.3, volume term off, kernel rest volumes, no damping; error = 1 - "
                            "amplitude ratio without hourglass control");

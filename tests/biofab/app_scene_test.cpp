@@ -87,7 +87,7 @@ TEST(AppScene, DefaultsMatchTheThesis) {
 TEST(AppScene, MaterialOverridesAndInteractions) {
   const std::string text = R"({
     "description": "test", "model": "fluid", "seed": 9, "units": {"length": "um"},
-    "material": {"young_modulus": 2, "poisson_ratio": 0.4, "stiffness": 0.5},
+    "material": {"young_modulus": 2, "poisson_ratio": 0.4, "stiffness": 0.5, "surface_tension": 0.25},
     "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 64},
                   {"center": [2, 0, 0], "radius": 2, "particles": 100, "material": {"poisson_ratio": 0.3},
                    "velocity": [-1, 0, 0]}],
@@ -107,6 +107,8 @@ TEST(AppScene, MaterialOverridesAndInteractions) {
   EXPECT_EQ(scene.spheroids[1].material.young_modulus, 2.0);  // inherited
   EXPECT_EQ(scene.spheroids[1].material.poisson_ratio, 0.3);  // overridden
   EXPECT_EQ(scene.spheroids[1].material.stiffness, 0.5);
+  EXPECT_EQ(scene.spheroids[1].material.surface_tension, 0.25);
+  EXPECT_EQ(biofab::Material().surface_tension, 0.0);  // off unless a scene asks for it
   EXPECT_EQ(scene.spheroids[1].velocity, Eigen::Vector3d(-1, 0, 0));
   // Defaults of `true` come from the smallest particle spacing.
   const double spacing = biofab::particle_spacing(1.0, 64);
@@ -243,6 +245,7 @@ TEST(AppScene, RejectsOtherMeaninglessValues) {
   expect_error(with(R"("interactions": {"lennard_jones": {"sigma": 0.5, "cutoff": 0.4}})"),
                "interactions.lennard_jones.cutoff", "sigma");
   expect_error(with(R"("material": {"density": 0})"), "material.density", "> 0");
+  expect_error(with(R"("material": {"surface_tension": -0.5})"), "material.surface_tension", "-0.5");
   expect_error(with(R"("sampling": {"jitter": 0.9})"), "sampling.jitter", "[0, 0.5]");
   expect_error(with(R"("output": {"view": [0, 0, 0]})"), "output.view", "non-zero");
 }

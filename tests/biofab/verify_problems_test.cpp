@@ -129,20 +129,24 @@ TEST(VerifyHydrostatic, SettledColumnHasTheHydrostaticGradient) {
   EXPECT_LT(result.levels[1].error, 0.5 * result.levels[0].error);
 }
 
-TEST(VerifyCoalescence, MergedDropsKeepTheirVolumeAndComeNearASphere) {
+TEST(VerifyCoalescence, SurfaceTensionMergesTwoDropsIntoOneRoundDrop) {
   const biofab::VerifyResult result = biofab::run_verification("coalescence", 1, 1);
   ASSERT_EQ(result.levels.size(), 1u);
   expect_csv(result);
   const biofab::VerifyLevel& level = result.levels[0];
-  EXPECT_NEAR(level.reference, std::cbrt(2.0), 1e-12);
-  // The radius of the merged drop's second moment (50 particles per drop; 2.8 % small on
-  // this build): two drops that had not merged would give about 1.7 a.
-  EXPECT_LT(level.error, 0.05) << level.details;
-  EXPECT_NEAR(detail(level, "radius of the sphere of that volume"), std::cbrt(2.0), 0.01 * std::cbrt(2.0))
-      << level.details;
-  EXPECT_NEAR(detail(level, "volume"), 2.0 * 4.0 / 3.0 * 3.14159265358979, 0.03 * 8.3776) << level.details;
-  // The drops have run into each other: their centres started 2 a + s apart.
-  EXPECT_LT(detail(level, "centre distance"), 1.5) << level.details;
+  // 140 lattice points per drop of radius 1 (cell 1/2): the reference is 2^(1/3) times the
+  // radius of the sphere of their N s^3 (s^3 = (1/2)^3 / 4).
+  EXPECT_NEAR(level.reference, std::cbrt(2.0 * 3.0 * 140.0 * (0.125 / 4.0) / (4.0 * 3.14159265358979)), 1e-9);
+  // The merged drop's radius (2.4 % small on this build; two unmerged drops touching give
+  // 1.65) and its roundness (moment ratio 0.91; 0.17 at the start).
+  EXPECT_LT(level.error, 0.035) << level.details;
+  EXPECT_LT(level.second_error, 0.15) << level.details;
+  EXPECT_NEAR(detail(level, "moment ratio"), 1.0 - level.second_error, 1e-3);
+  // The drops' own centres, 2 a apart at the start, have run into each other.
+  EXPECT_LT(detail(level, "centre distance"), 1.2) << level.details;
+  // The Laplace pressure 2 sigma / R over k = 100 compresses the centre by about 2 %.
+  EXPECT_GT(detail(level, "centre density / rho0"), 1.0) << level.details;
+  EXPECT_LT(detail(level, "centre density / rho0"), 1.05) << level.details;
 }
 
 TEST(VerifyModes, CoarsestSphereLosesTheTorsionAmplitudeLessWithHourglassControl) {

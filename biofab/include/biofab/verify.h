@@ -21,7 +21,8 @@ struct VerifyLevel {
   double reference = 0.0;
   double measured = 0.0;
   // Relative error of the problem's second target quantity where it has one (tension:
-  // Poisson's ratio), else 0.
+  // Poisson's ratio; coalescence: 1 - the moment ratio, the merged drop's departure from a
+  // sphere), else 0.
   double second_error = 0.0;
   std::string details;  // further measured figures of the level, for the printed table
 };
