@@ -189,6 +189,20 @@ std::string time_step_excess(const Scene& scene, double stable) {
          "most " + format("%.3g", stable);
 }
 
+// Fields a scene sets that its model leaves out: they cost nothing, but the user should know.
+std::vector<std::string> ignored_fields(const Scene& scene) {
+  std::vector<std::string> ignored;
+  if (scene.engine.model == Model::Fluid) return ignored;
+  for (std::size_t i = 0; i < scene.spheroids.size(); ++i) {
+    if (scene.spheroids[i].material.surface_tension > 0.0) {
+      ignored.push_back("spheroids[" + std::to_string(i) +
+                        "].material.surface_tension: acts in the fluid model only; the solid model leaves it out "
+                        "(set \"model\": \"fluid\" or remove it)");
+    }
+  }
+  return ignored;
+}
+
 }  // namespace
 
 RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress_stream) {
@@ -222,6 +236,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       throw fabcore::InputError(scene.source + ": " + excess + "; or run with --force to take the fixed step anyway");
     report.warnings.push_back(excess + " (run with --force)");
   }
+  for (const std::string& ignored : ignored_fields(scene)) report.warnings.push_back(ignored);
   if (scene.output.surface.enabled)
     report.warnings.push_back("output.surface: surface extraction is not available in this build; no surfaces were written");
 
@@ -394,6 +409,7 @@ std::string check_scene(const Scene& scene, std::string* refusal) {
   if (terms.elastic_collisions) text << " elastic_collisions";
   if (!terms.lennard_jones && !terms.attraction && !terms.adhesion && !terms.elastic_collisions) text << " none";
   text << "\n";
+  for (const std::string& ignored : ignored_fields(scene)) text << "warning: " << ignored << "\n";
   const double stable = simulation.stable_time_step();
   text << "frames: " << scene.time.frames << " x " << scene.time.steps_per_frame << " step"
        << (scene.time.steps_per_frame == 1 ? "" : "s") << "\n";

@@ -631,26 +631,26 @@ double torsion_shear_speed() {
 }
 
 VerifyLevel torsion_level(int level, int threads) {
-  static const std::size_t counts[] = {400, 1200, 3600, 10800, 32400};
+  static const std::size_t counts[] = {1200, 3600, 10800, 32400, 97200};
   const std::size_t count = counts[level];
   const double radius = 1.0;
   const double shear_speed = torsion_shear_speed();
   const double period = 2.0 * pi * radius / (torsion_root() * shear_speed);
   const Clock::time_point start = Clock::now();
-  const TorsionMeasure plain = torsion_measure(count, 0.0, 0.0, period, threads);
+  const TorsionMeasure sampled = torsion_measure(count, 0.0, 0.0, period, threads, 3.0, false, RestVolumes::Sampled);
   const double seconds = seconds_since(start);
+  const TorsionMeasure kernel = torsion_measure(count, 0.0, 0.0, period, threads);
   const TorsionMeasure jittered = torsion_measure(count, 0.25, 0.0, period, threads);
   const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads);
-  const TorsionMeasure sampled = torsion_measure(count, 0.0, 0.0, period, threads, 3.0, false, RestVolumes::Sampled);
-  VerifyLevel result = level_result(level, count, particle_spacing(radius, count), plain.dt, plain.steps, seconds,
-                                    period, plain.period);
+  VerifyLevel result = level_result(level, count, particle_spacing(radius, count), sampled.dt, sampled.steps, seconds,
+                                    period, sampled.period);
   auto relative = [&](double value) { return format("%.2f", 100.0 * std::abs(value - period) / period) + " %"; };
-  result.details = std::to_string(plain.crossings) + " zero crossings, omega a / c_s " +
-                   format("%.4f", 2.0 * pi * radius / (plain.period * shear_speed)) +
-                   "; jitter 0.25: period " + format("%.4f", jittered.period) + " (error " + relative(jittered.period) +
-                   "), with hourglass control 0.1: " + format("%.4f", controlled.period) + " (error " +
-                   relative(controlled.period) + "); sampled rest volumes: " + format("%.4f", sampled.period) +
-                   " (error " + relative(sampled.period) + ")";
+  result.details = std::to_string(sampled.crossings) + " zero crossings, omega a / c_s " +
+                   format("%.4f", 2.0 * pi * radius / (sampled.period * shear_speed)) +
+                   "; kernel rest volumes: period " + format("%.4f", kernel.period) + " (error " +
+                   relative(kernel.period) + "); jitter 0.25, kernel volumes: " + format("%.4f", jittered.period) +
+                   " (error " + relative(jittered.period) + "), with hourglass control 0.1: " +
+                   format("%.4f", controlled.period) + " (error " + relative(controlled.period) + ")";
   return result;
 }
 
@@ -1096,8 +1096,11 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
                            "no local affine field explains; zig-zag (zero-energy) motion raises it toward 1");
   } else {
     result.notes.push_back("omega a / c_s analytic " + format("%.4f", torsion_root()) +
-                           " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off, kernel rest volumes); error and order: "
-                           "regular lattice sphere (jitter 0), the scene default jitter 0.25 in the details");
+                           " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off); error and order: regular lattice "
+                           "sphere (jitter 0) with rest volumes Sampled (the lattice cell, as tension and cantilever); "
+                           "the engine default kernel volumes and the scene default jitter 0.25 in the details");
+    result.notes.push_back("kernel rest volumes v_i = m_i / rho_i (the engine default) inflate the surface particles; "
+                           "their period stays about 2 % short from 1 200 to 32 400 particles instead of converging");
     result.notes.push_back("target: period within 5 % (finest level: error " + percent(finest.error) +
                            "): " + verdict(finest.error < 0.05));
   }

@@ -211,6 +211,26 @@ TEST_F(AppCommand, ThreeSpheroidsGetPairsCsv) {
   EXPECT_EQ(pairs[2].rfind("0,0,1,2,", 0), 0u);
 }
 
+TEST_F(AppCommand, SurfaceTensionOfASolidSceneIsNamedAsLeftOut) {
+  const std::string body = R"("material": {"surface_tension": 0.5},
+    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 20}], "time": {"frames": 1}})";
+  const std::string solid = write_scene("solid.json", "{" + body);
+  const Result check = run({"check", solid});
+  EXPECT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("warning: spheroids[0].material.surface_tension: acts in the fluid model only"),
+            std::string::npos)
+      << check.out;
+  const Result ran = run({"run", solid, "--out", path("solid"), "--quiet"});
+  EXPECT_EQ(ran.status, 0) << ran.err;
+  const nlohmann::json report = nlohmann::json::parse(read(path("solid") + "/report.json"));
+  ASSERT_EQ(report["warnings"].size(), 1u) << report["warnings"];
+  EXPECT_EQ(report["warnings"][0].get<std::string>().rfind("spheroids[0].material.surface_tension", 0), 0u);
+  const std::string fluid = write_scene("fluid.json", R"({"model": "fluid", )" + body);
+  const Result quiet = run({"check", fluid});
+  EXPECT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.out.find("warning"), std::string::npos) << quiet.out;
+}
+
 TEST_F(AppCommand, CheckHelpVersionAndArguments) {
   const std::string scene = write_scene("tiny.json", tiny_scene(3));
   const Result check = run({"check", scene});

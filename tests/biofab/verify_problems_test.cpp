@@ -88,9 +88,14 @@ TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
     EXPECT_GT(level.steps, 0u);
     EXPECT_LT(level.error, 0.1) << level.details;
   }
-  // The regular-lattice sphere: 5.8 % and 1.8 % on this build.
+  // The regular-lattice sphere with Sampled rest volumes: 4.8 % and 3.2 % on this build.
   EXPECT_LT(result.levels[1].error, result.levels[0].error);
-  EXPECT_LT(result.levels[1].error, 0.05) << result.levels[1].details;
+  EXPECT_LT(result.levels[1].error, 0.04) << result.levels[1].details;
+  // The kernel rest volumes (the engine default) give a shorter period: 1.8 % and 1.7 % short.
+  for (const biofab::VerifyLevel& level : result.levels) {
+    EXPECT_LT(detail(level, "kernel rest volumes: period"), level.reference) << level.details;
+    EXPECT_GT(detail(level, "kernel rest volumes: period"), 0.95 * level.reference) << level.details;
+  }
 }
 
 TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {

@@ -20,7 +20,9 @@
 //   fluid runs, although 4.1 says the volume term is dropped) plus poly6 density, pressure
 //   p = k (rho - rho0) with the symmetric spiky-gradient force (eq. 4.6) and the
 //   viscosity-kernel Laplacian (eq. 4.8) over all particles within the pair support
-//   radius (h_i + h_j) / 2, neighbours searched every step.
+//   radius (h_i + h_j) / 2, neighbours searched every step; where a material sets
+//   surface_tension, the cohesion and curvature terms of Akinci et al. 2013 as well
+//   (not in the thesis; computed only then).
 // - Optional hourglass control: see EngineSettings::hourglass_control.
 // - Integration: symplectic Euler (v += dt a, then x += dt v) as in algorithm 1, or, with
 //   EngineSettings::integrator = Implicit, backward Euler for the elastic, volume and
