@@ -163,6 +163,7 @@ TEST(EngineInteractions, NearbySpheroidsWithAttractionApproach) {
 TEST(EngineInteractions, OneAndTwoThreadsGiveIdenticalResults) {
   Material material;
   material.plastic_limit = 0.02;
+  material.surface_tension = 0.05;  // the fluid model's optional term; the solid leaves it out
   ParticleSystem particles = two_spheroids(2.0, 0.3, material);
   randomise_velocities(particles, 0.3, 41);
   std::vector<Eigen::Vector3d> result[2];
