@@ -410,6 +410,20 @@ std::string check_scene(const Scene& scene, std::string* refusal) {
   if (!terms.lennard_jones && !terms.attraction && !terms.adhesion && !terms.elastic_collisions) text << " none";
   text << "\n";
   for (const std::string& ignored : ignored_fields(scene)) text << "warning: " << ignored << "\n";
+  if (scene.engine.model == Model::Fluid && count > 0) {
+    // p = k (rho - rho0): a rest density far from the sampling's own SPH density starts the
+    // fluid under pressure (or tension) everywhere.
+    const std::vector<double> densities = simulation.particle_densities();
+    double mean = 0.0;
+    for (double density : densities) mean += density / static_cast<double>(densities.size());
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const SpheroidSpec& spec : scene.spheroids) {
+      low = std::min(low, spec.material.rest_density);
+      high = std::max(high, spec.material.rest_density);
+    }
+    text << "fluid density at the start: mean " << format("%.4g", mean) << " (rest_density "
+         << (low == high ? format("%g", low) : format("%g", low) + " to " + format("%g", high)) << ")\n";
+  }
   const double stable = simulation.stable_time_step();
   text << "frames: " << scene.time.frames << " x " << scene.time.steps_per_frame << " step"
        << (scene.time.steps_per_frame == 1 ? "" : "s") << "\n";

@@ -229,6 +229,10 @@ TEST_F(AppCommand, SurfaceTensionOfASolidSceneIsNamedAsLeftOut) {
   const Result quiet = run({"check", fluid});
   EXPECT_EQ(quiet.status, 0) << quiet.err;
   EXPECT_EQ(quiet.out.find("warning"), std::string::npos) << quiet.out;
+  // The fluid's own density at the start, beside the rest density the pressure is taken from.
+  EXPECT_NE(quiet.out.find("fluid density at the start: mean "), std::string::npos) << quiet.out;
+  EXPECT_NE(quiet.out.find("(rest_density 1)"), std::string::npos) << quiet.out;
+  EXPECT_EQ(check.out.find("fluid density"), std::string::npos) << check.out;
 }
 
 TEST_F(AppCommand, CheckHelpVersionAndArguments) {
