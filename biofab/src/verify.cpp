@@ -304,6 +304,20 @@ double fitted_slope(const std::vector<double>& coordinates, const std::vector<do
 // relaxed to equilibrium. E = (end force / cross section) / axial strain and
 // nu = -lateral strain / axial strain, the strains fitted over the middle half.
 
+// Settings for disordered particles (the scene sampling's jitter): more neighbours per
+// support and a firm hourglass control. With the thesis' 15 neighbours the nodal MLS
+// integration of a jittered set relaxes non-affinely through its soft modes, and the
+// block and the sphere come out 40 % to 50 % soft.
+constexpr int disorder_neighbours = 30;
+constexpr double disorder_hourglass = 1.0;
+
+EngineSettings disordered(EngineSettings settings, bool apply) {
+  if (!apply) return settings;
+  settings.neighbours = disorder_neighbours;
+  settings.hourglass_control = disorder_hourglass;
+  return settings;
+}
+
 struct TensionMeasure {
   double young_modulus = 0.0;
   double poisson_ratio = 0.0;
@@ -316,7 +330,7 @@ constexpr double tension_poisson = 0.45;
 constexpr double tension_volume_constant = 1.4;
 
 TensionMeasure tension_measure(int across, double volume_constant, double jitter, int threads,
-                               RestVolumes volumes = RestVolumes::Sampled) {
+                               RestVolumes volumes = RestVolumes::Sampled, bool disorder_settings = false) {
   const int along = 2 * across;
   const double spacing = 1.0 / across;
   Vectors points;
@@ -335,7 +349,7 @@ TensionMeasure tension_measure(int across, double volume_constant, double jitter
   const double volume = along * spacing * 1.0;
   ParticleSystem particles;
   particles.add_spheroid(points, elastic_material(tension_young, tension_poisson, volume_constant), volume);
-  Simulation simulation(std::move(particles), solid_settings(threads, volumes));
+  Simulation simulation(std::move(particles), disordered(solid_settings(threads, volumes), disorder_settings));
 
   const std::size_t n = points.size();
   std::vector<char> fixed(3 * n, 0);
@@ -380,6 +394,7 @@ VerifyLevel tension_level(int level, int threads) {
   const TensionMeasure on = tension_measure(across[level], tension_volume_constant, 0.0, threads);
   const TensionMeasure jittered = tension_measure(across[level], 0.0, 0.25, threads);
   const TensionMeasure kernel = tension_measure(across[level], 0.0, 0.0, threads, RestVolumes::Kernel);
+  const TensionMeasure remedied = tension_measure(across[level], 0.0, 0.25, threads, RestVolumes::Sampled, true);
   VerifyLevel result =
       level_result(level, static_cast<std::size_t>(2 * across[level] * across[level] * across[level]),
                    1.0 / across[level], 0.0, off.evaluations, seconds, tension_young, off.young_modulus);
@@ -388,6 +403,8 @@ VerifyLevel tension_level(int level, int threads) {
                    " %); with volume term: E " + format("%.4f", on.young_modulus) + ", nu " +
                    format("%.4f", on.poisson_ratio) + "; jitter 0.25 (volume term off): E " +
                    format("%.4f", jittered.young_modulus) + ", nu " + format("%.4f", jittered.poisson_ratio) +
+                   "; jitter 0.25 with 30 neighbours and hourglass control 1: E " +
+                   format("%.4f", remedied.young_modulus) + ", nu " + format("%.4f", remedied.poisson_ratio) +
                    "; kernel rest volumes: E " + format("%.4f", kernel.young_modulus) + ", nu " +
                    format("%.4f", kernel.poisson_ratio);
   return result;
@@ -540,7 +557,7 @@ private:
 // fraction of the first and last period are recorded as well.
 TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglass, double reference_period,
                                int threads, double periods = 3.0, bool track_modes = false,
-                               RestVolumes volumes = RestVolumes::Kernel) {
+                               RestVolumes volumes = RestVolumes::Kernel, int neighbours = 0) {
   const double radius = 1.0;
   const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
   SphereSampling sampling;
@@ -563,6 +580,7 @@ TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglas
   particles.velocities = velocities;
   EngineSettings settings = solid_settings(threads, volumes);
   settings.hourglass_control = hourglass;
+  if (neighbours > 0) settings.neighbours = neighbours;
   Simulation simulation(std::move(particles), settings);
   TorsionMeasure result;
   result.dt = simulation.stable_time_step();
@@ -641,7 +659,8 @@ VerifyLevel torsion_level(int level, int threads) {
   const double seconds = seconds_since(start);
   const TorsionMeasure kernel = torsion_measure(count, 0.0, 0.0, period, threads);
   const TorsionMeasure jittered = torsion_measure(count, 0.25, 0.0, period, threads);
-  const TorsionMeasure controlled = torsion_measure(count, 0.25, torsion_hourglass, period, threads);
+  const TorsionMeasure remedied = torsion_measure(count, 0.25, disorder_hourglass, period, threads, 3.0, false,
+                                                  RestVolumes::Kernel, disorder_neighbours);
   VerifyLevel result = level_result(level, count, particle_spacing(radius, count), sampled.dt, sampled.steps, seconds,
                                     period, sampled.period);
   auto relative = [&](double value) { return format("%.2f", 100.0 * std::abs(value - period) / period) + " %"; };
@@ -649,8 +668,8 @@ VerifyLevel torsion_level(int level, int threads) {
                    format("%.4f", 2.0 * pi * radius / (sampled.period * shear_speed)) +
                    "; kernel rest volumes: period " + format("%.4f", kernel.period) + " (error " +
                    relative(kernel.period) + "); jitter 0.25, kernel volumes: " + format("%.4f", jittered.period) +
-                   " (error " + relative(jittered.period) + "), with hourglass control 0.1: " +
-                   format("%.4f", controlled.period) + " (error " + relative(controlled.period) + ")";
+                   " (error " + relative(jittered.period) + "), with 30 neighbours and hourglass control 1: " +
+                   format("%.4f", remedied.period) + " (error " + relative(remedied.period) + ")";
   return result;
 }
 
@@ -1050,6 +1069,8 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
     const double mu = lame_mu(material);
     result.notes.push_back("rest volumes Sampled (v_i = m_i / density, the lattice cell), hourglass control off; the "
                            "engine default kernel volumes inflate the surface particles and stiffen the block");
+    result.notes.push_back("a jittered block relaxes non-affinely through the soft modes of the nodal MLS integration "
+                           "with the engine's 15 neighbours; 30 neighbours with hourglass control 1 stiffen it back");
     result.notes.push_back("volume term k_v = 1.4 adds k_v to lambda at small strain: expected effective E " +
                            format("%.4f", mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu)) + ", nu " +
                            format("%.4f", lambda / (2.0 * (lambda + mu))));
@@ -1101,6 +1122,8 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
                            "the engine default kernel volumes and the scene default jitter 0.25 in the details");
     result.notes.push_back("kernel rest volumes v_i = m_i / rho_i (the engine default) inflate the surface particles; "
                            "their period stays about 2 % short from 1 200 to 32 400 particles instead of converging");
+    result.notes.push_back("on the jittered sphere the engine's 15 neighbours leave soft non-affine modes (the period "
+                           "slows with resolution); 30 neighbours with hourglass control 1 remove them");
     result.notes.push_back("target: period within 5 % (finest level: error " + percent(finest.error) +
                            "): " + verdict(finest.error < 0.05));
   }

@@ -74,6 +74,11 @@ TEST(VerifyTension, YoungModulusApproachesTheMaterialsWithResolution) {
   EXPECT_NEAR(detail(result.levels[1], "nu"), 0.45, 0.05 * 0.45) << result.levels[1].details;
   // The kernel volumes of the engine default make the same block stiffer.
   EXPECT_GT(detail(result.levels[1], "kernel rest volumes: E"), result.levels[1].measured) << result.levels[1].details;
+  // A jittered block is 41 % soft with the engine's 15 neighbours (E 1.77 at 6 across), 4.5 %
+  // with 30 neighbours and hourglass control 1 (E 2.87).
+  EXPECT_LT(detail(result.levels[1], "jitter 0.25 (volume term off): E"), 0.7 * 3.0) << result.levels[1].details;
+  EXPECT_NEAR(detail(result.levels[1], "jitter 0.25 with 30 neighbours and hourglass control 1: E"), 3.0, 0.08 * 3.0)
+      << result.levels[1].details;
 }
 
 TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
@@ -96,6 +101,12 @@ TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
     EXPECT_LT(detail(level, "kernel rest volumes: period"), level.reference) << level.details;
     EXPECT_GT(detail(level, "kernel rest volumes: period"), 0.95 * level.reference) << level.details;
   }
+  // The jittered sphere: 33 % slow with the engine's 15 neighbours at 3 600 particles, 3.0 %
+  // with 30 neighbours and hourglass control 1.
+  const biofab::VerifyLevel& finer = result.levels[1];
+  EXPECT_GT(detail(finer, "jitter 0.25, kernel volumes:"), 1.2 * finer.reference) << finer.details;
+  EXPECT_NEAR(detail(finer, "with 30 neighbours and hourglass control 1:"), finer.reference, 0.05 * finer.reference)
+      << finer.details;
 }
 
 TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
