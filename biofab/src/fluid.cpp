@@ -134,10 +134,11 @@ namespace {
 // area of their terms grows with rho0 h^2 at a fixed gamma, so a fixed sigma keeps the
 // Laplace pressure 2 sigma / R (and the time a drop takes to round) independent of the
 // resolution. c is set from the Laplace pressure k (rho_centre - rho0) of settled drops on
-// face-centred cubic lattices of 450 to 1100 particles, which it gives within 20 to 30 %;
-// on a jittered simple cubic lattice the pressure is 0.6 of 2 sigma / R: sigma holds to
-// about that, the particle arrangement being part of the surface model.
-constexpr double surface_tension_calibration = 11.0;
+// the scene sampling (jitter 0.25, 300 to 3 000 particles), which it gives within 15 %
+// at sigma = 0.5 and within 20 % at sigma = 1. The particle arrangement is part of the
+// surface model: a jittered simple cubic lattice (jitter 0.1) reads about 1.3 times
+// 2 sigma / R and a face-centred cubic one 2.5 times.
+constexpr double surface_tension_calibration = 5.5;
 
 // Akinci et al. 2013 eq. 2 (support h): (h - r)^3 r^3 on (h/2, h], 2 (h - r)^3 r^3 - h^6/64
 // on (0, h/2], times 32 / (pi h^9).

@@ -892,7 +892,7 @@ VerifyLevel modes_level(int level, int threads) {
 // ---------------------------------------------------------------------------------------
 // coalescence: two equal drops of radius a = 1, cut from a face-centred cubic lattice of n
 // cubes across the diameter, touching at the start, in the fluid model with surface
-// tension (Akinci et al. 2013, sigma = 1.5) and a stiff equation of state (k = 100, rho0
+// tension (Akinci et al. 2013, sigma = 0.75) and a stiff equation of state (k = 100, rho0
 // the drops' mean initial density within a / 2 of their centres, so that they start at
 // rest), viscosity 0.3, damping 0.01, no attraction, for 10 time units. Surface tension
 // merges the drops and rounds the merged one. Measured: the radius of the merged drop's
@@ -906,7 +906,7 @@ VerifyLevel modes_level(int level, int threads) {
 constexpr double coalescence_duration = 10.0;
 constexpr double coalescence_stiffness = 100.0;
 constexpr double coalescence_viscosity = 0.3;
-constexpr double coalescence_surface_tension = 1.5;
+constexpr double coalescence_surface_tension = 0.75;
 constexpr double coalescence_damping = 0.01;
 
 // Face-centred cubic lattice points (cube side `cell`, offset cell / 4) within `radius` of `centre`.
@@ -1101,7 +1101,7 @@ VerifyResult run_verification(const std::string& problem, int levels, int thread
                            "): " + verdict(finest.error < 0.02));
   } else if (problem == "coalescence") {
     result.notes.push_back("fluid model, k = 100, rho0 the drops' initial interior density, viscosity 0.3, "
-                           "surface tension 1.5 (Akinci et al. 2013), E = 1e-4, k_v = 0, damping 0.01, no attraction, "
+                           "surface tension 0.75 (Akinci et al. 2013), E = 1e-4, k_v = 0, damping 0.01, no attraction, "
                            "10 time units; the drops start touching");
     result.notes.push_back("without surface tension the thesis' fluid keeps any shape its particles settle in; the "
                            "thesis attraction (a uniform pull of each drop toward the other's centre) flattens the "

@@ -2,6 +2,7 @@
 // rounds a stretched drop that the plain fluid leaves stretched, its Laplace pressure
 // follows 2 sigma / R, it conserves linear momentum, and the stable step honours the
 // capillary limit.
+#include "biofab/sampling.h"
 #include "biofab/simulation.h"
 #include "engine_test_support.h"
 
@@ -69,14 +70,16 @@ double central_mean(const ParticleSystem& particles, const std::vector<double>& 
   return sum / count;
 }
 
-// A drop whose rest density is its initial central density (so that it starts at rest).
-Simulation drop(const Vectors& points, Material material) {
+// A drop whose rest density is its initial central density (so that it starts at rest);
+// volume 0: one lattice cell per point.
+Simulation drop(const Vectors& points, Material material, double volume = 0.0) {
+  if (volume == 0.0) volume = static_cast<double>(points.size()) * std::pow(spacing, 3);
   ParticleSystem particles;
-  particles.add_spheroid(points, material, static_cast<double>(points.size()) * std::pow(spacing, 3));
+  particles.add_spheroid(points, material, volume);
   const Simulation probe(particles, drop_settings());
   material.rest_density = central_mean(probe.particles(), probe.particle_densities(), 0.5);
   ParticleSystem rested;
-  rested.add_spheroid(points, material, static_cast<double>(points.size()) * std::pow(spacing, 3));
+  rested.add_spheroid(points, material, volume);
   return Simulation(std::move(rested), drop_settings());
 }
 
@@ -100,7 +103,7 @@ TEST(SurfaceTension, RoundsAStretchedDropThatThePlainFluidLeavesStretched) {
   const Vectors points = stretched_drop(1.5);
   Simulation plain = drop(points, drop_material(0.0));
   ASSERT_LT(moment_ratio(plain.particles()), 0.35);
-  Simulation tension = drop(points, drop_material(1.5));
+  Simulation tension = drop(points, drop_material(0.75));
   run(plain, 4.0);
   run(tension, 4.0);
   // Without surface tension the drop relaxes only as far as its pressure drives it (0.48 on
@@ -112,29 +115,30 @@ TEST(SurfaceTension, RoundsAStretchedDropThatThePlainFluidLeavesStretched) {
 
 TEST(SurfaceTension, LaplacePressureFollowsTwiceSigmaOverTheRadius) {
   // The settled drop's central pressure k (rho_c - rho0) above the plain drop's, against
-  // 2 sigma / R (R = 1): the term's calibration holds within 50 % (0.61 and 0.67 of it on
-  // this jittered cubic lattice, 1.2 to 1.3 on the face-centred cubic drops it was set on),
-  // and the pressure is linear in sigma.
-  const Vectors points = stretched_drop(1.0);
-  Simulation plain = drop(points, drop_material(0.0));
+  // 2 sigma / R, on the scene sampling the term is calibrated on (300 particles, jitter
+  // 0.25, radius 1): within 25 % (1.136 and 2.257 for 1 and 2 on this build), and linear
+  // in sigma.
+  const Vectors points = sample_sphere(Eigen::Vector3d::Zero(), 1.0, 300, spheroid_seed(1, 0));
+  const double volume = testing::sphere_volume(1.0);
+  Simulation plain = drop(points, drop_material(0.0), volume);
   run(plain, 2.0);
   const double stiffness = drop_material(0.0).stiffness;
   const double base = central_mean(plain.particles(), plain.particle_densities(), 0.5);
   double pressures[2] = {0.0, 0.0};
   const double sigmas[2] = {0.5, 1.0};
   for (int k = 0; k < 2; ++k) {
-    Simulation tension = drop(points, drop_material(sigmas[k]));
+    Simulation tension = drop(points, drop_material(sigmas[k]), volume);
     run(tension, 2.0);
     pressures[k] = stiffness * (central_mean(tension.particles(), tension.particle_densities(), 0.5) - base);
-    EXPECT_NEAR(pressures[k], 2.0 * sigmas[k], 0.5 * 2.0 * sigmas[k]) << "sigma " << sigmas[k];
+    EXPECT_NEAR(pressures[k], 2.0 * sigmas[k], 0.25 * 2.0 * sigmas[k]) << "sigma " << sigmas[k];
   }
   EXPECT_NEAR(pressures[1] / pressures[0], 2.0, 0.3);
 }
 
 TEST(SurfaceTension, ConservesLinearMomentumBetweenTwoDrops) {
   ParticleSystem particles;
-  particles.add_spheroid(testing::jittered_sphere(Eigen::Vector3d::Zero(), 1.0, spacing, 7), drop_material(1.5), 4.0);
-  Material other = drop_material(0.5);
+  particles.add_spheroid(testing::jittered_sphere(Eigen::Vector3d::Zero(), 1.0, spacing, 7), drop_material(0.75), 4.0);
+  Material other = drop_material(0.25);
   other.rest_density = 1.2;
   particles.add_spheroid(testing::jittered_sphere(Eigen::Vector3d(2.1, 0.1, 0.0), 0.8, spacing, 8), other, 2.0);
   std::mt19937 random(3);
