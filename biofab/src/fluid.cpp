@@ -14,9 +14,9 @@
 // n_i = h sum_j V_j grad W_ij (zero inside the fluid, pointing into it at the surface),
 // which pulls a bulge of the surface in and so rounds a drop; each scaled by
 // K_ij = 2 rho0 / (rho_i + rho_j). With the pair mass m_ij = 2 m_i m_j / (m_i + m_j)
-// (m for equal masses) both are antisymmetric and conserve linear momentum. gamma is the
-// paper's coefficient, not a calibrated surface tension sigma: the Laplace pressure inside
-// a drop grows with it, and the drop compresses by that pressure over k.
+// (m for equal masses) both are antisymmetric and conserve linear momentum. gamma comes
+// from the material's surface tension sigma (below); the drop compresses by its Laplace
+// pressure 2 sigma / R over k.
 #include "engine_internal.h"
 
 #include "biofab/kernels.h"

@@ -21,8 +21,9 @@ struct Material {
   double stiffness = 1.0;        // [S] fluid equation of state k >= 0, p = k (rho - rho0)
   double rest_density = 1.0;     // [RD] fluid rest density rho0 > 0
   double viscosity = 1.0;        // [VC] fluid dynamic viscosity mu >= 0
-  double surface_tension = 0.0;  // fluid surface tension gamma >= 0 of Akinci et al. 2013
-                                 // (cohesion and curvature terms); 0 leaves the term out
+  double surface_tension = 0.0;  // fluid surface tension sigma >= 0 by the cohesion and
+                                 // curvature terms of Akinci et al. 2013, calibrated on the
+                                 // scene sampling (fluid.cpp); 0 leaves the term out
   double density = 1.0;          // mass density of the material (particle mass = density * volume)
 };
 
