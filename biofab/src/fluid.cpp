@@ -186,16 +186,15 @@ void add_surface_tension(const ParticleSystem& particles, const std::vector<doub
     for (Index slot = pairs.offsets[i]; slot < pairs.offsets[i + 1]; ++slot) {
       const Index j = pairs.indices[slot];
       const Material& material_j = particles.materials[particles.spheroid[j]];
-      const double gamma = 0.5 * (material_i.surface_tension + material_j.surface_tension);
-      if (gamma == 0.0) continue;
+      const double sigma = 0.5 * (material_i.surface_tension + material_j.surface_tension);
+      if (sigma == 0.0) continue;
       const double h = 0.5 * (support_radii[i] + support_radii[j]);
       const Eigen::Vector3d offset = xi - particles.positions[j];
       const double r = offset.norm();
       if (r >= h) continue;
       const double mj = particles.masses[j];
-      const double rest_density = 0.5 * (material_i.rest_density + material_j.rest_density);
-      const double scale = gamma / (surface_tension_calibration * rest_density * h * h) * 2.0 * rest_density /
-                           (densities[i] + densities[j]);
+      // gamma K_ij = sigma / (c rho0 h^2) 2 rho0 / (rho_i + rho_j): rho0 cancels.
+      const double scale = 2.0 * sigma / (surface_tension_calibration * h * h * (densities[i] + densities[j]));
       Eigen::Vector3d term = (-2.0 * mi * mj / (mi + mj)) * (normals[i] - normals[j]);
       if (r > 0.0) term -= (mi * mj * cohesion_spline(r, h) / r) * offset;
       force += scale * term;

@@ -897,10 +897,10 @@ VerifyLevel modes_level(int level, int threads) {
 // rest), viscosity 0.3, damping 0.01, no attraction, for 10 time units. Surface tension
 // merges the drops and rounds the merged one. Measured: the radius of the merged drop's
 // shape, sqrt(5/3 (<|x - c|^2> + s^2 / 4)) (the radius of a uniform sphere with the same
-// second moment, each particle a cube of the spacing s), against 2^(1/3) a_N, a_N the
-// radius of the sphere of the N lattice cells of one drop (a_N -> a with n). Printed
-// besides: the ratio of the smallest to the largest principal second moment (1 for a
-// sphere), the distance of the two drops' centres, the merged volume sum m_i / rho_i and
+// second moment averaged over the last 2 time units, each particle a cube of the spacing s),
+// against 2^(1/3) a_N, a_N the radius of the sphere of the N lattice cells of one drop
+// (a_N -> a with n), and its roundness, the ratio of the smallest to the largest principal
+// value of that moment (1 for a sphere). Printed besides: the distance of the two drops' centres, the merged volume sum m_i / rho_i and
 // the centre's density over rho0 (the Laplace pressure 2 sigma / R over k compresses it).
 
 constexpr double coalescence_duration = 10.0;
@@ -908,6 +908,7 @@ constexpr double coalescence_stiffness = 100.0;
 constexpr double coalescence_viscosity = 0.3;
 constexpr double coalescence_surface_tension = 0.75;
 constexpr double coalescence_damping = 0.01;
+constexpr double coalescence_averaged = 2.0;  // the last time units, over which the shape is averaged
 
 // Face-centred cubic lattice points (cube side `cell`, offset cell / 4) within `radius` of `centre`.
 Vectors fcc_ball(const Eigen::Vector3d& centre, double radius, double cell) {
@@ -957,22 +958,43 @@ VerifyLevel coalescence_level(int level, int threads) {
   Simulation simulation(build(material), settings);
   const double dt = simulation.stable_time_step();
   const auto steps = static_cast<std::size_t>(std::ceil(coalescence_duration / dt));
-  for (std::size_t step = 0; step < steps; ++step) simulation.step(dt);
   const ParticleSystem& state = simulation.particles();
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), first = centre, second = centre;
-  double mass = 0.0, first_mass = 0.0, second_mass = 0.0;
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    const double m = state.masses[i];
-    centre += m * state.positions[i];
-    mass += m;
-    (state.spheroid[i] == 0 ? first : second) += m * state.positions[i];
-    (state.spheroid[i] == 0 ? first_mass : second_mass) += m;
-  }
-  centre /= mass;
+  // The mass-weighted second moment about the centre of mass of the current state.
+  auto moment_now = [&](Eigen::Vector3d& centre) {
+    double mass = 0.0;
+    centre.setZero();
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      centre += state.masses[i] * state.positions[i];
+      mass += state.masses[i];
+    }
+    centre /= mass;
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      const Eigen::Vector3d offset = state.positions[i] - centre;
+      moment += state.masses[i] / mass * offset * offset.transpose();
+    }
+    return moment;
+  };
+  // The merged drop still rings with its surface modes: its shape is the second moment
+  // averaged over the last time units.
+  const auto averaged_from = static_cast<std::size_t>((coalescence_duration - coalescence_averaged) / dt);
+  const auto sample_every = std::max<std::size_t>(1, static_cast<std::size_t>(std::round(0.1 / dt)));
   Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::size_t samples = 0;
+  for (std::size_t step = 1; step <= steps; ++step) {
+    simulation.step(dt);
+    if (step < averaged_from || (step - averaged_from) % sample_every != 0) continue;
+    second_moment += moment_now(centre);
+    ++samples;
+  }
+  second_moment /= static_cast<double>(std::max<std::size_t>(samples, 1));
+  moment_now(centre);
+  Eigen::Vector3d first = Eigen::Vector3d::Zero(), second = first;
+  double first_mass = 0.0, second_mass = 0.0;
   for (std::size_t i = 0; i < state.size(); ++i) {
-    const Eigen::Vector3d offset = state.positions[i] - centre;
-    second_moment += state.masses[i] / mass * offset * offset.transpose();
+    (state.spheroid[i] == 0 ? first : second) += state.masses[i] * state.positions[i];
+    (state.spheroid[i] == 0 ? first_mass : second_mass) += state.masses[i];
   }
   const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(second_moment).eigenvalues();
   // Each particle stands for a cube of the spacing, whose own second moment s^2 / 4 the
