@@ -106,9 +106,9 @@ TEST(SurfaceTension, RoundsAStretchedDropThatThePlainFluidLeavesStretched) {
   Simulation tension = drop(points, drop_material(0.75));
   run(plain, 4.0);
   run(tension, 4.0);
-  // Without surface tension the drop relaxes only as far as its pressure drives it (0.48 on
-  // this build), with it into a sphere (0.93).
-  EXPECT_LT(moment_ratio(plain.particles()), 0.7);
+  // Without surface tension nothing drives the drop round (0.21 on this build, from 0.30),
+  // with it the drop rounds (0.92).
+  EXPECT_LT(moment_ratio(plain.particles()), 0.5);
   EXPECT_GT(moment_ratio(tension.particles()), 0.85);
   for (const Eigen::Vector3d& x : tension.particles().positions) ASSERT_TRUE(x.allFinite());
 }

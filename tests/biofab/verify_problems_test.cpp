@@ -161,7 +161,7 @@ TEST(VerifyCoalescence, SurfaceTensionMergesTwoDropsIntoOneRoundDrop) {
   EXPECT_NEAR(detail(level, "moment ratio"), 1.0 - level.second_error, 1e-3);
   // The drops' own centres, 2 a apart at the start, have run into each other.
   EXPECT_LT(detail(level, "centre distance"), 1.2) << level.details;
-  // The Laplace pressure 2 sigma / R over k = 100 compresses the centre by about 2 %.
+  // The Laplace pressure 2 sigma / R over k = 100 compresses the centre (1.4 % on this build).
   EXPECT_GT(detail(level, "centre density / rho0"), 1.0) << level.details;
   EXPECT_LT(detail(level, "centre density / rho0"), 1.05) << level.details;
 }
