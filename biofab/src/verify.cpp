@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 #include <memory>
 #include <string>
 #include <vector>
@@ -557,7 +558,7 @@ private:
 // fraction of the first and last period are recorded as well.
 TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglass, double reference_period,
                                int threads, double periods = 3.0, bool track_modes = false,
-                               RestVolumes volumes = RestVolumes::Kernel, int neighbours = 0) {
+                               RestVolumes volumes = RestVolumes::Kernel, bool disorder_settings = false) {
   const double radius = 1.0;
   const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
   SphereSampling sampling;
@@ -580,8 +581,7 @@ TorsionMeasure torsion_measure(std::size_t count, double jitter, double hourglas
   particles.velocities = velocities;
   EngineSettings settings = solid_settings(threads, volumes);
   settings.hourglass_control = hourglass;
-  if (neighbours > 0) settings.neighbours = neighbours;
-  Simulation simulation(std::move(particles), settings);
+  Simulation simulation(std::move(particles), disordered(settings, disorder_settings));
   TorsionMeasure result;
   result.dt = simulation.stable_time_step();
   // Three analytic periods: at least four zero crossings for a period up to 1.4 times longer.
@@ -659,8 +659,8 @@ VerifyLevel torsion_level(int level, int threads) {
   const double seconds = seconds_since(start);
   const TorsionMeasure kernel = torsion_measure(count, 0.0, 0.0, period, threads);
   const TorsionMeasure jittered = torsion_measure(count, 0.25, 0.0, period, threads);
-  const TorsionMeasure remedied = torsion_measure(count, 0.25, disorder_hourglass, period, threads, 3.0, false,
-                                                  RestVolumes::Kernel, disorder_neighbours);
+  const TorsionMeasure remedied = torsion_measure(count, 0.25, 0.0, period, threads, 3.0, false,
+                                                  RestVolumes::Kernel, true);
   VerifyLevel result = level_result(level, count, particle_spacing(radius, count), sampled.dt, sampled.steps, seconds,
                                     period, sampled.period);
   auto relative = [&](double value) { return format("%.2f", 100.0 * std::abs(value - period) / period) + " %"; };
@@ -778,21 +778,28 @@ struct BoxLattice {
   std::vector<char> outside;
 };
 
+// Calls visit(point) for every point of the face-centred cubic lattice of cube side `cell`
+// (offset cell / 4 from the origin) in the cubes low..high.
+template <typename Visit>
+void for_each_fcc_point(const Eigen::Vector3i& low, const Eigen::Vector3i& high, double cell, Visit visit) {
+  for (int i = low.x(); i <= high.x(); ++i)
+    for (int j = low.y(); j <= high.y(); ++j)
+      for (int k = low.z(); k <= high.z(); ++k)
+        for (const Eigen::Vector3d& corner : fcc_basis)
+          visit(Eigen::Vector3d(cell * (Eigen::Vector3d(i, j, k) + corner + Eigen::Vector3d::Constant(0.25))));
+}
+
 BoxLattice fcc_box_lattice(const Eigen::Vector3d& box, double cell, double reach) {
   const Eigen::Vector3i low = (-Eigen::Vector3d::Constant(reach / cell + 1.0)).array().floor().cast<int>();
   const Eigen::Vector3i high = ((box.array() + reach) / cell + 1.0).ceil().cast<int>();
   BoxLattice lattice;
-  for (int i = low.x(); i <= high.x(); ++i)
-    for (int j = low.y(); j <= high.y(); ++j)
-      for (int k = low.z(); k <= high.z(); ++k)
-        for (const Eigen::Vector3d& corner : fcc_basis) {
-          const Eigen::Vector3d point = cell * (Eigen::Vector3d(i, j, k) + corner + Eigen::Vector3d::Constant(0.25));
-          const Eigen::Vector3d beyond = (-point).cwiseMax(point - box).cwiseMax(Eigen::Vector3d::Zero());
-          const double distance = beyond.norm();
-          if (distance > reach) continue;
-          lattice.points.push_back(point);
-          lattice.outside.push_back(distance > 0.0 ? 1 : 0);
-        }
+  for_each_fcc_point(low, high, cell, [&](const Eigen::Vector3d& point) {
+    const Eigen::Vector3d beyond = (-point).cwiseMax(point - box).cwiseMax(Eigen::Vector3d::Zero());
+    const double distance = beyond.norm();
+    if (distance > reach) return;
+    lattice.points.push_back(point);
+    lattice.outside.push_back(distance > 0.0 ? 1 : 0);
+  });
   return lattice;
 }
 
@@ -900,8 +907,9 @@ VerifyLevel modes_level(int level, int threads) {
 // second moment averaged over the last 2 time units, each particle a cube of the spacing s),
 // against 2^(1/3) a_N, a_N the radius of the sphere of the N lattice cells of one drop
 // (a_N -> a with n), and its roundness, the ratio of the smallest to the largest principal
-// value of that moment (1 for a sphere). Printed besides: the distance of the two drops' centres, the merged volume sum m_i / rho_i and
-// the centre's density over rho0 (the Laplace pressure 2 sigma / R over k compresses it).
+// value of that moment (1 for a sphere). Printed besides: the distance of the two drops'
+// centres, the merged volume sum m_i / rho_i and the centre's density over rho0 (the
+// Laplace pressure 2 sigma / R over k compresses it).
 
 constexpr double coalescence_duration = 10.0;
 constexpr double coalescence_stiffness = 100.0;
@@ -914,13 +922,10 @@ constexpr double coalescence_averaged = 2.0;  // the last time units, over which
 Vectors fcc_ball(const Eigen::Vector3d& centre, double radius, double cell) {
   const int reach = static_cast<int>(std::ceil(radius / cell)) + 1;
   Vectors points;
-  for (int i = -reach; i <= reach; ++i)
-    for (int j = -reach; j <= reach; ++j)
-      for (int k = -reach; k <= reach; ++k)
-        for (const Eigen::Vector3d& corner : fcc_basis) {
-          const Eigen::Vector3d offset = cell * (Eigen::Vector3d(i, j, k) + corner + Eigen::Vector3d::Constant(0.25));
-          if (offset.norm() < radius) points.push_back(centre + offset);
-        }
+  for_each_fcc_point(Eigen::Vector3i::Constant(-reach), Eigen::Vector3i::Constant(reach), cell,
+                     [&](const Eigen::Vector3d& offset) {
+                       if (offset.norm() < radius) points.push_back(centre + offset);
+                     });
   return points;
 }
 
@@ -959,15 +964,15 @@ VerifyLevel coalescence_level(int level, int threads) {
   const double dt = simulation.stable_time_step();
   const auto steps = static_cast<std::size_t>(std::ceil(coalescence_duration / dt));
   const ParticleSystem& state = simulation.particles();
+  const double mass = std::accumulate(state.masses.begin(), state.masses.end(), 0.0);
+  auto centre_of_mass = [&]() {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < state.size(); ++i) sum += state.masses[i] * state.positions[i];
+    return Eigen::Vector3d(sum / mass);
+  };
   // The mass-weighted second moment about the centre of mass of the current state.
-  auto moment_now = [&](Eigen::Vector3d& centre) {
-    double mass = 0.0;
-    centre.setZero();
-    for (std::size_t i = 0; i < state.size(); ++i) {
-      centre += state.masses[i] * state.positions[i];
-      mass += state.masses[i];
-    }
-    centre /= mass;
+  auto moment_now = [&]() {
+    const Eigen::Vector3d centre = centre_of_mass();
     Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
     for (std::size_t i = 0; i < state.size(); ++i) {
       const Eigen::Vector3d offset = state.positions[i] - centre;
@@ -980,16 +985,15 @@ VerifyLevel coalescence_level(int level, int threads) {
   const auto averaged_from = static_cast<std::size_t>((coalescence_duration - coalescence_averaged) / dt);
   const auto sample_every = std::max<std::size_t>(1, static_cast<std::size_t>(std::round(0.1 / dt)));
   Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   std::size_t samples = 0;
   for (std::size_t step = 1; step <= steps; ++step) {
     simulation.step(dt);
     if (step < averaged_from || (step - averaged_from) % sample_every != 0) continue;
-    second_moment += moment_now(centre);
+    second_moment += moment_now();
     ++samples;
   }
   second_moment /= static_cast<double>(std::max<std::size_t>(samples, 1));
-  moment_now(centre);
+  const Eigen::Vector3d centre = centre_of_mass();
   Eigen::Vector3d first = Eigen::Vector3d::Zero(), second = first;
   double first_mass = 0.0, second_mass = 0.0;
   for (std::size_t i = 0; i < state.size(); ++i) {
