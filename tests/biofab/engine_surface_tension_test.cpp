@@ -106,7 +106,7 @@ TEST(SurfaceTension, RoundsAStretchedDropThatThePlainFluidLeavesStretched) {
   Simulation tension = drop(points, drop_material(0.75));
   run(plain, 4.0);
   run(tension, 4.0);
-  // Without surface tension nothing drives the drop round (0.21 on this build, from 0.30),
+  // Without surface tension nothing drives the drop round (0.21 on this build, from 0.29),
   // with it the drop rounds (0.92).
   EXPECT_LT(moment_ratio(plain.particles()), 0.5);
   EXPECT_GT(moment_ratio(tension.particles()), 0.85);
