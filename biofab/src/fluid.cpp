@@ -135,9 +135,9 @@ namespace {
 // Laplace pressure 2 sigma / R (and the time a drop takes to round) independent of the
 // resolution. c is set from the Laplace pressure k (rho_centre - rho0) of settled drops on
 // the scene sampling (jitter 0.25, 300 to 3 000 particles): 0.88 to 1.14 times 2 sigma / R
-// at sigma = 0.5 and 1 (engine_surface_tension_test.cpp checks 300). The particle arrangement is part of the
-// surface model: a jittered simple cubic lattice (jitter 0.1) reads about 1.3 times
-// 2 sigma / R and a face-centred cubic one 2.5 times.
+// at sigma = 0.5 and 1 (engine_surface_tension_test.cpp checks 300). The particle
+// arrangement is part of the surface model: a jittered simple cubic lattice (jitter 0.1)
+// reads about 1.3 times 2 sigma / R and a face-centred cubic one 2.5 times.
 constexpr double surface_tension_calibration = 5.5;
 
 // Akinci et al. 2013 eq. 2 (support h): (h - r)^3 r^3 on (h/2, h], 2 (h - r)^3 r^3 - h^6/64
