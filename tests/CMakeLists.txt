@@ -1,10 +1,11 @@
-# GoogleTest suites, one executable per part; each part's folder holds *_test.cpp files.
+# GoogleTest suites, one executable per part; each part's folder holds *_test.cpp files in
+# one sub-folder per stage of the part (tests/<part>/<stage>/ mirrors <part>/src/<stage>/).
 find_package(GTest CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 include(GoogleTest)
 
 function(fab_add_test_suite name folder)
-  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock OpenMP::OpenMP_CXX)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/${folder}")
