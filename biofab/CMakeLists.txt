@@ -13,13 +13,17 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Scene files are JSON; nlohmann-json stays private (no public header includes it).
 find_package(nlohmann_json 3 REQUIRED)
 
-file(GLOB biofab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+# One folder per stage of the data flow (src/scene, particles, forces, integrators,
+# morphology, output, verify, command; surfaces and studies as they land), all picked up by
+# one recursive glob; the stages include each other's internal headers from src/.
+file(GLOB_RECURSE biofab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB biofab_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/biofab/*.h")
 add_library(biofab ${biofab_sources} ${biofab_headers})
 add_library(biofab::biofab ALIAS biofab)
 target_include_directories(biofab PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_include_directories(biofab PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(biofab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 fab_set_warnings(biofab)
 fab_library_properties(biofab)

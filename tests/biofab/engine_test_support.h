@@ -1,7 +1,7 @@
 // Particle sets built in code for the engine tests: jittered blocks and spheres.
 #pragma once
 
-#include "biofab/particle_system.h"
+#include "biofab/particles.h"
 
 #include <Eigen/Core>
 #include <algorithm>

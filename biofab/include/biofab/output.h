@@ -1,20 +1,96 @@
 // Outputs of a biofab run: particle frames as binary PLY point clouds, the per-frame
-// metrics table (CSV) and the run report (JSON), each written atomically.
+// metrics table (CSV) and the run report (JSON), each written atomically; and the accuracy
+// indicators they carry: how far the conserved or nearly conserved quantities drifted, how
+// the energy behaved per step, how much the particle neighbourhoods changed and how the
+// time step compared with the stable limit, so that a user can judge each run's accuracy
+// against its run time without a reference.
 #pragma once
 
-#include "biofab/indicators.h"
 #include "biofab/morphology.h"
-#include "biofab/particle_system.h"
-
+#include "biofab/simulation.h"
 #include "fabcore/mesh_data.h"
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace biofab {
+
+// The conserved quantities of the current state, measured once per frame for the metrics
+// row and the indicators (for the fluid, one density pass gives both the volume and the
+// mean density).
+struct StateMeasures {
+  double total_volume = 0.0;      // Simulation::total_volume()
+  double weighted_density = 0.0;  // fluid: sum m_i rho_i / sum m_i; solid: 0 (not measured)
+  double kinetic_energy = 0.0;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+};
+StateMeasures measure_state(const Simulation& simulation);
+
+struct FrameIndicators {
+  // Simulation::potential_energy() plus that of gravity, -sum m_i g . x_i
+  double potential_energy = 0.0;
+  double total_energy = 0.0;      // kinetic + potential
+  // (total energy - that of the previous frame) / steps of the frame; 0 for frame 0. The
+  // model is dissipative (damping, plasticity) except for the attraction, so a large
+  // positive value without attraction is a warning sign.
+  double energy_change_per_step = 0.0;
+  double volume_drift = 0.0;     // solid: total volume / that of frame 0 - 1
+  double density_drift = 0.0;    // fluid: mass-weighted mean density / that of frame 0 - 1
+  double momentum_drift = 0.0;   // |P - P(frame 0)|, mass x length / time
+  // Largest |n_i - n_i(rest)| over the particles, n_i the particles of i's spheroid within
+  // (1 - 1e-6) times its support radius h_i (i itself excluded): how far the neighbourhood of the fixed rest
+  // neighbours has changed.
+  std::size_t neighbour_change = 0;
+  double dt = 0.0;             // the mean step of the frame
+  double stable_dt = 0.0;      // Simulation::stable_time_step() at the end of the frame
+  double dt_over_stable = 0.0;  // largest step / stable step estimated before it, over the frame
+};
+
+// The run's worst values, for report.json.
+struct RunIndicators {
+  double largest_volume_drift = 0.0;   // largest |volume_drift| (solid)
+  double largest_density_drift = 0.0;  // largest |density_drift| (fluid)
+  double final_drift = 0.0;            // volume_drift (solid) or density_drift (fluid) of the last frame
+  double largest_momentum_drift = 0.0;
+  // Largest sum_i m_i |v_i| over the frames: the scale momentum_drift is measured against.
+  double momentum_scale = 0.0;
+  double largest_energy_increase_per_step = 0.0;  // largest positive energy_change_per_step, else 0
+  std::size_t largest_neighbour_change = 0;
+  double largest_dt_over_stable = 0.0;  // largest FrameIndicators::dt_over_stable
+  double smallest_stable_dt = 0.0;
+};
+
+// n_i of FrameIndicators::neighbour_change at `positions`.
+std::vector<std::size_t> neighbour_counts(const std::vector<Eigen::Vector3d>& positions,
+                                          const std::vector<std::uint32_t>& spheroid,
+                                          const std::vector<double>& support_radii);
+
+class AccuracyIndicators {
+public:
+  // Records the rest neighbourhoods of `simulation`.
+  explicit AccuracyIndicators(const Simulation& simulation);
+  // Indicators of the current state, whose measure_state() is `state`, after `steps` steps
+  // (of mean length `dt`, largest ratio to the stable step `dt_over_stable`) since the last
+  // call; the first call's state is the reference of the drifts. Updates the run's summary.
+  FrameIndicators measure(const Simulation& simulation, const StateMeasures& state, std::size_t steps, double dt,
+                          double dt_over_stable);
+  const RunIndicators& summary() const { return summary_; }
+
+private:
+  bool fluid_ = false;
+  double volume0_ = 0.0, density0_ = 0.0, energy_ = 0.0;
+  Eigen::Vector3d momentum0_ = Eigen::Vector3d::Zero();
+  std::vector<std::size_t> rest_counts_;
+  RunIndicators summary_;
+  bool first_ = true;
+};
+
+// ---------------------------------------------------------------------------------------
+// Frames, metrics and report.
 
 // Point cloud of the particles with per-vertex properties vx, vy, vz (float) and
 // spheroid (int), as ParaView and MeshLab read it.

@@ -3,8 +3,7 @@
 // Loading validates every field and reports the first bad one by its JSON path.
 #pragma once
 
-#include "biofab/material.h"
-#include "biofab/particle_system.h"
+#include "biofab/particles.h"
 #include "biofab/simulation.h"
 
 #include <Eigen/Core>

@@ -30,7 +30,8 @@
 // Results do not depend on the number of threads.
 #pragma once
 
-#include "biofab/particle_system.h"
+#include "biofab/forces.h"
+#include "biofab/particles.h"
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -44,81 +45,6 @@
 namespace biofab {
 
 enum class Model { Solid, Fluid };
-
-// Lennard-Jones potential between particles of different spheroids (eq. 4.1),
-// V(r) = 4 epsilon ((sigma / r)^12 - (sigma / r)^6), shifted to zero at `cutoff` and zero
-// beyond. The minimum is at 2^(1/6) sigma (the thesis calls sigma the minimum; eq. 4.1
-// puts it at 2^(1/6) sigma). Below lennard_jones_cap_ratio * sigma the potential is
-// continued linearly, so the repulsion of overlapping particles is bounded by
-// |V'(lennard_jones_cap_ratio * sigma)| instead of growing to infinity.
-struct LennardJones {
-  double epsilon = 0.0;
-  double sigma = 0.0;
-  double cutoff = 0.0;
-};
-inline constexpr double lennard_jones_cap_ratio = 0.8;
-
-// Pull of each spheroid toward the centre of mass of each other spheroid (the
-// "gravitational" force of thesis 5.1.2). For a pair of spheroids s, t with masses M_s, M_t
-// and gap g = |c_s - c_t| - R_s - R_t (R: largest particle distance from the centre of
-// mass), the pair force has magnitude strength * M_s M_t / (M_s + M_t) (strength is an
-// acceleration) along the line of centres while g <= range, and is zero beyond: spheroids
-// that are not close do not fuse (thesis 6.1). It is spread over the particles of each
-// spheroid in proportion to their masses, equal and opposite, so linear and angular
-// momentum are conserved.
-struct Attraction {
-  double strength = 0.0;
-  double range = 0.0;
-};
-
-// Adhesion links (thesis 4.1): when particles of different spheroids come closer than
-// contact_distance they are linked by a spring of energy 1/2 stiffness (r - L)^2 with rest
-// length L = the distance at contact. The spring is elastic-plastic: when |r - L| / L
-// exceeds yield_strain, L creeps to keep the strain at yield_strain. A link breaks when its
-// strain exceeds break_strain; otherwise it persists for the rest of the run.
-struct Adhesion {
-  double stiffness = 0.0;
-  double contact_distance = 0.0;
-  double break_strain = 1.0;
-  double yield_strain = 0.1;
-};
-
-// Elastic collisions between particles of different spheroids (eq. 4.4, with the contact
-// normal the text omits): approaching pairs closer than contact_distance exchange the
-// impulse of a collision with coefficient of restitution `restitution` (1 = elastic),
-// computed from the velocities before any collision of the step, so the result does not
-// depend on the order of the pairs.
-struct ElasticCollisions {
-  double restitution = 1.0;
-  double contact_distance = 0.0;
-};
-
-struct Interactions {  // an absent term is not built and costs nothing
-  std::optional<LennardJones> lennard_jones;
-  std::optional<Attraction> attraction;
-  std::optional<Adhesion> adhesion;
-  std::optional<ElasticCollisions> elastic_collisions;
-};
-
-// The hydrogel around the spheroids. Damping removes the fraction `damping` of every
-// velocity per 0.01 time units (the thesis step): v *= (1 - damping)^(dt / 0.01).
-// Resistance is a drag force -resistance * v_i on every particle (integrated implicitly).
-struct Medium {
-  double damping = 0.01;
-  double resistance = 0.0;
-};
-
-// Defaults for a scene that says `true` for a term, given the particle spacing s:
-// Lennard-Jones: sigma = s / 2^(1/6) (minimum at s), epsilon = 0.05 s^3, cutoff 2.5 sigma.
-LennardJones default_lennard_jones(double particle_spacing);
-// Attraction: strength 0.1, range 2 s.
-Attraction default_attraction(double particle_spacing);
-// Adhesion: stiffness 1.0 s, contact distance s, yield strain 0.1, break strain 1.
-Adhesion default_adhesion(double particle_spacing);
-// Elastic collisions: restitution 1, contact distance 0.5 s (a particle radius).
-ElasticCollisions default_elastic_collisions(double particle_spacing);
-// Medium: damping 0.01 (thesis 4.1), resistance 0.
-Medium default_medium();
 
 enum class RestVolumes { Kernel, Normalised, Sampled };
 

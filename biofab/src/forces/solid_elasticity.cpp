@@ -1,0 +1,343 @@
+// MLS elastic-plastic solid of Müller et al. 2004: support radii, rest neighbours, rest
+// volumes, MLS weights, and stresses and forces as the exact gradient of the strain and
+// volume energy (DESIGN.md section 7: eq. 3.3 of the thesis is replaced by the derivation).
+#include "forces/solid_internal.h"
+#include "particles/rest_volumes_internal.h"
+
+#include "biofab/forces.h"
+#include "fabcore/error.h"
+#include "fabcore/kd_tree.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+namespace biofab::detail {
+
+namespace {
+
+// Eigenvalue ratio below which the moment matrix counts as singular: the neighbours are
+// (nearly) coplanar or collinear and the MLS gradient is undetermined in some direction.
+constexpr double ill_conditioned_ratio = 1e-6;
+
+struct MomentInverse {
+  Eigen::Matrix3d inverse;
+  bool well_conditioned;
+};
+
+MomentInverse invert_moment(const Eigen::Matrix3d& moment) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(moment);
+  const Eigen::Vector3d values = solver.eigenvalues();  // ascending
+  const double largest = values(2);
+  MomentInverse result{Eigen::Matrix3d::Zero(), largest > 0.0 && values(0) > ill_conditioned_ratio * largest};
+  if (largest <= 0.0) return result;
+  // Pseudo-inverse: directions without support get no gradient (and no stiffness).
+  Eigen::Vector3d inverse_values = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (values(k) > ill_conditioned_ratio * largest) inverse_values(k) = 1.0 / values(k);
+  }
+  result.inverse = solver.eigenvectors() * inverse_values.asDiagonal() * solver.eigenvectors().transpose();
+  return result;
+}
+
+}  // namespace
+
+Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f) {
+  Eigen::Matrix3d result;
+  result.col(0) = f.col(1).cross(f.col(2));
+  result.col(1) = f.col(2).cross(f.col(0));
+  result.col(2) = f.col(0).cross(f.col(1));
+  return result;
+}
+
+void SolidElasticity::build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes,
+                            double hourglass) {
+  const std::size_t n = particles.size();
+  const std::size_t spheroids = particles.num_spheroids();
+  std::vector<std::vector<Index>> members(spheroids);
+  for (std::size_t i = 0; i < n; ++i) members[particles.spheroid[i]].push_back(static_cast<Index>(i));
+
+  support_radii_.assign(n, 0.0);
+  std::vector<std::vector<Index>> lists(n);
+  std::vector<Vectors> list_weights(n);
+  ill_conditioned_ = 0;
+  const auto k = static_cast<std::size_t>(neighbours);
+
+  for (std::size_t s = 0; s < spheroids; ++s) {
+    const std::vector<Index>& member = members[s];
+    if (member.empty()) continue;
+    if (member.size() < k) {
+      // A lone particle (or a handful) has no neighbourhood to fit a deformation gradient to,
+      // so it is refused rather than moved rigidly.
+      throw fabcore::InputError("spheroid " + std::to_string(s) + ": has " + std::to_string(member.size()) +
+                                (member.size() == 1 ? " particle" : " particles") + ", fewer than the " +
+                                std::to_string(k) + " that each support radius needs (its " + std::to_string(k) +
+                                " nearest, itself included); sample it more finely or lower `neighbours` (at least 4)");
+    }
+    Vectors points(member.size());
+    for (std::size_t a = 0; a < member.size(); ++a) points[a] = particles.rest_positions[member[a]];
+    const fabcore::KdTree tree(points);
+    std::vector<fabcore::Neighbour> found;
+    for (std::size_t a = 0; a < member.size(); ++a) {
+      const Index i = member[a];
+      const Eigen::Vector3d& centre = points[a];
+      bool well_conditioned = false;
+      Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
+      // First the thesis' k nearest; if they are (nearly) coplanar, twice as many.
+      for (std::size_t attempt = 0; attempt < 2 && !well_conditioned; ++attempt) {
+        const std::size_t count = std::min(member.size(), attempt == 0 ? k : 2 * k);
+        tree.knn(centre, count, found);
+        const double radius = std::sqrt(found.back().squared_distance);
+        if (!(radius > 0.0)) {
+          throw fabcore::InputError("spheroid " + std::to_string(s) + ": particle " + std::to_string(i) +
+                                    " coincides with its " + std::to_string(count - 1) +
+                                    " nearest neighbours; remove duplicate points");
+        }
+        support_radii_[i] = radius;
+        tree.radius_search(centre, radius, found);
+        lists[i].clear();
+        Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+        for (const fabcore::Neighbour& neighbour : found) {
+          const Index j = member[neighbour.index];
+          if (j == i || neighbour.squared_distance >= radius * radius) continue;
+          const Eigen::Vector3d offset = particles.rest_positions[j] - particles.rest_positions[i];
+          moment += poly6(neighbour.squared_distance, radius) * offset * offset.transpose();
+          lists[i].push_back(j);
+        }
+        const MomentInverse result = invert_moment(moment);
+        inverse = result.inverse;
+        well_conditioned = result.well_conditioned;
+      }
+      if (!well_conditioned) ++ill_conditioned_;
+      list_weights[i].clear();
+      for (Index j : lists[i]) {
+        const Eigen::Vector3d offset = particles.rest_positions[j] - particles.rest_positions[i];
+        const double w = poly6(offset.squaredNorm(), support_radii_[i]);
+        list_weights[i].push_back(w * (inverse * offset));
+      }
+    }
+  }
+
+  // Neighbour table, MLS weight vectors and their sums.
+  neighbours_.offsets.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) neighbours_.offsets[i + 1] = neighbours_.offsets[i] + static_cast<Index>(lists[i].size());
+  neighbours_.indices.resize(neighbours_.offsets[n]);
+  weights_.resize(neighbours_.offsets[n]);
+  kernel_weights_.resize(neighbours_.offsets[n]);
+  slot_owner_.resize(neighbours_.offsets[n]);
+  weight_sums_.assign(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t a = 0; a < lists[i].size(); ++a) {
+      const Index slot = neighbours_.offsets[i] + static_cast<Index>(a);
+      neighbours_.indices[slot] = lists[i][a];
+      weights_[slot] = list_weights[i][a];
+      kernel_weights_[slot] = poly6((particles.rest_positions[lists[i][a]] - particles.rest_positions[i]).squaredNorm(),
+                                    support_radii_[i]);
+      slot_owner_[slot] = static_cast<Index>(i);
+      weight_sums_[i] += list_weights[i][a];
+    }
+  }
+  // Reverse table by counting sort, slots in increasing owner order.
+  reverse_offsets_.assign(n + 1, 0);
+  for (Index j : neighbours_.indices) ++reverse_offsets_[j + 1];
+  for (std::size_t k2 = 0; k2 < n; ++k2) reverse_offsets_[k2 + 1] += reverse_offsets_[k2];
+  reverse_slots_.resize(neighbours_.indices.size());
+  std::vector<Index> fill(reverse_offsets_.begin(), reverse_offsets_.end() - 1);
+  for (Index slot = 0; slot < neighbours_.indices.size(); ++slot) {
+    reverse_slots_[fill[neighbours_.indices[slot]]++] = slot;
+  }
+
+  rest_volumes_ = compute_rest_volumes(particles, support_radii_, neighbours_, rest_volumes);
+
+  lambda_.resize(n);
+  mu_.resize(n);
+  volume_constant_.resize(n);
+  yield_.resize(n);
+  plastic_max_.resize(n);
+  creep_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& material = particles.materials[particles.spheroid[i]];
+    lambda_[i] = lame_lambda(material);
+    mu_[i] = lame_mu(material);
+    volume_constant_[i] = material.volume_constant;
+    yield_[i] = material.plastic_limit;
+    plastic_max_[i] = material.plastic_max;
+    creep_[i] = material.plastic_creep;
+  }
+  // Hourglass stiffness k_i = c E_i v_i / sum_j w_ij |x0_ij|^2, so that the penalty
+  // energy 1/2 k_i sum_j w_ij |residual_ij|^2 is c times E v (residual / length)^2.
+  hourglass_stiffness_.assign(n, 0.0);
+  if (hourglass > 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double moment_trace = 0.0;
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Index j = neighbours_.indices[slot];
+        moment_trace += kernel_weights_[slot] * (particles.rest_positions[j] - particles.rest_positions[i]).squaredNorm();
+      }
+      const double modulus = particles.materials[particles.spheroid[i]].young_modulus;
+      if (moment_trace > 0.0) hourglass_stiffness_[i] = hourglass * modulus * rest_volumes_[i] / moment_trace;
+    }
+  }
+  residuals_.assign(neighbours_.indices.size(), Eigen::Vector3d::Zero());
+  has_hourglass_ = hourglass > 0.0;
+  rest_positions_ = particles.rest_positions;
+  plastic_strains_.assign(n, Eigen::Matrix3d::Zero());
+  stresses_.assign(n, Eigen::Matrix3d::Zero());
+}
+
+Eigen::Matrix3d SolidElasticity::deformation_gradient(std::size_t i, const Vectors& positions) const {
+  // F = I + grad u from displacements rather than sum (x_j - x_i) c_ij^T: the two agree
+  // when A_i is invertible, and with a pseudo-inverse the rest shape still has F = I.
+  Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d ui = positions[i] - rest_positions_[i];
+  for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+    const Index j = neighbours_.indices[slot];
+    f.noalias() += (positions[j] - rest_positions_[j] - ui) * weights_[slot].transpose();
+  }
+  return f;
+}
+
+Eigen::Matrix3d SolidElasticity::elastic_strain(std::size_t i, const Eigen::Matrix3d& f) const {
+  return 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity()) - plastic_strains_[i];
+}
+
+Eigen::Matrix3d SolidElasticity::kirchhoff_stress(std::size_t i, const Eigen::Matrix3d& strain) const {
+  return lambda_[i] * strain.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * strain;
+}
+
+void SolidElasticity::compute_stresses(const Vectors& positions, bool include_volume_term,
+                                       bool update_plasticity, int threads, std::vector<double>* energies) {
+  const auto n = static_cast<std::int64_t>(size());
+  if (energies != nullptr) energies->assign(size(), 0.0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    const Eigen::Matrix3d f = deformation_gradient(i, positions);
+    const Eigen::Matrix3d elastic = elastic_strain(i, f);
+    const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic);
+    Eigen::Matrix3d piola = f * sigma;
+    double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
+    if (include_volume_term && volume_constant_[i] > 0.0) {
+      const double excess = f.determinant() - 1.0;
+      piola += volume_constant_[i] * excess * cofactor(f);
+      energy += 0.5 * volume_constant_[i] * excess * excess;
+    }
+    // Zero-energy (hourglass) modes of nodal integration: penalise the part of each
+    // neighbour offset that F_i does not explain (Ganzenmüller 2015). F_i is the weighted
+    // least-squares fit of these offsets, so the derivative through F_i vanishes and the
+    // exact gradient needs only the residuals.
+    if (hourglass_stiffness_[i] > 0.0) {
+      const double stiffness = hourglass_stiffness_[i];
+      double penalty = 0.0;
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Index j = neighbours_.indices[slot];
+        const Eigen::Vector3d residual =
+            positions[j] - positions[i] - f * (rest_positions_[j] - rest_positions_[i]);
+        penalty += kernel_weights_[slot] * residual.squaredNorm();
+        residuals_[slot] = (stiffness * kernel_weights_[slot]) * residual;
+      }
+      energy += 0.5 * stiffness * penalty / rest_volumes_[i];
+    }
+    stresses_[i] = rest_volumes_[i] * piola;
+    if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
+    // A non-finite strain fails the step (at its force); it must not poison the plastic strain.
+    if (update_plasticity && creep_[i] > 0.0 && elastic.allFinite()) {
+      plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
+    }
+  }
+}
+
+bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, bool include_volume_term,
+                                     Matrix9d& hessian) const {
+  // Differentiates P(F) = F S + k_v (det F - 1) cof F along each unit direction of F:
+  // dP = dF S + F dS + k_v ((cof F : dF) cof F + (det F - 1) d cof F), with
+  // dS = lambda tr(dE) I + 2 mu dE and dE = sym(F^T dF).
+  const Eigen::Matrix3d f = deformation_gradient(i, positions);
+  const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic_strain(i, f));
+  const bool volume = include_volume_term && volume_constant_[i] > 0.0;
+  const Eigen::Matrix3d cof = cofactor(f);
+  const double excess = f.determinant() - 1.0;
+  for (int column = 0; column < 9; ++column) {
+    Eigen::Matrix3d df = Eigen::Matrix3d::Zero();
+    df(column % 3, column / 3) = 1.0;
+    const Eigen::Matrix3d dstrain = 0.5 * (df.transpose() * f + f.transpose() * df);
+    const Eigen::Matrix3d dsigma = kirchhoff_stress(i, dstrain);  // linear in the strain
+    Eigen::Matrix3d dp = df * sigma + f * dsigma;
+    if (volume) {
+      Eigen::Matrix3d dcof;
+      dcof.col(0) = df.col(1).cross(f.col(2)) + f.col(1).cross(df.col(2));
+      dcof.col(1) = df.col(2).cross(f.col(0)) + f.col(2).cross(df.col(0));
+      dcof.col(2) = df.col(0).cross(f.col(1)) + f.col(0).cross(df.col(1));
+      dp += volume_constant_[i] * (cof.cwiseProduct(df).sum() * cof + excess * dcof);
+    }
+    hessian.col(column) = rest_volumes_[i] * Eigen::Map<const Eigen::Matrix<double, 9, 1>>(dp.data());
+  }
+  hessian = 0.5 * (hessian + hessian.transpose()).eval();
+  if (!hessian.allFinite()) return false;
+  // Indefinite under compression and large rotation: clamping the negative eigenvalues
+  // keeps M + dt^2 K positive definite for the Cholesky factorisation.
+  const Eigen::SelfAdjointEigenSolver<Matrix9d> solver(hessian);
+  Eigen::Matrix<double, 9, 1> values = solver.eigenvalues();  // ascending
+  if (values(0) >= 0.0) return false;
+  const double scale = std::max(values.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+  const bool significant = values(0) < -1e-12 * scale;
+  values = values.cwiseMax(0.0);
+  hessian = solver.eigenvectors() * values.asDiagonal() * solver.eigenvectors().transpose();
+  return significant;
+}
+
+Eigen::MatrixXd SolidElasticity::hourglass_hessian(std::size_t i) const {
+  if (!(hourglass_stiffness_[i] > 0.0)) return Eigen::MatrixXd();
+  // residual_ij = x_j - x_i - F_i x0_ij is alpha_ij^T x over the neighbourhood (per coordinate),
+  // with alpha_ij(q) = [q = j] - [q = i] - g_q . x0_ij and g_i = -d_i, g_j = c_ij.
+  const Index begin = neighbours_.offsets[i];
+  const auto nodes = static_cast<Eigen::Index>(neighbours_.count(i) + 1);
+  Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(nodes, nodes);
+  Eigen::VectorXd alpha(nodes);
+  for (Eigen::Index a = 1; a < nodes; ++a) {
+    const Index slot = begin + static_cast<Index>(a - 1);
+    const Eigen::Vector3d offset = rest_positions_[neighbours_.indices[slot]] - rest_positions_[i];
+    alpha(0) = -1.0 + weight_sums_[i].dot(offset);
+    for (Eigen::Index b = 1; b < nodes; ++b) {
+      alpha(b) = (a == b ? 1.0 : 0.0) - weights_[begin + static_cast<Index>(b - 1)].dot(offset);
+    }
+    coefficients.noalias() += (hourglass_stiffness_[i] * kernel_weights_[slot]) * alpha * alpha.transpose();
+  }
+  return coefficients;
+}
+
+void SolidElasticity::flow_plasticity(const Vectors& positions, int threads) {
+  const auto n = static_cast<std::int64_t>(size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    if (!(creep_[i] > 0.0)) continue;
+    const Eigen::Matrix3d elastic = elastic_strain(i, deformation_gradient(i, positions));
+    if (elastic.allFinite()) plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
+  }
+}
+
+void SolidElasticity::add_forces(Vectors& forces, int threads) const {
+  const auto n = static_cast<std::int64_t>(size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto k = static_cast<std::size_t>(p);
+    Eigen::Vector3d force = stresses_[k] * weight_sums_[k];
+    for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) {
+      const Index slot = reverse_slots_[r];
+      force.noalias() -= stresses_[slot_owner_[slot]] * weights_[slot];
+    }
+    if (has_hourglass_) {
+      for (Index slot = neighbours_.offsets[k]; slot < neighbours_.offsets[k + 1]; ++slot) force += residuals_[slot];
+      for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) force -= residuals_[reverse_slots_[r]];
+    }
+    forces[k] += force;
+  }
+}
+
+}  // namespace biofab::detail

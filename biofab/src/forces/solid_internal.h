@@ -1,0 +1,95 @@
+// The elastic-plastic solid of Müller et al. 2004 over fixed rest neighbours (plasticity
+// of O'Brien et al. 2002, thesis algorithm 2). Every parallel loop is a per-particle
+// gather, so results do not depend on the thread count.
+#pragma once
+
+#include "biofab/particles.h"
+#include "biofab/simulation.h"
+#include "particles/neighbours_internal.h"
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace biofab::detail {
+
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+
+// Elastic-plastic solid of Müller et al. 2004 over fixed rest neighbours.
+// F_i = sum_j (x_j - x_i) c_ij^T with c_ij = w_ij A_i^-1 (x0_j - x0_i), which equals
+// I + grad u_i of the MLS fit, so dF_i/dx_j = e (x) c_ij and dF_i/dx_i = -e (x) d_i with
+// d_i = sum_j c_ij: forces follow exactly from the first Piola-Kirchhoff stress.
+class SolidElasticity {
+public:
+  // Throws fabcore::InputError when a spheroid has fewer particles than `neighbours` or
+  // when particles coincide.
+  // hourglass: coefficient of the zero-energy-mode penalty (EngineSettings::hourglass_control).
+  void build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes, double hourglass);
+
+  std::size_t size() const { return support_radii_.size(); }
+  Eigen::Matrix3d deformation_gradient(std::size_t i, const Vectors& positions) const;
+
+  // Stresses (volume-weighted first Piola-Kirchhoff P_i) at `positions`, kept for
+  // add_forces(); with update_plasticity the plastic strain flows afterwards (thesis
+  // algorithm 2). Returns per-particle energies in `energies` when not null.
+  void compute_stresses(const Vectors& positions, bool include_volume_term, bool update_plasticity,
+                        int threads, std::vector<double>* energies);
+  // forces[k] += -dU/dx_k from the last compute_stresses().
+  void add_forces(Vectors& forces, int threads) const;
+
+  // Hessian of particle i's elastic and volume energy with respect to vec(F_i) (column-major),
+  // times v_i, with the current plastic strain, projected to positive semi-definite by
+  // clamping negative eigenvalues to zero (Teran et al. 2005). Returns whether a clamp
+  // changed it (by more than round-off).
+  bool energy_hessian(std::size_t i, const Vectors& positions, bool include_volume_term, Matrix9d& hessian) const;
+  // Hessian of particle i's hourglass penalty (quadratic in the positions, so constant):
+  // coefficients(a, b) I3 is the block of the nodes a, b of i's neighbourhood, node 0 being
+  // i and node a > 0 its rest neighbour a - 1. Empty when the penalty is off.
+  Eigen::MatrixXd hourglass_hessian(std::size_t i) const;
+  // The plastic flow of compute_stresses(..., update_plasticity = true) alone.
+  void flow_plasticity(const Vectors& positions, int threads);
+  // c_ij per neighbour slot and d_i = sum_j c_ij: dF_i/dx_j = e (x) c_ij, dF_i/dx_i = -e (x) d_i.
+  const Vectors& mls_weights() const { return weights_; }
+  const Vectors& weight_sums() const { return weight_sums_; }
+
+  const std::vector<double>& support_radii() const { return support_radii_; }
+  const std::vector<double>& rest_volumes() const { return rest_volumes_; }
+  const NeighbourTable& rest_neighbours() const { return neighbours_; }
+  const std::vector<Eigen::Matrix3d>& plastic_strains() const { return plastic_strains_; }
+  std::size_t ill_conditioned() const { return ill_conditioned_; }
+
+private:
+  // E_i - E_p,i: the Green strain of F minus the plastic strain.
+  Eigen::Matrix3d elastic_strain(std::size_t i, const Eigen::Matrix3d& f) const;
+  // St Venant-Kirchhoff second Piola-Kirchhoff stress lambda tr(E) I + 2 mu E of a strain E.
+  Eigen::Matrix3d kirchhoff_stress(std::size_t i, const Eigen::Matrix3d& strain) const;
+
+  Vectors rest_positions_;
+  std::vector<double> support_radii_;
+  std::vector<double> rest_volumes_;
+  NeighbourTable neighbours_;
+  Vectors weights_;       // c_ij per neighbour slot
+  std::vector<double> kernel_weights_;  // w_ij per neighbour slot
+  std::vector<double> hourglass_stiffness_;  // per particle, 0 = off
+  Vectors residuals_;     // k_i w_ij (x_j - x_i - F_i x0_ij) per slot, from compute_stresses
+  Vectors weight_sums_;   // d_i
+  // Reverse table: the slots (i, j) with j = k are reverse_slots[reverse_offsets[k] ..].
+  std::vector<Index> reverse_offsets_;
+  std::vector<Index> reverse_slots_;
+  std::vector<Index> slot_owner_;  // i of each slot
+  std::vector<double> lambda_, mu_, volume_constant_;
+  std::vector<double> yield_, plastic_max_, creep_;
+  std::vector<Eigen::Matrix3d> plastic_strains_;
+  std::vector<Eigen::Matrix3d> stresses_;  // v_i P_i
+  std::size_t ill_conditioned_ = 0;
+  bool has_hourglass_ = false;
+};
+
+// Cofactor matrix d det(F) / dF.
+Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f);
+
+// One plastic flow update of thesis algorithm 2 on the plastic strain of one particle.
+void plastic_flow(const Eigen::Matrix3d& elastic_strain, double yield, double maximum, double creep,
+                  Eigen::Matrix3d& plastic_strain);
+
+}  // namespace biofab::detail

@@ -1,0 +1,686 @@
+// Simulation: composes the force terms a scene asks for and advances them by symplectic
+// Euler (thesis algorithms 1 and 2) or by backward Euler for the solid (implicit.h), with
+// NaN/Inf detection, a stable time step estimate and fixed-order diagnostics.
+#include "biofab/simulation.h"
+
+#include "biofab/forces.h"
+#include "forces/fluid_internal.h"
+#include "forces/interactions_internal.h"
+#include "forces/solid_internal.h"
+#include "integrators/implicit_internal.h"
+#include "particles/rest_volumes_internal.h"
+
+#include "fabcore/error.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace biofab {
+
+LennardJones default_lennard_jones(double particle_spacing) {
+  LennardJones result;
+  result.sigma = particle_spacing / std::pow(2.0, 1.0 / 6.0);
+  result.epsilon = 0.05 * particle_spacing * particle_spacing * particle_spacing;
+  result.cutoff = 2.5 * result.sigma;
+  return result;
+}
+
+Attraction default_attraction(double particle_spacing) {
+  return Attraction{0.1, 2.0 * particle_spacing};
+}
+
+Adhesion default_adhesion(double particle_spacing) {
+  Adhesion result;
+  result.stiffness = 1.0 * particle_spacing;
+  result.contact_distance = particle_spacing;
+  result.yield_strain = 0.1;
+  result.break_strain = 1.0;
+  return result;
+}
+
+ElasticCollisions default_elastic_collisions(double particle_spacing) {
+  return ElasticCollisions{1.0, 0.5 * particle_spacing};
+}
+
+Medium default_medium() { return Medium{}; }
+
+namespace {
+
+using detail::Index;
+using detail::Vectors;
+using Clock = std::chrono::steady_clock;
+
+enum Stage { Neighbours, Elasticity, Fluid, InteractionStage, Integrate, ImplicitSolve, StageCount };
+constexpr std::array<const char*, StageCount> stage_names = {"neighbours",   "elasticity", "fluid",
+                                                             "interactions", "integrate",  "implicit_solve"};
+// The thesis' time step, the reference of Medium::damping.
+constexpr double damping_reference_step = 0.01;
+
+void require(bool condition, const std::string& field, const std::string& rule) {
+  if (!condition) throw fabcore::InputError(field + ": " + rule);
+}
+
+bool finite_nonnegative(double value) { return std::isfinite(value) && value >= 0.0; }
+bool finite_positive(double value) { return std::isfinite(value) && value > 0.0; }
+
+void validate(const EngineSettings& settings) {
+  require(settings.neighbours >= 4 && settings.neighbours <= 1000, "engine.neighbours",
+          "must lie between 4 and 1000 (the thesis uses 15)");
+  require(finite_nonnegative(settings.hourglass_control), "engine.hourglass_control",
+          "must be a finite number >= 0 (0 = off)");
+  require(settings.integrator == Integrator::Explicit || settings.integrator == Integrator::Implicit,
+          "engine.integrator", "must be \"explicit\" or \"implicit\"");
+  require(settings.newton_iterations >= 1 && settings.newton_iterations <= 100, "engine.newton_iterations",
+          "must lie between 1 and 100 (1 = linearised backward Euler)");
+  require(settings.threads >= 0, "engine.threads", "must be >= 0 (0 = the OpenMP default)");
+  require(settings.gravity.allFinite(), "engine.gravity", "must be finite");
+  require(std::isfinite(settings.medium.damping) && settings.medium.damping >= 0.0 &&
+              settings.medium.damping < 1.0,
+          "medium.damping", "must lie in [0, 1) (the thesis uses 0.01)");
+  require(finite_nonnegative(settings.medium.resistance), "medium.resistance", "must be a finite number >= 0");
+  const Interactions& terms = settings.interactions;
+  if (terms.lennard_jones) {
+    const LennardJones& lj = *terms.lennard_jones;
+    require(finite_nonnegative(lj.epsilon), "interactions.lennard_jones.epsilon", "must be a finite number >= 0");
+    require(finite_positive(lj.sigma), "interactions.lennard_jones.sigma", "must be a finite number > 0");
+    require(std::isfinite(lj.cutoff) && lj.cutoff > lennard_jones_cap_ratio * lj.sigma,
+            "interactions.lennard_jones.cutoff", "must be finite and larger than 0.8 sigma (2.5 sigma is usual)");
+  }
+  if (terms.attraction) {
+    require(finite_nonnegative(terms.attraction->strength), "interactions.attraction.strength",
+            "must be a finite number >= 0");
+    require(!std::isnan(terms.attraction->range) && terms.attraction->range >= 0.0,
+            "interactions.attraction.range", "must be >= 0");
+  }
+  if (terms.adhesion) {
+    const Adhesion& adhesion = *terms.adhesion;
+    require(finite_nonnegative(adhesion.stiffness), "interactions.adhesion.stiffness", "must be a finite number >= 0");
+    require(finite_positive(adhesion.contact_distance), "interactions.adhesion.contact_distance",
+            "must be a finite number > 0");
+    require(finite_positive(adhesion.break_strain), "interactions.adhesion.break_strain", "must be a finite number > 0");
+    require(finite_nonnegative(adhesion.yield_strain) && adhesion.yield_strain < 1.0,
+            "interactions.adhesion.yield_strain", "must lie in [0, 1)");
+  }
+  if (terms.elastic_collisions) {
+    const ElasticCollisions& collisions = *terms.elastic_collisions;
+    require(std::isfinite(collisions.restitution) && collisions.restitution >= 0.0 && collisions.restitution <= 1.0,
+            "interactions.elastic_collisions.restitution", "must lie in [0, 1] (1 = elastic)");
+    require(finite_positive(collisions.contact_distance), "interactions.elastic_collisions.contact_distance",
+            "must be a finite number > 0");
+  }
+}
+
+// "<quantity> of particle <i> is <value> at step <n> (time <t>)<advice>", the message of
+// every numerical failure of a step.
+[[noreturn]] void fail(const char* quantity, std::size_t particle, double value, std::size_t step, double time,
+                       const char* advice) {
+  std::ostringstream text;
+  text << quantity << " of particle " << particle << " is " << value << " at step " << step << " (time " << time
+       << ")" << advice;
+  throw fabcore::NumericalError(text.str());
+}
+
+// The first coordinate of `value` that is not finite (its first one if all are).
+double first_non_finite(const Eigen::Vector3d& value) {
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(value(k))) return value(k);
+  }
+  return value(0);
+}
+
+// A particle displaced by more than this many times the scene size (the diagonal of the
+// rest positions' bounding box, at least the largest support radius) has diverged.
+constexpr double divergence_factor = 1e12;
+
+constexpr const char* lower_the_step = "; lower the time step (stable_time_step(), \"dt\": \"auto\") or the stiffness";
+
+}  // namespace
+
+struct Simulation::State {
+  ParticleSystem particles;
+  EngineSettings settings;
+  int threads = 1;
+  double time = 0.0;
+  std::size_t steps = 0;
+  detail::SolidElasticity solid;
+  double largest_support = 0.0;
+  std::vector<double> diagnostic_volumes;  // rest volumes scaled to the sampled volume
+  double pair_radius = 0.0;  // search radius of the per-step pairs, 0 = none needed
+  detail::NeighbourTable pairs;
+  std::vector<double> fluid_density;
+  detail::AdhesionLinks links;
+  Vectors forces;
+  Vectors saved_positions, saved_velocities;  // at the start of the current step
+  double divergence_bound = 0.0;               // largest displacement before a step fails
+  double largest_acceleration = 0.0;
+  std::array<double, StageCount> seconds{};
+  detail::ImplicitSystem implicit;  // built on first use
+  std::size_t newton_iterations = 0;
+  std::size_t projected_particles = 0;
+
+  bool fluid() const { return settings.model == Model::Fluid; }
+  bool implicit_solid() const { return settings.integrator == Integrator::Implicit; }
+
+  // The conservative terms: elastic-plastic solid (unless include_solid is false),
+  // Lennard-Jones, adhesion.
+  double conservative(const Vectors& positions, const detail::NeighbourTable* pair_table, bool update_plasticity,
+                      Vectors* out_forces, bool want_energy, bool include_solid = true) {
+    double energy = include_solid ? solid_terms(positions, update_plasticity, out_forces, want_energy) : 0.0;
+    const auto start = Clock::now();
+    const Interactions& terms = settings.interactions;
+    if (terms.lennard_jones) {
+      energy += detail::add_lennard_jones(*terms.lennard_jones, particles, positions, *pair_table, threads,
+                                          out_forces, want_energy);
+    }
+    if (terms.adhesion) energy += links.add_forces(*terms.adhesion, positions, threads, out_forces, want_energy);
+    seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
+    return energy;
+  }
+
+  // The elastic, volume and hourglass energy (when want_energy) and forces (added to
+  // out_forces when not null), in a fixed order.
+  double solid_terms(const Vectors& positions, bool update_plasticity, Vectors* out_forces, bool want_energy) {
+    std::vector<double> energies;
+    const auto start = Clock::now();
+    solid.compute_stresses(positions, true, update_plasticity, threads, want_energy ? &energies : nullptr);
+    if (out_forces != nullptr) solid.add_forces(*out_forces, threads);
+    seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
+    double energy = 0.0;
+    for (double e : energies) energy += e;
+    return energy;
+  }
+
+  // Assembles the stiffness at `positions`, failing the step on a non-finite one.
+  void assemble_stiffness(const Vectors& positions) {
+    if (!implicit.built()) implicit.build(solid);
+    const detail::ImplicitSystem::Assembly assembly = implicit.assemble(solid, positions, threads);
+    if (assembly.non_finite >= 0) {
+      fail("stiffness", static_cast<std::size_t>(assembly.non_finite), std::numeric_limits<double>::quiet_NaN(),
+           steps, time, lower_the_step);
+    }
+    projected_particles = assembly.projected;
+  }
+
+  void implicit_velocities(double dt, const Vectors& explicit_forces);
+
+  detail::NeighbourTable pairs_at(const Vectors& positions, double radius) {
+    const auto start = Clock::now();
+    detail::NeighbourTable table = detail::find_pairs(positions, radius, threads);
+    seconds[Neighbours] += std::chrono::duration<double>(Clock::now() - start).count();
+    return table;
+  }
+
+  std::vector<double> current_fluid_density() {
+    const detail::NeighbourTable table = pairs_at(particles.positions, largest_support);
+    std::vector<double> densities;
+    detail::fluid_densities(particles, solid.support_radii(), table, threads, densities);
+    return densities;
+  }
+};
+
+// Newton iterations on the incremental potential of backward Euler (simulation.h,
+// EngineSettings::integrator), the first from x_n being the linearised step of Baraff &
+// Witkin 1998. Positions stay as they are; velocities become (x - x_n) / dt.
+void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_forces) {
+  ParticleSystem& p = particles;
+  const std::size_t n = p.size();
+  const Vectors& start_positions = p.positions;
+  const double resistance = settings.medium.resistance;
+  const double dt2 = dt * dt;
+  Vectors external(n);
+  for (std::size_t i = 0; i < n; ++i) external[i] = explicit_forces[i] + p.masses[i] * settings.gravity;
+  // The incremental potential at y, and into *forces (unless null) the solid's forces there.
+  auto potential = [&](const Vectors& y, Vectors* forces) {
+    if (forces != nullptr) forces->assign(n, Eigen::Vector3d::Zero());
+    const double energy = solid_terms(y, false, forces, true);
+    double inertia = 0.0, drag = 0.0, work = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d displacement = y[i] - start_positions[i];
+      inertia += p.masses[i] * (displacement - dt * p.velocities[i]).squaredNorm();
+      drag += displacement.squaredNorm();
+      work += external[i].dot(displacement);
+    }
+    return inertia / (2.0 * dt2) + resistance * drag / (2.0 * dt) - work + energy;
+  };
+  Vectors x = start_positions, trial(n), forces, trial_forces;
+  double value = potential(x, &forces);
+  const double tolerance = 1e-9 * largest_support;
+  Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(n));
+  for (int iteration = 0; iteration < settings.newton_iterations; ++iteration) {
+    const auto start = Clock::now();
+    assemble_stiffness(x);
+    // rhs = -dt^2 grad: the Newton step solves (M + dt r + dt^2 K) dx = rhs.
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d displacement = x[i] - start_positions[i];
+      const Eigen::Vector3d gradient = p.masses[i] / dt2 * (displacement - dt * p.velocities[i]) +
+                                       resistance / dt * displacement - external[i] - forces[i];
+      if (!gradient.allFinite()) {
+        const bool velocity = !p.velocities[i].allFinite();
+        fail(velocity ? "velocity" : "force", i, first_non_finite(velocity ? p.velocities[i] : gradient), steps,
+             time, lower_the_step);
+      }
+      rhs.segment<3>(3 * static_cast<Eigen::Index>(i)) = -dt2 * gradient;
+    }
+    try {
+      implicit.factorise(p.masses, dt, resistance);
+    } catch (const fabcore::NumericalError& error) {
+      std::ostringstream text;
+      text << "implicit system M + dt^2 K is not positive definite at particle "
+           << detail::ImplicitSystem::particle_of_column(implicit.failed_column()) << " at step " << steps
+           << " (time " << time << "): " << error.what() << lower_the_step;
+      throw fabcore::NumericalError(text.str());
+    }
+    const Eigen::VectorXd change = implicit.solve(rhs);
+    seconds[ImplicitSolve] += std::chrono::duration<double>(Clock::now() - start).count();
+    ++newton_iterations;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d delta = change.segment<3>(3 * static_cast<Eigen::Index>(i));
+      if (!delta.allFinite()) fail("implicit position change", i, first_non_finite(delta), steps, time, lower_the_step);
+    }
+    // Backtracking (Armijo) on the incremental potential; the slope grad . dx is negative
+    // because the matrix is positive definite.
+    const double slope = -rhs.dot(change) / dt2;
+    double step_length = 1.0;
+    bool accepted = false;
+    double trial_value = value;
+    // The last iteration's forces are not used: its trials need the energy only.
+    Vectors* const trial_forces_wanted = iteration + 1 < settings.newton_iterations ? &trial_forces : nullptr;
+    for (int halving = 0; halving < 30 && !accepted; ++halving) {
+      if (halving > 0) step_length *= 0.5;
+      for (std::size_t i = 0; i < n; ++i) {
+        trial[i] = x[i] + step_length * change.segment<3>(3 * static_cast<Eigen::Index>(i));
+      }
+      trial_value = potential(trial, trial_forces_wanted);
+      const double round_off = 1e-12 * (std::abs(value) + std::abs(trial_value));
+      accepted = trial_value <= value + 1e-4 * step_length * slope + round_off;
+    }
+    // Without a decrease x_n (or the last iterate) is a minimum to round-off: the first
+    // iteration then takes the full linearised step, later ones stop.
+    if (!accepted) {
+      if (iteration > 0) break;
+      step_length = 1.0;
+      for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + change.segment<3>(3 * static_cast<Eigen::Index>(i));
+      trial_value = potential(trial, trial_forces_wanted);
+    }
+    x.swap(trial);
+    forces.swap(trial_forces);
+    value = trial_value;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      largest = std::max(largest, step_length * change.segment<3>(3 * static_cast<Eigen::Index>(i)).norm());
+    }
+    if (largest <= tolerance) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) p.velocities[i] = (x[i] - start_positions[i]) / dt;
+}
+
+Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : state_(std::make_unique<State>()) {
+  validate(settings);
+  particles.validate_and_complete();
+  State& s = *state_;
+  s.particles = std::move(particles);
+  s.settings = std::move(settings);
+  // Small scenes (the thesis uses about 100 particles per spheroid) run faster on one
+  // thread than with a fork and join per loop; results are the same either way.
+  constexpr std::size_t parallel_from = 2000;
+  s.threads = s.settings.threads > 0 ? s.settings.threads
+              : s.particles.size() >= parallel_from ? std::max(1, omp_get_max_threads())
+                                                    : 1;
+  s.solid.build(s.particles, s.settings.neighbours, s.settings.rest_volumes,
+                s.settings.hourglass_control);
+  s.particles.rest_volumes = s.solid.rest_volumes();
+  s.diagnostic_volumes = detail::scaled_to_sampled_volume(s.particles, s.particles.rest_volumes);
+  for (double h : s.solid.support_radii()) s.largest_support = std::max(s.largest_support, h);
+  {
+    Eigen::Vector3d low = s.particles.rest_positions.front(), high = low;
+    for (const Eigen::Vector3d& x : s.particles.rest_positions) {
+      low = low.cwiseMin(x);
+      high = high.cwiseMax(x);
+    }
+    s.divergence_bound = divergence_factor * std::max((high - low).norm(), s.largest_support);
+  }
+  const Interactions& terms = s.settings.interactions;
+  if (s.fluid()) s.pair_radius = s.largest_support;
+  if (terms.lennard_jones) s.pair_radius = std::max(s.pair_radius, terms.lennard_jones->cutoff);
+  if (terms.adhesion) s.pair_radius = std::max(s.pair_radius, terms.adhesion->contact_distance);
+  if (terms.elastic_collisions) s.pair_radius = std::max(s.pair_radius, terms.elastic_collisions->contact_distance);
+  s.forces.assign(s.particles.size(), Eigen::Vector3d::Zero());
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::step(double dt) {
+  if (!(std::isfinite(dt) && dt > 0.0)) throw fabcore::InputError("time step: must be a finite number > 0");
+  State& s = *state_;
+  ParticleSystem& p = s.particles;
+  const std::size_t n = p.size();
+  const Interactions& terms = s.settings.interactions;
+
+  const bool implicit = s.implicit_solid();
+  if (s.pair_radius > 0.0) s.pairs = s.pairs_at(p.positions, s.pair_radius);
+  s.forces.assign(n, Eigen::Vector3d::Zero());
+  // Implicitly the solid is left out here: s.forces holds the explicit terms only.
+  s.conservative(p.positions, &s.pairs, !implicit, &s.forces, false, !implicit);
+
+  if (s.fluid()) {
+    const auto start = Clock::now();
+    detail::fluid_densities(p, s.solid.support_radii(), s.pairs, s.threads, s.fluid_density);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double density = s.fluid_density[i];
+      if (!(std::isfinite(density) && density > 0.0)) fail("density", i, density, s.steps, s.time, lower_the_step);
+      const Material& material = p.materials[p.spheroid[i]];
+      const double pressure = material.stiffness * (density - material.rest_density);
+      if (!std::isfinite(pressure / (density * density))) {
+        fail("pressure", i, pressure, s.steps, s.time, lower_the_step);
+      }
+    }
+    detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.settings.gradient_correction,
+                             s.threads, s.forces);
+    if (detail::has_surface_tension(p)) {
+      detail::add_surface_tension(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.threads, s.forces);
+    }
+    s.seconds[Fluid] += std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  auto start = Clock::now();
+  if (terms.attraction) detail::add_attraction(*terms.attraction, p, s.forces);
+  if (terms.adhesion) s.links.update(*terms.adhesion, p, s.pairs);
+  s.seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
+
+  start = Clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s.forces[i].allFinite()) fail("force", i, first_non_finite(s.forces[i]), s.steps, s.time, lower_the_step);
+  }
+  // Kept so that a failed step leaves the (finite) positions and velocities it started from.
+  s.saved_positions = p.positions;
+  s.saved_velocities = p.velocities;
+  const Medium& medium = s.settings.medium;
+  double largest_acceleration = 0.0;
+  const auto count = static_cast<std::int64_t>(n);
+  if (implicit) {
+    s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
+    // Writes the velocities only once it has succeeded, so a failure leaves the step's start.
+    s.implicit_velocities(dt, s.forces);
+    // Plastic flow from the strain at the start of the step, as in the explicit scheme.
+    start = Clock::now();
+    s.solid.flow_plasticity(p.positions, s.threads);
+    s.seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
+    start = Clock::now();
+  } else {
+#pragma omp parallel for schedule(static) num_threads(s.threads)
+    for (std::int64_t q = 0; q < count; ++q) {
+      const auto i = static_cast<std::size_t>(q);
+      const Eigen::Vector3d acceleration = s.forces[i] / p.masses[i] + s.settings.gravity;
+      p.velocities[i] += dt * acceleration;
+      if (medium.resistance > 0.0) p.velocities[i] /= 1.0 + dt * medium.resistance / p.masses[i];
+    }
+  }
+  // Implicitly, the acceleration of the explicit terms alone (stable_time_step()).
+  for (std::size_t i = 0; i < n; ++i) {
+    largest_acceleration = std::max(largest_acceleration, (s.forces[i] / p.masses[i] + s.settings.gravity).norm());
+  }
+  s.largest_acceleration = largest_acceleration;
+  if (terms.elastic_collisions) detail::apply_collisions(*terms.elastic_collisions, p, s.pairs, s.threads);
+  const double keep = medium.damping > 0.0 ? std::pow(1.0 - medium.damping, dt / damping_reference_step) : 1.0;
+#pragma omp parallel for schedule(static) num_threads(s.threads)
+  for (std::int64_t q = 0; q < count; ++q) {
+    const auto i = static_cast<std::size_t>(q);
+    p.velocities[i] *= keep;
+    p.positions[i] += dt * p.velocities[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool velocity_finite = p.velocities[i].allFinite();
+    const bool position_finite = p.positions[i].allFinite();
+    // A finite but absurd displacement has diverged as well: the next deformation gradients
+    // and densities would overflow, so the run stops while everything derived is finite.
+    const double displacement = position_finite ? (p.positions[i] - p.rest_positions[i]).norm() : 0.0;
+    if (velocity_finite && position_finite && displacement <= s.divergence_bound) continue;
+    const double value = !velocity_finite ? first_non_finite(p.velocities[i])
+                         : !position_finite ? first_non_finite(p.positions[i])
+                                            : p.positions[i].cwiseAbs().maxCoeff();
+    p.positions.swap(s.saved_positions);
+    p.velocities.swap(s.saved_velocities);
+    if (velocity_finite && position_finite) {
+      std::ostringstream advice;
+      advice << ", " << displacement << " from its rest position (more than " << divergence_factor
+             << " times the scene size): the run diverged" << lower_the_step;
+      fail("position", i, value, s.steps, s.time, advice.str().c_str());
+    }
+    fail(velocity_finite ? "position" : "velocity", i, value, s.steps, s.time, lower_the_step);
+  }
+  s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
+  s.time += dt;
+  ++s.steps;
+}
+
+std::size_t Simulation::advance(double duration, double max_dt, double safety, StepRange* range) {
+  if (!(std::isfinite(duration) && duration >= 0.0)) throw fabcore::InputError("duration: must be a finite number >= 0");
+  if (!(std::isfinite(max_dt) && max_dt > 0.0)) throw fabcore::InputError("max_dt: must be a finite number > 0");
+  if (!(std::isfinite(safety) && safety > 0.0)) throw fabcore::InputError("safety: must be a finite number > 0");
+  std::size_t taken = 0;
+  double remaining = duration;
+  while (remaining > 1e-12 * duration) {
+    const double stable = stable_time_step();
+    if (!(stable > 0.0)) {  // 0 or NaN: sub-stepping cannot proceed
+      std::ostringstream text;
+      text << "stable time step is " << stable << " at step " << state_->steps << " (time " << state_->time
+           << "): the state has diverged";
+      throw fabcore::NumericalError(text.str());
+    }
+    const double limit = std::min(max_dt, safety * stable);
+    // Equal sub-steps over what is left, so the last one is not a sliver.
+    const double pieces = std::ceil(remaining / limit * (1.0 - 1e-12));
+    const double dt = remaining / std::max(1.0, pieces);
+    step(dt);
+    if (range != nullptr) {
+      range->smallest = std::min(range->smallest, dt);
+      range->largest = std::max(range->largest, dt);
+      range->largest_over_stable = std::max(range->largest_over_stable, dt / stable);
+    }
+    remaining -= dt;
+    ++taken;
+  }
+  return taken;
+}
+
+double Simulation::time() const { return state_->time; }
+std::size_t Simulation::steps() const { return state_->steps; }
+const ParticleSystem& Simulation::particles() const { return state_->particles; }
+const EngineSettings& Simulation::settings() const { return state_->settings; }
+
+void Simulation::set_positions(const std::vector<Eigen::Vector3d>& positions) {
+  if (positions.size() != state_->particles.size()) {
+    throw fabcore::InputError("set_positions: needs one position per particle");
+  }
+  state_->particles.positions = positions;
+}
+
+void Simulation::set_velocities(const std::vector<Eigen::Vector3d>& velocities) {
+  if (velocities.size() != state_->particles.size()) {
+    throw fabcore::InputError("set_velocities: needs one velocity per particle");
+  }
+  state_->particles.velocities = velocities;
+}
+
+double Simulation::stable_time_step() const {
+  const State& s = *state_;
+  const ParticleSystem& p = s.particles;
+  double fastest = 0.0;
+  for (const Eigen::Vector3d& v : p.velocities) fastest = std::max(fastest, v.norm());
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Material& material = p.materials[p.spheroid[i]];
+    const double smoothing = 0.5 * s.solid.support_radii()[i];
+    double speed = s.implicit_solid() ? 0.0 : pressure_wave_speed(material);
+    if (s.fluid()) {
+      speed = std::max(speed, std::sqrt(material.stiffness));
+      const double kinematic = material.viscosity / material.rest_density;
+      if (kinematic > 0.0) limit = std::min(limit, 0.125 * smoothing * smoothing / kinematic);
+      // Capillary waves (Brackbill et al. 1992): dt < sqrt(rho h^3 / (2 pi sigma)).
+      if (material.surface_tension > 0.0) {
+        limit = std::min(limit, std::sqrt(material.rest_density * smoothing * smoothing * smoothing /
+                                          (2.0 * pi * material.surface_tension)));
+      }
+    }
+    if (speed + fastest > 0.0) limit = std::min(limit, 0.25 * smoothing / (speed + fastest));
+    if (s.largest_acceleration > 0.0) limit = std::min(limit, 0.25 * std::sqrt(smoothing / s.largest_acceleration));
+  }
+  if (s.implicit_solid()) {
+    // The explicit pair springs: Lennard-Jones about its minimum (curvature
+    // 36 2^(2/3) epsilon / sigma^2) and adhesion links, between two particles of the
+    // smallest mass (reduced mass m / 2): a quarter of symplectic Euler's 2 / omega.
+    const Interactions& terms = s.settings.interactions;
+    double spring = 0.0;
+    if (terms.lennard_jones) {
+      const LennardJones& lj = *terms.lennard_jones;
+      spring = std::max(spring, 36.0 * std::pow(2.0, 2.0 / 3.0) * lj.epsilon / (lj.sigma * lj.sigma));
+    }
+    if (terms.adhesion) spring = std::max(spring, terms.adhesion->stiffness);
+    if (spring > 0.0 && !p.masses.empty()) {
+      const double lightest = *std::min_element(p.masses.begin(), p.masses.end());
+      limit = std::min(limit, 0.5 / std::sqrt(2.0 * spring / lightest));
+    }
+  }
+  return limit;
+}
+
+double Simulation::kinetic_energy() const {
+  const ParticleSystem& p = state_->particles;
+  double energy = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) energy += 0.5 * p.masses[i] * p.velocities[i].squaredNorm();
+  return energy;
+}
+
+std::vector<double> Simulation::volume_ratios() const {
+  const State& s = *state_;
+  std::vector<double> ratios(s.particles.size());
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    ratios[i] = s.solid.deformation_gradient(i, s.particles.positions).determinant();
+  }
+  return ratios;
+}
+
+std::vector<Eigen::Matrix3d> Simulation::deformation_gradients() const {
+  const State& s = *state_;
+  std::vector<Eigen::Matrix3d> gradients(s.particles.size());
+  for (std::size_t i = 0; i < gradients.size(); ++i) {
+    gradients[i] = s.solid.deformation_gradient(i, s.particles.positions);
+  }
+  return gradients;
+}
+
+std::vector<double> Simulation::particle_densities() const {
+  State& s = *state_;
+  if (s.fluid()) return s.current_fluid_density();
+  std::vector<double> densities = volume_ratios();
+  for (std::size_t i = 0; i < densities.size(); ++i) {
+    densities[i] = s.particles.masses[i] / (s.diagnostic_volumes[i] * std::abs(densities[i]));
+  }
+  return densities;
+}
+
+double Simulation::total_volume() const {
+  State& s = *state_;
+  double volume = 0.0;
+  if (s.fluid()) {
+    const std::vector<double> densities = s.current_fluid_density();
+    for (std::size_t i = 0; i < densities.size(); ++i) volume += s.particles.masses[i] / densities[i];
+    return volume;
+  }
+  const std::vector<double> ratios = volume_ratios();
+  for (std::size_t i = 0; i < ratios.size(); ++i) volume += s.diagnostic_volumes[i] * std::abs(ratios[i]);
+  return volume;
+}
+
+double Simulation::mean_density() const {
+  const ParticleSystem& p = state_->particles;
+  double mass = 0.0;
+  for (double m : p.masses) mass += m;
+  return mass / total_volume();
+}
+
+Eigen::Vector3d Simulation::linear_momentum() const {
+  const ParticleSystem& p = state_->particles;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) momentum += p.masses[i] * p.velocities[i];
+  return momentum;
+}
+
+Eigen::Vector3d Simulation::angular_momentum() const {
+  const ParticleSystem& p = state_->particles;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) momentum += p.masses[i] * p.positions[i].cross(p.velocities[i]);
+  return momentum;
+}
+
+std::vector<std::pair<std::string, double>> Simulation::stage_seconds() const {
+  std::vector<std::pair<std::string, double>> result;
+  for (std::size_t k = 0; k < StageCount; ++k) result.emplace_back(stage_names[k], state_->seconds[k]);
+  return result;
+}
+
+const std::vector<double>& Simulation::support_radii() const { return state_->solid.support_radii(); }
+
+std::vector<double> Simulation::plastic_strain_norms() const {
+  const auto& strains = state_->solid.plastic_strains();
+  std::vector<double> norms(strains.size());
+  for (std::size_t i = 0; i < norms.size(); ++i) norms[i] = strains[i].norm();
+  return norms;
+}
+
+std::size_t Simulation::adhesion_links() const { return state_->links.size(); }
+std::size_t Simulation::ill_conditioned_particles() const { return state_->solid.ill_conditioned(); }
+
+double Simulation::potential_energy() const {
+  State& s = *state_;
+  const Vectors& x = s.particles.positions;
+  detail::NeighbourTable table;
+  if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
+  return s.conservative(x, &table, false, nullptr, true);
+}
+
+std::vector<Eigen::Vector3d> Simulation::stiffness_product(const std::vector<Eigen::Vector3d>& direction) const {
+  State& s = *state_;
+  const std::size_t n = s.particles.size();
+  if (direction.size() != n) throw fabcore::InputError("stiffness_product: needs one vector per particle");
+  s.assemble_stiffness(s.particles.positions);
+  Eigen::VectorXd stacked(3 * static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) stacked.segment<3>(3 * static_cast<Eigen::Index>(i)) = direction[i];
+  const Eigen::VectorXd product = s.implicit.multiply_stiffness(stacked);
+  std::vector<Eigen::Vector3d> result(n);
+  for (std::size_t i = 0; i < n; ++i) result[i] = product.segment<3>(3 * static_cast<Eigen::Index>(i));
+  return result;
+}
+
+Simulation::ImplicitStatistics Simulation::implicit_statistics() const {
+  const State& s = *state_;
+  ImplicitStatistics result;
+  if (!s.implicit.built()) return result;
+  result.analyses = static_cast<std::size_t>(s.implicit.analyses());
+  result.factorisations = s.implicit.factorisations();
+  result.refactorisations = static_cast<std::size_t>(s.implicit.refactorisations());
+  result.newton_iterations = s.newton_iterations;
+  result.projected_particles = s.projected_particles;
+  return result;
+}
+
+std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {
+  State& s = *state_;
+  const Vectors& x = s.particles.positions;
+  detail::NeighbourTable table;
+  if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
+  Vectors forces(x.size(), Eigen::Vector3d::Zero());
+  s.conservative(x, &table, false, &forces, false);
+  return forces;
+}
+
+}  // namespace biofab

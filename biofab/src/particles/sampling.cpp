@@ -1,0 +1,111 @@
+// Jittered-lattice sampling of spheres (see sampling.h).
+#include "biofab/particles.h"
+
+#include "fabcore/constants.h"
+#include "fabcore/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace biofab {
+
+namespace {
+
+
+struct LatticeNode {
+  double squared_distance;
+  long i, j, k;
+};
+
+}  // namespace
+
+double particle_volume(double radius, std::size_t count) {
+  return 4.0 / 3.0 * fabcore::pi * radius * radius * radius / static_cast<double>(count);
+}
+
+double particle_spacing(double radius, std::size_t count) {
+  return std::cbrt(particle_volume(radius, count));
+}
+
+double particle_mass(double radius, std::size_t count, double density) {
+  return density * particle_volume(radius, count);
+}
+
+std::uint64_t spheroid_seed(std::uint64_t scene_seed, std::size_t index) {
+  // SplitMix64 finaliser (Steele et al. 2014) over the scene seed and the index.
+  std::uint64_t z = scene_seed + 0x9e3779b97f4a7c15ull * (static_cast<std::uint64_t>(index) + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+std::vector<Eigen::Vector3d> sample_sphere(const Eigen::Vector3d& centre, double radius,
+                                           std::size_t count, std::uint64_t seed,
+                                           const SphereSampling& options) {
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw fabcore::InputError("sample_sphere: radius " + std::to_string(radius) +
+                              " must be a positive finite number");
+  if (count < 1) throw fabcore::InputError("sample_sphere: the particle count must be at least 1");
+  if (!(options.jitter >= 0.0 && options.jitter <= 0.5))
+    throw fabcore::InputError("sample_sphere: jitter " + std::to_string(options.jitter) +
+                              " must lie in [0, 0.5]");
+
+  const double spacing = particle_spacing(radius, count);
+  // Nodes of the lattice i * spacing (centred on the sphere) out to a radius that holds
+  // comfortably more than `count` nodes; the count nearest fill a ball of the sphere's
+  // volume, so their Voronoi cells tile the sphere.
+  const double reach = radius + 2.0 * spacing;
+  const long extent = static_cast<long>(std::ceil(reach / spacing));
+  std::vector<LatticeNode> nodes;
+  for (long i = -extent; i <= extent; ++i)
+    for (long j = -extent; j <= extent; ++j)
+      for (long k = -extent; k <= extent; ++k) {
+        const double squared = spacing * spacing * static_cast<double>(i * i + j * j + k * k);
+        if (squared <= reach * reach) nodes.push_back({squared, i, j, k});
+      }
+  // Ties (equal distances) are broken by the lattice indices, so the order is total.
+  std::sort(nodes.begin(), nodes.end(), [](const LatticeNode& a, const LatticeNode& b) {
+    if (a.squared_distance != b.squared_distance) return a.squared_distance < b.squared_distance;
+    if (a.i != b.i) return a.i < b.i;
+    if (a.j != b.j) return a.j < b.j;
+    return a.k < b.k;
+  });
+  nodes.resize(count);
+
+  std::vector<Eigen::Vector3d> offsets;
+  offsets.reserve(count);
+  double farthest = 0.0;
+  for (const LatticeNode& node : nodes) {
+    offsets.emplace_back(static_cast<double>(node.i) * spacing, static_cast<double>(node.j) * spacing,
+                         static_cast<double>(node.k) * spacing);
+    farthest = std::max(farthest, std::sqrt(node.squared_distance));
+  }
+  // The nodes fill a ball of the sphere's volume, so the outermost lie near the surface;
+  // those just beyond it (and the few nodes of very small counts) are pulled inside.
+  if (farthest > radius)
+    for (Eigen::Vector3d& offset : offsets) offset *= radius / farthest;
+  const double bound = radius;
+
+  UniformRandom random(seed);
+  const double amplitude = options.jitter * spacing;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(count);
+  for (const Eigen::Vector3d& offset : offsets) {
+    Eigen::Vector3d moved = offset;
+    // Up to eight tries for a jitter that keeps the point inside the sampled ball.
+    for (int attempt = 0; attempt < 8 && amplitude > 0.0; ++attempt) {
+      const Eigen::Vector3d candidate =
+          offset + Eigen::Vector3d(random.next(-amplitude, amplitude), random.next(-amplitude, amplitude),
+                                   random.next(-amplitude, amplitude));
+      if (candidate.norm() <= bound) {
+        moved = candidate;
+        break;
+      }
+    }
+    points.push_back(centre + moved);
+  }
+  return points;
+}
+
+}  // namespace biofab
