@@ -93,10 +93,71 @@ public:
   explicit UniformRandom(std::uint64_t seed) : engine_(seed) {}
   double next() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }  // in [0, 1)
   double next(double low, double high) { return low + (high - low) * next(); }
+  // A uniform offset in [-amplitude, amplitude]^3. The coordinates are drawn z first, then
+  // y, then x (the order of the first releases), explicitly, so that no compiler's order of
+  // evaluating arguments changes the stream.
+  Eigen::Vector3d next_offset(double amplitude) {
+    const double z = next(-amplitude, amplitude);
+    const double y = next(-amplitude, amplitude);
+    const double x = next(-amplitude, amplitude);
+    return {x, y, z};
+  }
 
 private:
   std::mt19937_64 engine_;
 };
+
+// ---------------------------------------------------------------------------------------
+// Lattices that particle sets are cut from (the scene sampling, the verification problems
+// and the tests): the points cell (n + b + offset) for integer cubes n and the basis points
+// b of the kind, one per cube for the simple cubic lattice and four for the face-centred
+// cubic one (mean spacing cell / 4^(1/3), close-packed).
+
+enum class LatticeKind { SimpleCubic, FaceCentredCubic };
+
+struct Lattice {
+  LatticeKind kind = LatticeKind::SimpleCubic;
+  double cell = 1.0;                                  // cube side
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // of every point, in cells
+
+  std::size_t basis_size() const { return kind == LatticeKind::SimpleCubic ? 1 : 4; }
+  Eigen::Vector3d basis(std::size_t b) const;  // in cells
+  double mean_spacing() const;                 // cell / basis_size()^(1/3)
+  Eigen::Vector3d point(const Eigen::Vector3i& cube, std::size_t b) const {
+    return cell * (cube.cast<double>() + basis(b) + offset);
+  }
+};
+
+// Calls visit(cube, point) for every point of the cubes low..high (inclusive), x slowest,
+// z fastest, the basis in order within a cube.
+template <typename Visit>
+void for_each_lattice_point(const Lattice& lattice, const Eigen::Vector3i& low, const Eigen::Vector3i& high,
+                            Visit&& visit) {
+  for (int i = low.x(); i <= high.x(); ++i)
+    for (int j = low.y(); j <= high.y(); ++j)
+      for (int k = low.z(); k <= high.z(); ++k)
+        for (std::size_t b = 0; b < lattice.basis_size(); ++b) {
+          const Eigen::Vector3i cube(i, j, k);
+          visit(cube, lattice.point(cube, b));
+        }
+}
+
+// The points of the cubes low..high, in the order above.
+std::vector<Eigen::Vector3d> lattice_points(const Lattice& lattice, const Eigen::Vector3i& low,
+                                            const Eigen::Vector3i& high);
+// The points strictly within `radius` of `centre`, with `centre` added (the lattice is
+// laid out around the origin), in the order above.
+std::vector<Eigen::Vector3d> lattice_ball(const Lattice& lattice, const Eigen::Vector3d& centre, double radius);
+// Moves every point for which movable(point) holds by spacing * random.next_offset(fraction);
+// an offset is drawn for every point, so which points move does not change the others.
+template <typename Movable>
+void jitter_points(std::vector<Eigen::Vector3d>& points, double spacing, double fraction, UniformRandom& random,
+                   Movable&& movable) {
+  for (Eigen::Vector3d& point : points) {
+    const Eigen::Vector3d offset = random.next_offset(fraction);
+    if (movable(point)) point += spacing * offset;
+  }
+}
 
 struct SphereSampling {
   // Jitter amplitude as a fraction of the lattice spacing (0 = regular lattice). Each point

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,20 @@ struct VerifyResult {
   std::string problem;
   std::string quantity;  // what reference and measured are, e.g. "Young's modulus E"
   std::vector<VerifyLevel> levels;
-  std::vector<std::string> notes;  // summary lines (targets, effective values) printed after the table
+  std::vector<std::string> notes;  // summary lines (findings, the target) printed after the table
+  // Whether the finest level met the problem's target; empty for a problem without one.
+  std::optional<bool> target_met;
 };
 
 // The problems `biofab verify` knows, in the order of the help text.
 std::vector<std::string> verification_problems();
 // One line per problem: name and what it checks.
 std::string verification_problem_help();
+
+// Throws fabcore::InputError for an unknown problem (naming the known ones), a level count
+// outside 1..5 or negative threads: the checks of run_verification(), for a front end that
+// wants them before it starts.
+void check_verification(const std::string& problem, int levels, int threads);
 
 // Runs `problem` at its `levels` coarsest default resolutions (1 <= levels <= 5) with
 // `threads` OpenMP threads (0 = the engine's default). fabcore::InputError for an unknown

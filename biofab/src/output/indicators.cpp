@@ -1,4 +1,4 @@
-// Accuracy indicators of a run (see indicators.h).
+// Accuracy indicators of a run (see output.h).
 #include "biofab/output.h"
 
 #include "fabcore/kd_tree.h"

@@ -1,4 +1,4 @@
-// Jittered-lattice sampling of spheres (see sampling.h).
+// Jittered-lattice sampling of spheres (see particles.h).
 #include "biofab/particles.h"
 
 #include "fabcore/constants.h"
@@ -12,10 +12,10 @@ namespace biofab {
 
 namespace {
 
-
 struct LatticeNode {
   double squared_distance;
-  long i, j, k;
+  Eigen::Vector3i cube;
+  Eigen::Vector3d point;
 };
 
 }  // namespace
@@ -56,20 +56,21 @@ std::vector<Eigen::Vector3d> sample_sphere(const Eigen::Vector3d& centre, double
   // comfortably more than `count` nodes; the count nearest fill a ball of the sphere's
   // volume, so their Voronoi cells tile the sphere.
   const double reach = radius + 2.0 * spacing;
-  const long extent = static_cast<long>(std::ceil(reach / spacing));
+  const int extent = static_cast<int>(std::ceil(reach / spacing));
+  Lattice lattice;
+  lattice.cell = spacing;
   std::vector<LatticeNode> nodes;
-  for (long i = -extent; i <= extent; ++i)
-    for (long j = -extent; j <= extent; ++j)
-      for (long k = -extent; k <= extent; ++k) {
-        const double squared = spacing * spacing * static_cast<double>(i * i + j * j + k * k);
-        if (squared <= reach * reach) nodes.push_back({squared, i, j, k});
-      }
+  for_each_lattice_point(lattice, Eigen::Vector3i::Constant(-extent), Eigen::Vector3i::Constant(extent),
+                         [&](const Eigen::Vector3i& cube, const Eigen::Vector3d& point) {
+                           const double squared = spacing * spacing * static_cast<double>(cube.squaredNorm());
+                           if (squared <= reach * reach) nodes.push_back({squared, cube, point});
+                         });
   // Ties (equal distances) are broken by the lattice indices, so the order is total.
   std::sort(nodes.begin(), nodes.end(), [](const LatticeNode& a, const LatticeNode& b) {
     if (a.squared_distance != b.squared_distance) return a.squared_distance < b.squared_distance;
-    if (a.i != b.i) return a.i < b.i;
-    if (a.j != b.j) return a.j < b.j;
-    return a.k < b.k;
+    if (a.cube.x() != b.cube.x()) return a.cube.x() < b.cube.x();
+    if (a.cube.y() != b.cube.y()) return a.cube.y() < b.cube.y();
+    return a.cube.z() < b.cube.z();
   });
   nodes.resize(count);
 
@@ -77,8 +78,7 @@ std::vector<Eigen::Vector3d> sample_sphere(const Eigen::Vector3d& centre, double
   offsets.reserve(count);
   double farthest = 0.0;
   for (const LatticeNode& node : nodes) {
-    offsets.emplace_back(static_cast<double>(node.i) * spacing, static_cast<double>(node.j) * spacing,
-                         static_cast<double>(node.k) * spacing);
+    offsets.push_back(node.point);
     farthest = std::max(farthest, std::sqrt(node.squared_distance));
   }
   // The nodes fill a ball of the sphere's volume, so the outermost lie near the surface;
@@ -95,9 +95,7 @@ std::vector<Eigen::Vector3d> sample_sphere(const Eigen::Vector3d& centre, double
     Eigen::Vector3d moved = offset;
     // Up to eight tries for a jitter that keeps the point inside the sampled ball.
     for (int attempt = 0; attempt < 8 && amplitude > 0.0; ++attempt) {
-      const Eigen::Vector3d candidate =
-          offset + Eigen::Vector3d(random.next(-amplitude, amplitude), random.next(-amplitude, amplitude),
-                                   random.next(-amplitude, amplitude));
+      const Eigen::Vector3d candidate = offset + random.next_offset(amplitude);
       if (candidate.norm() <= bound) {
         moved = candidate;
         break;

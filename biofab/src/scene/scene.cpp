@@ -418,9 +418,6 @@ Scene parse_scene(const std::string& text, const std::string& source) {
             if (key == "restitution") term.restitution = reader.in_closed(value, where, 0.0, 1.0);
             else term.contact_distance = reader.positive(value, where);
           });
-    if (terms.lennard_jones && !(terms.lennard_jones->cutoff > terms.lennard_jones->sigma))
-      reader.fail("interactions.lennard_jones.cutoff", Json(terms.lennard_jones->cutoff),
-                  "must be larger than sigma = " + Reader::format(terms.lennard_jones->sigma));
   }
   if (root.contains("medium")) {
     const Json& object = root["medium"];
@@ -495,10 +492,13 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       }
     }
   }
-  // The engine's own checks as a backstop (they name the field in engine terms).
+  // The engine's own checks: the one place of the rules that relate several fields (a
+  // Lennard-Jones cutoff beyond the cap of its core, say); they name the field.
   try {
     for (std::size_t i = 0; i < scene.spheroids.size(); ++i)
       validate(scene.spheroids[i].material, "spheroids[" + std::to_string(i) + "].material");
+    validate(scene.engine.interactions);
+    validate(scene.engine.medium);
   } catch (const fabcore::InputError& error) {
     throw fabcore::InputError(source + ": " + error.what());
   }

@@ -1,5 +1,6 @@
 // The `biofab` command end to end: files and headers written, bad scenes write nothing,
 // exit statuses, output switches, thread-count independence, and the shipped fusion pair.
+#include "biofab_test_support.h"
 #include "biofab/command.h"
 
 #include "fabcore/mesh_io.h"
@@ -18,12 +19,6 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string source_dir() {
-  if (const char* root = std::getenv("FAB_SOURCE_DIR")) return root;
-  const std::string file = __FILE__;
-  return file.substr(0, file.rfind("/tests/"));
-}
 
 // A fresh scratch folder per test, removed afterwards.
 class AppCommand : public ::testing::Test {
@@ -394,7 +389,7 @@ TEST_F(AppCommand, AutomaticTimeStepSubStepsEachFrame) {
 TEST_F(AppCommand, ShippedFusionPairFuses) {
   // The README's example on a reduced frame count: the contact grows from nothing, the
   // doublet shortens, and the total volume stays within 5 %.
-  const std::string scene = source_dir() + "/examples/scenes/fusion_pair.json";
+  const std::string scene = biofab::testing::source_dir() + "/examples/scenes/fusion_pair.json";
   const std::string out = path("fusion");
   const Result result = run({"run", scene, "--out", out, "--frames", "80", "--quiet"});
   ASSERT_EQ(result.status, 0) << result.err;

@@ -2,7 +2,7 @@
 // terms and the integrator's guards.
 #include "biofab/forces.h"
 #include "biofab/simulation.h"
-#include "engine_test_support.h"
+#include "biofab_test_support.h"
 #include "fabcore/error.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Solid model of Müller et al. 2004: MLS gradient, rigid invariance, forces as exact
 // energy gradients, the strain convention (physical E), and rest.
 #include "biofab/simulation.h"
-#include "engine_test_support.h"
+#include "biofab_test_support.h"
 #include "fabcore/error.h"
 
 #include <gtest/gtest.h>

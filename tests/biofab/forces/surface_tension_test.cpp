@@ -4,7 +4,7 @@
 // capillary limit.
 #include "biofab/particles.h"
 #include "biofab/simulation.h"
-#include "engine_test_support.h"
+#include "biofab_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -166,7 +166,7 @@ TEST(SurfaceTension, StableStepHonoursTheCapillaryLimit) {
   const std::vector<double>& h = simulation.support_radii();
   const double smoothing = 0.5 * *std::min_element(h.begin(), h.end());
   // sqrt(rho h^3 / (2 pi sigma)) (Brackbill et al. 1992), below the acoustic 0.25 h / sqrt(k).
-  const double expected = std::sqrt(std::pow(smoothing, 3) / (2.0 * 3.14159265358979323846 * 1e4));
+  const double expected = std::sqrt(std::pow(smoothing, 3) / (2.0 * fabcore::pi * 1e4));
   ASSERT_LT(expected, 0.25 * smoothing);
   EXPECT_NEAR(simulation.stable_time_step(), expected, 1e-12);
 }

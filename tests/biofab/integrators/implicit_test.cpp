@@ -3,7 +3,7 @@
 // thesis' dt = 0.01 (where the explicit scheme diverges), agreement with the explicit
 // scheme on a soft block, and the reuse of one symbolic factorisation.
 #include "biofab/simulation.h"
-#include "engine_test_support.h"
+#include "biofab_test_support.h"
 #include "fabcore/error.h"
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 // conserved momentum, or stops with a NumericalError naming the quantity, the particle and
 // the step while the state before the failed step stays finite.
 #include "biofab/simulation.h"
-#include "engine_test_support.h"
+#include "biofab_test_support.h"
 
 #include "fabcore/error.h"
 

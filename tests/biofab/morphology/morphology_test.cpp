@@ -1,4 +1,5 @@
 // Doublet morphology against analytic answers on dense synthetic point sets.
+#include "fabcore/constants.h"
 #include "biofab/morphology.h"
 
 #include "fabcore/error.h"
@@ -10,7 +11,7 @@
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using fabcore::pi;
 
 // `count` points spread evenly over a sphere surface (Fibonacci lattice): the projection
 // of a sphere is bounded by its surface, so this measures it exactly up to the spacing.

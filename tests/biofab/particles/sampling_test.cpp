@@ -1,5 +1,6 @@
 // Sampling of spheroids: exact counts, points inside the sphere, reproducible from the
 // seed, masses from density and volume.
+#include "fabcore/constants.h"
 #include "biofab/particles.h"
 
 #include "fabcore/error.h"
@@ -11,7 +12,7 @@
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using fabcore::pi;
 
 TEST(AppSampling, GeneratorFollowsTheStandardMersenneTwister) {
   // The C++ standard fixes the 10000th output of a default-seeded std::mt19937_64.

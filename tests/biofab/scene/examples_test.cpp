@@ -1,5 +1,6 @@
 // Every shipped example scene loads, names its source, samples its particle counts and
 // sets up the engine with a positive, finite stable time step (above a fixed dt), at rest.
+#include "biofab_test_support.h"
 #include "biofab/scene.h"
 #include "biofab/simulation.h"
 
@@ -13,15 +14,9 @@
 
 namespace {
 
-std::string source_dir() {
-  if (const char* root = std::getenv("FAB_SOURCE_DIR")) return root;
-  const std::string file = __FILE__;
-  return file.substr(0, file.rfind("/tests/"));
-}
-
 TEST(AppExamples, EveryShippedSceneLoadsAndSetsUp) {
   std::vector<std::filesystem::path> scenes;
-  for (const auto& entry : std::filesystem::directory_iterator(source_dir() + "/examples/scenes"))
+  for (const auto& entry : std::filesystem::directory_iterator(biofab::testing::source_dir() + "/examples/scenes"))
     if (entry.path().extension() == ".json") scenes.push_back(entry.path());
   ASSERT_GE(scenes.size(), 20u) << "the thesis figures and tables 6.1-6.3 are shipped";
   for (const auto& path : scenes) {

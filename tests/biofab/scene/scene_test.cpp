@@ -1,5 +1,7 @@
 // Scene files: defaults, overrides, interactions, and every validation error naming its
 // JSON path.
+#include "biofab_test_support.h"
+#include "fabcore/constants.h"
 #include "biofab/scene.h"
 
 #include "biofab/particles.h"
@@ -15,14 +17,7 @@
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
-// The source tree: FAB_SOURCE_DIR under ctest, else derived from this file's path.
-std::string source_dir() {
-  if (const char* root = std::getenv("FAB_SOURCE_DIR")) return root;
-  const std::string file = __FILE__;
-  return file.substr(0, file.rfind("/tests/"));
-}
+using fabcore::pi;
 
 const std::string minimal = R"({"spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 50},
                                                {"center": [2.1, 0, 0], "radius": 1, "particles": 50}]})";
@@ -282,7 +277,7 @@ TEST(AppScene, ParticlesFollowTheScene) {
 
 TEST(AppScene, BuiltInSceneIsTheShippedFigure54) {
   const biofab::Scene builtin = biofab::parse_scene(biofab::builtin_scene_text(), biofab::builtin_scene_name);
-  const std::string path = source_dir() + "/examples/scenes/figure_5_4.json";
+  const std::string path = biofab::testing::source_dir() + "/examples/scenes/figure_5_4.json";
   const biofab::Scene shipped = biofab::load_scene(path);
   EXPECT_EQ(builtin.description, shipped.description);
   ASSERT_EQ(builtin.spheroids.size(), shipped.spheroids.size());

@@ -1,5 +1,6 @@
 // biofab verify: each problem at its two coarsest levels against its analytic reference,
 // the convergence outputs, the observed order, and the command's files and exit statuses.
+#include "fabcore/constants.h"
 #include "biofab/command.h"
 #include "biofab/verify.h"
 
@@ -88,7 +89,7 @@ TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
   // Analytic period 2 pi a / (2.5011 c_s) with c_s = sqrt(mu / rho), E = 3, nu = 0.3, rho = 1.
   const double shear_speed = std::sqrt(3.0 / (2.0 * 1.3));
   for (const biofab::VerifyLevel& level : result.levels) {
-    EXPECT_NEAR(level.reference, 2.0 * 3.14159265358979 / (2.5011 * shear_speed), 1e-3);
+    EXPECT_NEAR(level.reference, 2.0 * fabcore::pi / (2.5011 * shear_speed), 1e-3);
     EXPECT_GT(level.dt, 0.0);
     EXPECT_GT(level.steps, 0u);
     EXPECT_LT(level.error, 0.1) << level.details;
@@ -152,7 +153,7 @@ TEST(VerifyCoalescence, SurfaceTensionMergesTwoDropsIntoOneRoundDrop) {
   const biofab::VerifyLevel& level = result.levels[0];
   // 140 lattice points per drop of radius 1 (cell 1/2): the reference is 2^(1/3) times the
   // radius of the sphere of their N s^3 (s^3 = (1/2)^3 / 4).
-  EXPECT_NEAR(level.reference, std::cbrt(2.0 * 3.0 * 140.0 * (0.125 / 4.0) / (4.0 * 3.14159265358979)), 1e-9);
+  EXPECT_NEAR(level.reference, std::cbrt(2.0 * 3.0 * 140.0 * (0.125 / 4.0) / (4.0 * fabcore::pi)), 1e-9);
   // The merged drop's radius (2.3 % small on this build; two unmerged drops touching give
   // 1.65) and its roundness (moment ratio 0.88 averaged over the last 2 time units; 0.17 at
   // the start).
