@@ -260,30 +260,10 @@ Json parse_json(const std::string& text, const std::string& source) {
   }
 }
 
-}  // namespace
+// One reader per block of the scene file, in the order parse_scene() applies them.
 
-const char* model_name(Model model) { return model == Model::Fluid ? "fluid" : "solid"; }
-
-double particle_spacing(const Scene& scene) {
-  double spacing = std::numeric_limits<double>::infinity();
-  for (const SpheroidSpec& s : scene.spheroids) spacing = std::min(spacing, particle_spacing(s.radius, s.particles));
-  return spacing;
-}
-
-std::size_t total_particles(const Scene& scene) {
-  std::size_t total = 0;
-  for (const SpheroidSpec& s : scene.spheroids) total += s.particles;
-  return total;
-}
-
-Scene parse_scene(const std::string& text, const std::string& source) {
-  const Json root = parse_json(text, source);
-  const Reader reader(source);
-  reader.check_keys(root, "",
-                    {"description", "model", "spheroids", "material", "interactions", "medium", "time", "output",
-                     "units", "seed", "sampling", "neighbours", "gravity", "engine"});
-  Scene scene;
-  scene.source = source;
+// "description", "model", "seed", "units".
+void read_header(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("description")) scene.description = reader.string(root["description"], "description");
   if (root.contains("model")) {
     const Json& value = root["model"];
@@ -304,6 +284,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       scene.length_unit = unit;
     }
   }
+}
+
+// "sampling" and "neighbours": how the spheroids become particles.
+void read_sampling(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("sampling")) {
     reader.check_keys(root["sampling"], "sampling", {"jitter"});
     if (root["sampling"].contains("jitter"))
@@ -311,9 +295,12 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   }
   if (root.contains("neighbours"))
     scene.engine.neighbours = static_cast<int>(reader.integer(root["neighbours"], "neighbours", 4));
+}
+
+// "gravity" and "engine": the numerical choices, whose defaults are the thesis' scheme.
+void read_engine(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("gravity")) scene.engine.gravity = reader.vector3(root["gravity"], "gravity");
   if (root.contains("engine")) {
-    // Numerical choices of the engine; the defaults are the thesis' scheme.
     const Json& object = root["engine"];
     reader.check_keys(object, "engine",
                       {"integrator", "newton_iterations", "hourglass_control", "rest_volumes", "gradient_correction"});
@@ -340,8 +327,11 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     if (object.contains("gradient_correction"))
       scene.engine.gradient_correction = reader.boolean(object["gradient_correction"], "engine.gradient_correction");
   }
-  if (root.contains("material")) read_material(reader, root["material"], "material", scene.material);
+}
 
+// "spheroids", each with the scene "material" and its own overrides; at least "neighbours"
+// particles each.
+void read_spheroids(const Reader& reader, const Json& root, Scene& scene) {
   if (!root.contains("spheroids")) reader.fail("spheroids", "missing; give an array of spheroids [{\"center\": [x, y, z], \"radius\": r, \"particles\": n}, ...]");
   const Json& spheroids = root["spheroids"];
   if (!spheroids.is_array() || spheroids.empty())
@@ -378,7 +368,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
                       " (the nearest neighbours that fix each support radius); add particles or lower \"neighbours\"");
     }
   }
+}
 
+// "interactions", whose defaults scale with the smallest particle spacing.
+void read_interactions(const Reader& reader, const Json& root, Scene& scene) {
   const double spacing = particle_spacing(scene);
   if (root.contains("interactions")) {
     const Json& object = root["interactions"];
@@ -419,6 +412,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
             else term.contact_distance = reader.positive(value, where);
           });
   }
+}
+
+// "medium".
+void read_medium(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("medium")) {
     const Json& object = root["medium"];
     reader.check_keys(object, "medium", {"damping", "resistance"});
@@ -430,6 +427,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     if (object.contains("resistance"))
       scene.engine.medium.resistance = reader.non_negative(object["resistance"], "medium.resistance");
   }
+}
+
+// "time".
+void read_time(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("time")) {
     const Json& object = root["time"];
     reader.check_keys(object, "time", {"dt", "frames", "steps_per_frame", "frame_time"});
@@ -461,6 +462,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     if (static_cast<long long>(scene.time.frames) * scene.time.steps_per_frame > 100000000ll)
       reader.fail("time", "frames * steps_per_frame exceeds 10^8 steps");
   }
+}
+
+// "output".
+void read_output(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("output")) {
     const Json& object = root["output"];
     reader.check_keys(object, "output", {"particles", "metrics", "accuracy", "surface", "view"});
@@ -492,16 +497,56 @@ Scene parse_scene(const std::string& text, const std::string& source) {
       }
     }
   }
-  // The engine's own checks: the one place of the rules that relate several fields (a
-  // Lennard-Jones cutoff beyond the cap of its core, say); they name the field.
+}
+
+// The engine's own checks: the one place of the rules that relate several fields (a
+// Lennard-Jones cutoff beyond the cap of its core, say); they name the field.
+void validate_with_engine(const Scene& scene) {
   try {
     for (std::size_t i = 0; i < scene.spheroids.size(); ++i)
       validate(scene.spheroids[i].material, "spheroids[" + std::to_string(i) + "].material");
     validate(scene.engine.interactions);
     validate(scene.engine.medium);
   } catch (const fabcore::InputError& error) {
-    throw fabcore::InputError(source + ": " + error.what());
+    throw fabcore::InputError(scene.source + ": " + error.what());
   }
+}
+
+}  // namespace
+
+
+const char* model_name(Model model) { return model == Model::Fluid ? "fluid" : "solid"; }
+
+double particle_spacing(const Scene& scene) {
+  double spacing = std::numeric_limits<double>::infinity();
+  for (const SpheroidSpec& s : scene.spheroids) spacing = std::min(spacing, particle_spacing(s.radius, s.particles));
+  return spacing;
+}
+
+std::size_t total_particles(const Scene& scene) {
+  std::size_t total = 0;
+  for (const SpheroidSpec& s : scene.spheroids) total += s.particles;
+  return total;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source) {
+  const Json root = parse_json(text, source);
+  const Reader reader(source);
+  reader.check_keys(root, "",
+                    {"description", "model", "spheroids", "material", "interactions", "medium", "time", "output",
+                     "units", "seed", "sampling", "neighbours", "gravity", "engine"});
+  Scene scene;
+  scene.source = source;
+  read_header(reader, root, scene);
+  read_sampling(reader, root, scene);
+  read_engine(reader, root, scene);
+  if (root.contains("material")) read_material(reader, root["material"], "material", scene.material);
+  read_spheroids(reader, root, scene);
+  read_interactions(reader, root, scene);
+  read_medium(reader, root, scene);
+  read_time(reader, root, scene);
+  read_output(reader, root, scene);
+  validate_with_engine(scene);
   return scene;
 }
 

@@ -1,0 +1,91 @@
+// `biofab check`: a scene's particles, interactions and stable time step, without a step;
+// and the scene checks `run` shares (command_internal.h).
+#include "biofab/command.h"
+
+#include "command/command_internal.h"
+#include "output/text_format.h"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+
+namespace biofab {
+
+namespace detail {
+
+std::string time_step_excess(const Scene& scene, double stable) {
+  if (scene.time.automatic || scene.time.dt <= stable) return {};
+  return "time.dt = " + format("%g", scene.time.dt) + " exceeds the stable time step " + format("%.4g", stable) +
+         " (the smallest of the P-wave, viscous and force limits, stable_time_step() in simulation.h) estimated "
+         "at the start: the explicit run may diverge; use \"dt\": \"auto\" (sub-steps within each frame) or at "
+         "most " + format("%.3g", stable);
+}
+
+std::vector<std::string> ignored_fields(const Scene& scene) {
+  std::vector<std::string> ignored;
+  if (scene.engine.model == Model::Fluid) return ignored;
+  for (std::size_t i = 0; i < scene.spheroids.size(); ++i) {
+    if (scene.spheroids[i].material.surface_tension > 0.0) {
+      ignored.push_back("spheroids[" + std::to_string(i) +
+                        "].material.surface_tension: acts in the fluid model only; the solid model leaves it out "
+                        "(set \"model\": \"fluid\" or remove it)");
+    }
+  }
+  return ignored;
+}
+
+}  // namespace detail
+
+using detail::format;
+
+std::string check_scene(const Scene& scene, std::string* refusal) {
+  std::ostringstream text;
+  ParticleSystem particles = build_particles(scene);
+  const std::size_t count = particles.size();
+  Simulation simulation(std::move(particles), scene.engine);
+  text << "scene: " << scene.source << "\n";
+  if (!scene.description.empty()) text << "description: " << scene.description << "\n";
+  text << "model: " << model_name(scene.engine.model) << ", " << scene.spheroids.size() << " spheroid"
+       << (scene.spheroids.size() == 1 ? "" : "s") << ", " << count << " particles (";
+  for (std::size_t i = 0; i < scene.spheroids.size(); ++i) text << (i ? ", " : "") << scene.spheroids[i].particles;
+  text << ")\n";
+  const Interactions& terms = scene.engine.interactions;
+  text << "interactions:";
+  if (terms.lennard_jones) text << " lennard_jones";
+  if (terms.attraction) text << " attraction";
+  if (terms.adhesion) text << " adhesion";
+  if (terms.elastic_collisions) text << " elastic_collisions";
+  if (!terms.lennard_jones && !terms.attraction && !terms.adhesion && !terms.elastic_collisions) text << " none";
+  text << "\n";
+  for (const std::string& ignored : detail::ignored_fields(scene)) text << "warning: " << ignored << "\n";
+  if (scene.engine.model == Model::Fluid && count > 0) {
+    // p = k (rho - rho0): a rest density far from the sampling's own SPH density starts the
+    // fluid under pressure (or tension) everywhere.
+    const std::vector<double> densities = simulation.particle_densities();
+    double mean = 0.0;
+    for (double density : densities) mean += density / static_cast<double>(densities.size());
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const SpheroidSpec& spec : scene.spheroids) {
+      low = std::min(low, spec.material.rest_density);
+      high = std::max(high, spec.material.rest_density);
+    }
+    text << "fluid density at the start: mean " << format("%.4g", mean) << " (rest_density "
+         << (low == high ? format("%g", low) : format("%g", low) + " to " + format("%g", high)) << ")\n";
+  }
+  const double stable = simulation.stable_time_step();
+  text << "frames: " << scene.time.frames << " x " << scene.time.steps_per_frame << " step"
+       << (scene.time.steps_per_frame == 1 ? "" : "s") << "\n";
+  text << "stable time step: " << format("%.6g", stable) << "\n";
+  if (scene.time.automatic) {
+    text << "dt: auto (frames of " << format("%g", scene.time.automatic_frame_time())
+         << ", sub-stepped at the stable time step)\n";
+  } else if (scene.time.dt <= stable) {
+    text << "dt: " << format("%g", scene.time.dt) << " (within the stable time step)\n";
+  } else {
+    text << "dt: " << format("%g", scene.time.dt) << " REFUSED\n";
+  }
+  if (refusal != nullptr) *refusal = detail::time_step_excess(scene, stable);
+  return text.str();
+}
+
+}  // namespace biofab

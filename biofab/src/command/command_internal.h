@@ -1,0 +1,55 @@
+// Pieces of the `biofab` command shared by its sub-commands (run, check, verify): progress
+// on a terminal or as lines, the output folder, and the scene checks that refuse or warn
+// before anything runs.
+#pragma once
+
+#include "biofab/command.h"
+#include "biofab/scene.h"
+
+#include "fabcore/stage_timer.h"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace biofab::detail {
+
+// Progress of a loop over frames: a redrawn bar on a terminal, a line every tenth of the run
+// otherwise, nothing when quiet.
+class Progress {
+public:
+  Progress(std::ostream& stream, bool quiet, bool terminal, int frames);
+  void update(int frame, double time);
+  // Ends a bar that a failure interrupted.
+  void abandon();
+
+private:
+  std::ostream& stream_;
+  bool quiet_, terminal_;
+  int frames_;
+  fabcore::Clock::time_point start_;
+  double last_draw_ = -1.0;
+};
+
+std::string join_path(const std::string& folder, const std::string& name);
+// Creates the output folder (and its parents); InputError naming --out when it cannot.
+void make_folder(const std::string& path);
+// InputError naming --out when `path` exists and is not a folder.
+void require_folder_or_nothing(const std::string& path);
+
+// The refusal of a fixed time step above the explicit limit, naming both; empty when the
+// step is within it or automatic.
+std::string time_step_excess(const Scene& scene, double stable);
+// Fields a scene sets that its model leaves out: they cost nothing, but the user should know.
+std::vector<std::string> ignored_fields(const Scene& scene);
+
+// `biofab verify`: runs the problem, writes DIR/convergence.csv and .svg, prints the table.
+struct VerifyOptions {
+  std::string problem;
+  std::string out_dir;  // empty: biofab-verify-PROBLEM
+  int levels = 0;       // 0: the default
+  int threads = 0;
+};
+int verify_command(const VerifyOptions& options, std::ostream& out);
+
+}  // namespace biofab::detail

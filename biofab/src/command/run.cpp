@@ -1,0 +1,278 @@
+// `biofab run`: a scene's particles, the engine, then frame after frame a step of the
+// engine and a record of the state, and at the end the tables and the report (command.h).
+#include "biofab/command.h"
+
+#include "biofab/morphology.h"
+#include "biofab/output.h"
+#include "biofab/particles.h"
+
+#include "command/command_internal.h"
+#include "fabcore/error.h"
+#include "fabcore/mesh_io.h"
+#include "fabcore/stage_timer.h"
+#include "output/text_format.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace biofab {
+
+namespace {
+
+using detail::format;
+using detail::join_path;
+using fabcore::Clock;
+using fabcore::StageSeconds;
+using fabcore::StageTimer;
+
+// The steps one frame took: how many, their mean length and their largest ratio to the
+// stable step estimated before each.
+struct FrameSteps {
+  std::size_t steps = 0;
+  double dt = 0.0;
+  double dt_over_stable = 0.0;
+};
+
+RunReport report_of(const Scene& scene) {
+  RunReport report;
+  report.scene = scene.source;
+  report.description = scene.description;
+  report.model = model_name(scene.engine.model);
+  report.length_unit = scene.length_unit;
+  report.spheroids = scene.spheroids.size();
+  report.automatic_dt = scene.time.automatic;
+  report.fluid = scene.engine.model == Model::Fluid;
+  report.dt_min = std::numeric_limits<double>::infinity();
+  report.dt_max = 0.0;
+  return report;
+}
+
+// The particles and the engine of the scene.
+Simulation set_up(const Scene& scene, int threads, StageSeconds& stages, RunReport& report) {
+  StageTimer sampling(stages.slot("sampling"));
+  ParticleSystem particles = build_particles(scene);
+  sampling.stop();
+  report.particles = particles.size();
+  StageTimer setup(stages.slot("setup"));
+  EngineSettings settings = scene.engine;
+  settings.threads = threads;
+  Simulation simulation(std::move(particles), settings);
+  setup.stop();
+  report.threads = threads > 0 ? threads : std::max(1, omp_get_max_threads());
+  report.stable_dt = simulation.stable_time_step();
+  return simulation;
+}
+
+// Refuses a fixed step above the stable one (unless forced) and lists what the scene sets
+// but this run leaves out.
+void refuse_or_warn(const Scene& scene, const RunOptions& options, RunReport& report) {
+  if (const std::string excess = detail::time_step_excess(scene, report.stable_dt); !excess.empty()) {
+    if (!options.force)
+      throw fabcore::InputError(scene.source + ": " + excess + "; or run with --force to take the fixed step anyway");
+    report.warnings.push_back(excess + " (run with --force)");
+  }
+  for (const std::string& ignored : detail::ignored_fields(scene)) report.warnings.push_back(ignored);
+  if (scene.output.surface.enabled)
+    report.warnings.push_back("output.surface: surface extraction is not available in this build; no surfaces were written");
+}
+
+// One frame of simulated time: sub-steps at the stable limit with "dt": "auto", else
+// steps_per_frame fixed steps. `step_ratio`: measure each fixed step against the stable one.
+FrameSteps advance_frame(Simulation& simulation, const Scene& scene, bool step_ratio, RunReport& report) {
+  const std::size_t steps_before = simulation.steps();
+  const double time_before = simulation.time();
+  FrameSteps frame;
+  if (scene.time.automatic) {
+    // Sub-steps at the stable limit (re-estimated before each), so frames keep their time.
+    const double frame_time = scene.time.automatic_frame_time();
+    Simulation::StepRange range;
+    simulation.advance(frame_time, frame_time / scene.time.steps_per_frame, 1.0, &range);
+    frame.dt_over_stable = range.largest_over_stable;
+    report.dt_min = std::min(report.dt_min, range.smallest);
+    report.dt_max = std::max(report.dt_max, range.largest);
+  } else {
+    for (int s = 0; s < scene.time.steps_per_frame; ++s) {
+      const double stable = step_ratio ? simulation.stable_time_step() : 0.0;
+      if (stable > 0.0) frame.dt_over_stable = std::max(frame.dt_over_stable, scene.time.dt / stable);
+      simulation.step(scene.time.dt);
+    }
+    report.dt_min = report.dt_max = scene.time.dt;
+  }
+  frame.steps = simulation.steps() - steps_before;
+  // The frame's mean sub-step (the fixed dt itself without sub-stepping).
+  frame.dt = !scene.time.automatic ? scene.time.dt
+             : frame.steps > 0     ? (simulation.time() - time_before) / static_cast<double>(frame.steps)
+                                   : 0.0;
+  return frame;
+}
+
+// A state beyond single precision has diverged even if it is still finite: the frame files
+// store floats, and such a frame would not be readable.
+void require_storable(const Simulation& simulation) {
+  const ParticleSystem& state = simulation.particles();
+  for (std::size_t i = 0; i < state.size(); ++i)
+    for (const auto* field : {&state.positions, &state.velocities}) {
+      const Eigen::Vector3d& value = (*field)[i];
+      if (!(value.cwiseAbs().maxCoeff() <= 1e30))
+        throw fabcore::NumericalError(std::string(field == &state.positions ? "position" : "velocity") +
+                                      " of particle " + std::to_string(i) + " (spheroid " +
+                                      std::to_string(state.spheroid[i]) + ") diverged to " +
+                                      format("%g", value.cwiseAbs().maxCoeff()) + " at time " +
+                                      format("%g", simulation.time()) + " (step " +
+                                      std::to_string(simulation.steps()) + "); reduce time.dt or use \"auto\"");
+    }
+}
+
+// What a run keeps of each frame: the particle file, and the metrics row (morphology of the
+// adjacent pairs, the conserved quantities, the accuracy indicators); at the end
+// metrics.csv, pairs.csv and report.json.
+class FrameRecorder {
+public:
+  FrameRecorder(const Scene& scene, const Simulation& simulation, const std::string& out, StageSeconds& stages,
+                RunReport& report)
+      : scene_(scene), simulation_(simulation), out_(out), particle_folder_(join_path(out, "particles")),
+        stages_(stages), report_(report) {
+    // Morphology: pairs fixed by the initial centres; slabs two particle radii thick and
+    // extents enlarged by a particle radius on each side.
+    std::vector<Eigen::Vector3d> centres;
+    for (const SpheroidSpec& spec : scene.spheroids) {
+      centres.push_back(spec.center);
+      radii_.push_back(spec.radius);
+    }
+    pairs_ = adjacent_pairs(centres);
+    morphology_.tolerance = 0.5 * particle_spacing(scene);
+    morphology_.padding = morphology_.tolerance;
+    morphology_.view = scene.output.view;
+    // Measured only with metrics.csv and output.accuracy (a run without them pays nothing).
+    if (scene.output.metrics && scene.output.accuracy) indicators_.emplace(simulation);
+    for (double mass : simulation.particles().masses) total_mass_ += mass;
+    if (scene.output.particles) detail::make_folder(particle_folder_);
+  }
+
+  // Whether the fixed steps are to be measured against the stable one (for the indicators).
+  bool wants_step_ratio() const { return indicators_.has_value(); }
+
+  void record(int frame, const FrameSteps& steps) {
+    require_storable(simulation_);
+    if (scene_.output.particles) {
+      StageTimer timer(stages_.slot("output"));
+      write_particle_frame(join_path(particle_folder_, frame_file_name(frame)), simulation_.particles());
+    }
+    if (scene_.output.metrics) record_metrics(frame, steps);
+  }
+
+  // Writes the tables and the report; completes `report` with the run's totals.
+  void finish(Clock::time_point run_start) {
+    StageTimer timer(stages_.slot("output"));
+    if (scene_.output.metrics) {
+      fabcore::write_file_atomic(join_path(out_, "metrics.csv"), metrics_csv(rows_));
+      report_.outputs.push_back("metrics.csv");
+      if (scene_.spheroids.size() > 2) {
+        fabcore::write_file_atomic(join_path(out_, "pairs.csv"), pairs_csv(rows_));
+        report_.outputs.push_back("pairs.csv");
+      }
+    }
+    if (scene_.output.particles) report_.outputs.push_back("particles/frame_%05d.ply");
+    timer.stop();
+    report_.steps = simulation_.steps();
+    report_.simulated_time = simulation_.time();
+    if (report_.steps > 0 && scene_.time.automatic)
+      report_.dt = report_.simulated_time / static_cast<double>(report_.steps);
+    if (!scene_.time.automatic) report_.dt = scene_.time.dt;
+    if (!(report_.dt_min <= report_.dt_max)) report_.dt_min = report_.dt_max = 0.0;
+    StageSeconds all = stages_;
+    for (const auto& [name, seconds] : simulation_.stage_seconds()) all.add(name, seconds);
+    report_.stages = all.list();
+    if (indicators_) {
+      report_.has_indicators = true;
+      report_.indicators = indicators_->summary();
+    }
+    report_.wall_seconds = fabcore::seconds_since(run_start);
+    report_.outputs.push_back("report.json");
+    fabcore::write_file_atomic(join_path(out_, "report.json"), report_json(report_));
+  }
+
+private:
+  void record_metrics(int frame, const FrameSteps& steps) {
+    const Clock::time_point start = Clock::now();
+    const double engine_before = engine_seconds();
+    MetricsRow row;
+    row.frame = frame;
+    row.time = simulation_.time();
+    const ParticleSystem& p = simulation_.particles();
+    row.pairs = measure_pairs(p.positions, p.spheroid, radii_, pairs_, morphology_);
+    // One volume for both columns and the indicators (for the fluid it takes a neighbour search).
+    const StateMeasures measured = measure_state(simulation_);
+    row.total_volume = measured.total_volume;
+    row.mean_density = total_mass_ / row.total_volume;
+    row.kinetic_energy = measured.kinetic_energy;
+    row.momentum = measured.momentum;
+    row.fluid = report_.fluid;
+    if (indicators_) row.indicators = indicators_->measure(simulation_, measured, steps.steps, steps.dt, steps.dt_over_stable);
+    rows_.push_back(std::move(row));
+    // The diagnostics' force evaluations and pair searches show in the engine's stages;
+    // the metrics stage keeps the rest, so no second is counted twice.
+    stages_.add("metrics", fabcore::seconds_since(start) - (engine_seconds() - engine_before));
+  }
+
+  double engine_seconds() const {
+    double total = 0.0;
+    for (const auto& stage : simulation_.stage_seconds()) total += stage.second;
+    return total;
+  }
+
+  const Scene& scene_;
+  const Simulation& simulation_;
+  std::string out_, particle_folder_;
+  StageSeconds& stages_;
+  RunReport& report_;
+  std::vector<double> radii_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
+  MorphologyOptions morphology_;
+  std::optional<AccuracyIndicators> indicators_;
+  double total_mass_ = 0.0;
+  std::vector<MetricsRow> rows_;
+};
+
+}  // namespace
+
+RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress_stream) {
+  const Clock::time_point run_start = Clock::now();
+  RunReport report = report_of(scene);
+  StageSeconds stages;
+  // Everything that can refuse the scene happens before the output folder exists.
+  if (options.threads < 0) throw fabcore::InputError("--threads must be >= 0");
+  Simulation simulation = set_up(scene, options.threads, stages, report);
+  refuse_or_warn(scene, options, report);
+
+  const int frames = options.frames > 0 ? options.frames : scene.time.frames;
+  detail::make_folder(options.out_dir);
+  FrameRecorder recorder(scene, simulation, options.out_dir, stages, report);
+  detail::Progress progress(progress_stream, options.quiet, options.terminal, frames);
+  int frame = 0;
+  try {
+    recorder.record(0, FrameSteps{});
+    progress.update(0, simulation.time());
+    for (frame = 1; frame <= frames; ++frame) {
+      recorder.record(frame, advance_frame(simulation, scene, recorder.wants_step_ratio(), report));
+      report.frames = frame;
+      progress.update(frame, simulation.time());
+    }
+  } catch (const fabcore::NumericalError& error) {
+    progress.abandon();
+    report.status = "numerical failure";
+    report.error = error.what();
+    recorder.finish(run_start);
+    throw fabcore::NumericalError(std::string(error.what()) + " (in frame " + std::to_string(frame) + "; frames 0-" +
+                                  std::to_string(frame - 1) + ", metrics.csv and report.json are in " +
+                                  options.out_dir + ")");
+  }
+  recorder.finish(run_start);
+  return report;
+}
+
+}  // namespace biofab
