@@ -10,17 +10,24 @@ if(NOT TARGET fabcore::fabcore)
   find_package(fabcore 0.1 CONFIG REQUIRED)
 endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
-# CGAL stays private: its headers appear only in a few .cpp files (prepare, curvature,
-# projection), never in the public headers, and -frounding-math does not reach consumers.
+# CGAL stays private: its headers appear only in a few .cpp files (preparation, curvature,
+# closest-point projection), never in the public headers, and -frounding-math does not
+# reach consumers.
 find_package(CGAL 5.5 CONFIG REQUIRED)
 
-file(GLOB devfab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+# One folder per stage of the pipeline under src/ (prepare, field, paths, command, and the
+# later ones as they come), gathered by one recursive glob: a new stage folder needs no
+# CMake of its own. Public headers stay flat in include/devfab/, one per stage; a stage's
+# internal headers stay in its folder, reached as "<stage>/<name>_internal.h".
+file(GLOB_RECURSE devfab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+file(GLOB_RECURSE devfab_internal_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.h")
 file(GLOB devfab_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/devfab/*.h")
-add_library(devfab ${devfab_sources} ${devfab_headers})
+add_library(devfab ${devfab_sources} ${devfab_internal_headers} ${devfab_headers})
 add_library(devfab::devfab ALIAS devfab)
 target_include_directories(devfab PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
-  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(devfab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL)
 # Monge_via_jet_fitting solves its fit with Eigen (which fabcore already provides).
 target_compile_definitions(devfab PRIVATE CGAL_EIGEN3_ENABLED)

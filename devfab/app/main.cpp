@@ -1,13 +1,11 @@
 // The devfab command: `devfab field` computes the cross-field and traces candidate paths
 // of a mesh (thesis 4.2.1, 4.2.4) and writes them with a picture; `devfab generate` writes
 // the procedural example surfaces. Exit status 2 for bad input, 3 for numerical failure.
-#include "devfab/cross_field.h"
-#include "devfab/curvature.h"
-#include "devfab/field_graph.h"
-#include "devfab/field_report.h"
-#include "devfab/path_smoothing.h"
+#include "devfab/field.h"
+#include "devfab/output.h"
+#include "devfab/paths.h"
+#include "devfab/prepare.h"
 #include "devfab/procedural.h"
-#include "devfab/surface.h"
 #include "devfab/version.h"
 
 #include "fabcore/error.h"

@@ -2,10 +2,9 @@
 // reference geometry (brute-force point-triangle distance).
 #pragma once
 
-#include "devfab/cross_field.h"
-#include "devfab/curvature.h"
+#include "devfab/field.h"
+#include "devfab/prepare.h"
 #include "devfab/procedural.h"
-#include "devfab/surface.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

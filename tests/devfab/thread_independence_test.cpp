@@ -1,8 +1,7 @@
 // The curvature, the cross-field, its singularities, the traced and the smoothed paths are
 // the same bit for bit whether they are computed with one OpenMP thread or with two: every
 // parallel loop writes its own slots and the results are merged in a fixed order.
-#include "devfab/field_graph.h"
-#include "devfab/path_smoothing.h"
+#include "devfab/paths.h"
 #include "devfab_test_support.h"
 
 #include <gtest/gtest.h>

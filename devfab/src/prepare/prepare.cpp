@@ -2,7 +2,7 @@
 // conversion, degenerate-face removal, and isotropic remeshing (CGAL Polygon Mesh
 // Processing) when the triangles are poor. This is the one translation unit that includes
 // the remeshing headers.
-#include "devfab/surface.h"
+#include "devfab/prepare.h"
 
 #include "fabcore/error.h"
 

@@ -1,5 +1,5 @@
-// Text outputs of the field stage (see field_report.h).
-#include "devfab/field_report.h"
+// Text of the files `devfab field` writes (see output.h).
+#include "devfab/output.h"
 
 #include <algorithm>
 #include <cmath>

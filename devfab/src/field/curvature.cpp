@@ -1,7 +1,7 @@
 // Jet-fitted principal curvatures (Cazals and Pouget 2005 through CGAL's
 // Monge_via_jet_fitting) at a scale set by the neighbourhood radius, and their per-face
 // tensor average. The one translation unit with the jet-fitting headers.
-#include "devfab/curvature.h"
+#include "devfab/field.h"
 
 #include "fabcore/error.h"
 

@@ -1,5 +1,5 @@
 // Measures and conversions of the prepared triangle surface.
-#include "devfab/surface.h"
+#include "devfab/prepare.h"
 
 #include <algorithm>
 #include <limits>

@@ -1,8 +1,7 @@
 // Field graph and tracing on a cylinder: loops close around it, border paths run from
 // one rim to the other, the tangential-crossing test tells parallel from orthogonal
 // meetings, and smoothed paths stay on the surface.
-#include "devfab/field_graph.h"
-#include "devfab/path_smoothing.h"
+#include "devfab/paths.h"
 #include "devfab_test_support.h"
 
 #include <gtest/gtest.h>

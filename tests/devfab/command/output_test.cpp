@@ -1,5 +1,5 @@
 // The text outputs of `devfab field`: CSV columns and values, OBJ polylines, SVG content.
-#include "devfab/field_report.h"
+#include "devfab/output.h"
 #include "devfab_test_support.h"
 
 #include <gtest/gtest.h>

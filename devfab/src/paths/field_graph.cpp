@@ -1,5 +1,5 @@
-// Field graph, Dijkstra tracing and the tangential-crossing test (see field_graph.h).
-#include "devfab/field_graph.h"
+// Field graph, A* tracing and the tangential-crossing test (see paths.h).
+#include "devfab/paths.h"
 
 #include "fabcore/error.h"
 #include "fabcore/kd_tree.h"

@@ -1,6 +1,6 @@
 // Closest-point projection with CGAL's AABB tree over the surface triangles, and the
 // smoothing loop. The one translation unit with the AABB headers.
-#include "devfab/path_smoothing.h"
+#include "devfab/paths.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

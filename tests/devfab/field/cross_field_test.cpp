@@ -1,6 +1,6 @@
 // The cross-field against the known principal directions of cylinder, cone and torus,
 // against the boundary of a flat disk, and the Poincare-Hopf sums of its singularities.
-#include "devfab/cross_field.h"
+#include "devfab/field.h"
 #include "devfab_test_support.h"
 
 #include <gtest/gtest.h>

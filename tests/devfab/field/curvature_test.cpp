@@ -1,6 +1,6 @@
 // Jet-fitted curvature against the analytic principal curvatures of a cylinder, a
 // sphere and a torus.
-#include "devfab/curvature.h"
+#include "devfab/field.h"
 #include "devfab/procedural.h"
 #include "devfab_test_support.h"
 

@@ -2,8 +2,7 @@
 // cost what the straight-line A* finds, the landmark distances are those of a plain
 // Dijkstra, and the local closest-point search returns the closest point of the whole
 // surface (brute force over all triangles) for points moved a little off it.
-#include "devfab/field_graph.h"
-#include "devfab/path_smoothing.h"
+#include "devfab/paths.h"
 #include "devfab_test_support.h"
 
 #include <gtest/gtest.h>

@@ -1,21 +1,33 @@
-// Field-aligned path tracing (thesis 4.2.4, after Nuvoli et al. 2019 and Pietroni et al.
-// 2021): a directed graph with four nodes per vertex (node 4 v + d follows the d-th quarter
-// turn of the vertex cross), arcs to the one-ring neighbours and to the far corners of the
-// diamonds around the vertex (two faces sharing an opposite edge) that lie ahead in that
-// direction, and costs that grow with the deviation from the field. Loops and border-to-border paths
-// are shortest paths, searched by A*; a loop's lower bound of the way back comes from
-// landmark distances (Goldberg and Harrelson 2005, "ALT") besides the straight line. Two
-// paths cross tangentially when they share an edge or meet at a vertex in non-orthogonal
-// directions.
+// The paths stage (thesis 4.2.4): field-aligned paths traced on the surface, kept when
+// they do not cross an earlier one tangentially, then smoothed on it.
+//
+// Tracing (after Nuvoli et al. 2019 and Pietroni et al. 2021): a directed graph with four
+// nodes per vertex (node 4 v + d follows the d-th quarter turn of the vertex cross), arcs to
+// the one-ring neighbours and to the far corners of the diamonds around the vertex (two faces
+// sharing an opposite edge) that lie ahead in that direction, and costs that grow with the
+// deviation from the field. Loops and border-to-border paths are shortest paths, searched by
+// A*; a loop's lower bound of the way back comes from landmark distances (Goldberg and
+// Harrelson 2005, "ALT") besides the straight line. Two paths cross tangentially when they
+// share an edge or meet at a vertex in non-orthogonal directions.
+//
+// Smoothing: traced paths run along mesh edges and zig-zag; a few steps of extrinsic
+// Laplacian smoothing, each followed by re-projection onto the surface (closest point through
+// a CGAL AABB tree for the start, then over the faces around each point's last one),
+// straighten them while keeping them on it.
 #pragma once
 
-#include "devfab/cross_field.h"
-#include "devfab/surface.h"
+#include "devfab/field.h"
+#include "devfab/prepare.h"
 
 #include <Eigen/Core>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace devfab {
+
+// A path as points in space; a loop repeats its first point at the end.
+using Polyline = std::vector<Eigen::Vector3d>;
 
 struct GraphOptions {
   // An arc is made when the edge lies within this angle of the node's direction.
@@ -119,5 +131,45 @@ std::vector<TracedPath> select_compatible_paths(std::vector<TracedPath> paths);
 // Points of the path on the surface: its vertices, and where a diamond step crosses the
 // edge between them.
 std::vector<Eigen::Vector3d> path_points(const TriangleSurface& surface, const TracedPath& path);
+
+// Closest points on a triangle surface. Queries are const and may run in parallel.
+class SurfaceProjector {
+public:
+  explicit SurfaceProjector(const TriangleSurface& surface);
+  ~SurfaceProjector();
+  SurfaceProjector(SurfaceProjector&&) noexcept;
+  SurfaceProjector& operator=(SurfaceProjector&&) noexcept;
+
+  Eigen::Vector3d closest_point(const Eigen::Vector3d& point) const;
+  double distance(const Eigen::Vector3d& point) const;
+  // The closest point and the face it lies on.
+  std::pair<Eigen::Vector3d, Index> closest_point_and_face(const Eigen::Vector3d& point) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The closest point to `point` among the faces connected to `face` (a face that
+// `on_surface` lies on) within the distance from `point` to `on_surface`, where the closest
+// point of the whole surface lies unless another sheet of it comes that near; `face`
+// becomes the face of the answer. Costs a few triangles for a point that moved a little
+// from `on_surface`, instead of a tree search.
+Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::Vector3d& point,
+                                   const Eigen::Vector3d& on_surface, Index& face);
+
+struct SmoothingOptions {
+  int iterations = 10;
+  double step = 0.5;  // fraction of the move to the neighbours' midpoint per iteration
+};
+
+// The smoothed polyline (a loop repeats its first point at the end). The ends of an open
+// path stay where they are, on the boundary.
+Polyline smooth_path(const TriangleSurface& surface, const SurfaceProjector& projector, const TracedPath& path,
+                     const SmoothingOptions& options = {});
+// smooth_path of each path, in parallel; entry i belongs to paths[i] whatever the thread
+// count.
+std::vector<Polyline> smooth_paths(const TriangleSurface& surface, const SurfaceProjector& projector,
+                                   const std::vector<TracedPath>& paths, const SmoothingOptions& options = {});
 
 }  // namespace devfab

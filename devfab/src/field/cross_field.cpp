@@ -2,7 +2,7 @@
 // face in a local frame, the Levi-Civita transport across each interior edge, one Hermitian
 // positive definite system factorised as such by fabcore's SparseCholesky. Boundary faces
 // are eliminated as hard constraints.
-#include "devfab/cross_field.h"
+#include "devfab/field.h"
 
 #include "fabcore/error.h"
 #include "fabcore/sparse_cholesky.h"

@@ -3,17 +3,15 @@
 // singularity dots, paths). Text is built here; the command writes it atomically.
 #pragma once
 
-#include "devfab/cross_field.h"
-#include "devfab/curvature.h"
-#include "devfab/surface.h"
+#include "devfab/field.h"
+#include "devfab/paths.h"
+#include "devfab/prepare.h"
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
 namespace devfab {
-
-using Polyline = std::vector<Eigen::Vector3d>;
 
 // face,cx,cy,cz,dx,dy,dz,anisotropy (centroid and one unit field direction per face).
 std::string cross_field_csv(const TriangleSurface& surface, const Curvature& curvature, const CrossField& field);

@@ -1,7 +1,7 @@
 // Input preparation: clean meshes pass unchanged, repairable defects are repaired and
 // reported, the rest is refused with an InputError that names the defect.
+#include "devfab/prepare.h"
 #include "devfab/procedural.h"
-#include "devfab/surface.h"
 #include "devfab_test_support.h"
 
 #include "fabcore/error.h"
