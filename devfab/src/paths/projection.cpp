@@ -1,6 +1,9 @@
-// Closest-point projection with CGAL's AABB tree over the surface triangles, and the
-// smoothing loop. The one translation unit with the AABB headers.
+// Closest points on the surface: CGAL's AABB tree over the surface triangles for a point
+// anywhere, and a walk over the faces around a known one for a point that moved a little.
+// The one translation unit with the AABB headers.
 #include "devfab/paths.h"
+
+#include "paths/projection_internal.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -92,8 +95,10 @@ Eigen::Vector3d closest_on_face(const TriangleSurface& surface, const Eigen::Vec
   return closest_on_triangle(p, surface.positions[t[0]], surface.positions[t[1]], surface.positions[t[2]]);
 }
 
-// closest_point_near with the caller's buffer for the faces reached (kept in the order
-// they are reached, so ties go to the first, whatever the thread).
+}  // namespace
+
+namespace internal {
+
 Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::Vector3d& point,
                                    const Eigen::Vector3d& on_surface, Index& face, std::vector<Index>& reached) {
   // The closest point is no farther from `point` than `on_surface` is, so it lies on a face
@@ -125,68 +130,12 @@ Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::
   return best;
 }
 
-}  // namespace
+}  // namespace internal
 
 Eigen::Vector3d closest_point_near(const TriangleSurface& surface, const Eigen::Vector3d& point,
                                    const Eigen::Vector3d& on_surface, Index& face) {
   std::vector<Index> reached;
-  return closest_point_near(surface, point, on_surface, face, reached);
-}
-
-std::vector<Eigen::Vector3d> smooth_path(const TriangleSurface& surface, const SurfaceProjector& projector,
-                                         const TracedPath& path, const SmoothingOptions& options) {
-  std::vector<Eigen::Vector3d> points = path_points(surface, path);
-  if (path.loop && points.size() > 1) points.pop_back();
-  const std::size_t count = points.size();
-  if (count < 3) {
-    if (path.loop && !points.empty()) points.push_back(points.front());
-    return points;
-  }
-  // The face of each point, followed by the local searches below. Each point of the path
-  // lies on a face around the path vertex before it, and every face around that vertex is
-  // within the distance between the two: the search from the previous point's face finds it.
-  std::vector<Index> faces(count), moved_faces(count);
-  std::vector<Index> reached;
-  faces[0] = invalid_index;
-  const Index first = path.vertex(0);
-  for (Index k = surface.ring_offsets[first]; k < surface.ring_offsets[first + 1] && faces[0] == invalid_index; ++k)
-    faces[0] = surface.ring_faces[k];
-  if (faces[0] == invalid_index) faces[0] = projector.closest_point_and_face(points[0]).second;
-  for (std::size_t i = 1; i < count; ++i) {
-    faces[i] = faces[i - 1];
-    closest_point_near(surface, points[i], points[i - 1], faces[i], reached);
-  }
-  std::vector<Eigen::Vector3d> moved(count);
-  for (int iteration = 0; iteration < options.iterations; ++iteration) {
-    for (std::size_t i = 0; i < count; ++i) {
-      const bool end = !path.loop && (i == 0 || i + 1 == count);
-      moved_faces[i] = faces[i];
-      if (end) {
-        moved[i] = points[i];
-        continue;
-      }
-      const Eigen::Vector3d& before = points[(i + count - 1) % count];
-      const Eigen::Vector3d& after = points[(i + 1) % count];
-      // The point before the move lies on the surface, on faces[i], close to the answer.
-      moved[i] = closest_point_near(surface, points[i] + options.step * (0.5 * (before + after) - points[i]),
-                                    points[i], moved_faces[i], reached);
-    }
-    points.swap(moved);
-    faces.swap(moved_faces);
-  }
-  if (path.loop) points.push_back(points.front());
-  return points;
-}
-
-std::vector<std::vector<Eigen::Vector3d>> smooth_paths(const TriangleSurface& surface,
-                                                        const SurfaceProjector& projector,
-                                                        const std::vector<TracedPath>& paths,
-                                                        const SmoothingOptions& options) {
-  std::vector<std::vector<Eigen::Vector3d>> polylines(paths.size());
-#pragma omp parallel for schedule(dynamic, 8)
-  for (long i = 0; i < static_cast<long>(paths.size()); ++i)
-    polylines[i] = smooth_path(surface, projector, paths[i], options);
-  return polylines;
+  return internal::closest_point_near(surface, point, on_surface, face, reached);
 }
 
 }  // namespace devfab
