@@ -4,27 +4,55 @@
 // are eliminated as hard constraints.
 #include "devfab/field.h"
 
+#include "field/nested_dissection_internal.h"
+
+#include "fabcore/constants.h"
 #include "fabcore/error.h"
 #include "fabcore/sparse_cholesky.h"
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <string>
 
 namespace devfab {
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double pi = 3.14159265358979323846;
-constexpr double quarter = pi / 2.0;
+constexpr double quarter = fabcore::pi / 2.0;
 
+// The plane of a face, in which its unknown is an angle from e1 towards e2.
 struct FaceFrame {
-  Eigen::Vector3d e1, e2, normal;
+  Eigen::Vector3d e1, e2, normal, centroid;
   double angle_of(const Eigen::Vector3d& v) const { return std::atan2(v.dot(e2), v.dot(e1)); }
 };
 
 // x reduced to [-pi/4, pi/4).
 double wrap_quarter(double x) { return x - quarter * std::floor(x / quarter + 0.5); }
+
+// An entry below the diagonal of the system: column < row.
+struct Block {
+  Index column, row;
+  Complex value;
+};
+
+// The faces the boundary holds: fixed[f] is 1 where face f keeps value[f], the fourth power
+// of the direction of its longest boundary edge.
+struct BoundaryConstraints {
+  std::vector<std::uint8_t> fixed;
+  std::vector<Complex> value;
+};
+
+// Hermitian system A u = b over the free faces: the real diagonal and, for each pair of
+// neighbouring faces, the complex entry below the diagonal, in edge order; only the lower
+// triangle, which is the part SparseCholesky reads.
+struct PowerSystem {
+  Index free_count = 0;
+  std::vector<Index> unknown;  // per face: its unknown, invalid_index where it is fixed
+  std::vector<double> diagonal;
+  std::vector<Block> blocks;
+  Eigen::VectorXcd rhs;
+};
 
 // The lower triangle of a Hermitian matrix, column by column: the real diagonal
 // `diagonal` and the entries `blocks` below it (a pair of faces that shares several edges
@@ -68,244 +96,157 @@ fabcore::ComplexSparseMatrix lower_hermitian_matrix(Index size, const std::vecto
   return matrix;
 }
 
-// A nested-dissection elimination order of the free faces from their centroids (geometric
-// nested dissection, George 1973; Miller, Teng, Thurston, Vavasis 1998): the faces are split
-// at the median of the longest extent, the faces of the first half that touch the second
-// half form the separator, and each order is the two halves' orders followed by the
-// separator. For the mesh graphs here it is as sparse as graph partitioning at a fraction
-// of its cost, and CHOLMOD keeps it only when it beats AMD.
-class GeometricDissection {
-public:
-  GeometricDissection(const std::vector<Eigen::Vector3d>& points, const std::vector<Index>& neighbour_offsets,
-                      const std::vector<Index>& neighbours)
-      : points_(points), offsets_(neighbour_offsets), neighbours_(neighbours),
-        side_(points.size(), 0), stamp_(points.size(), 0) {}
-
-  std::vector<int> order() {
-    std::vector<Index> ids(points_.size());
-    for (Index i = 0; i < ids.size(); ++i) ids[i] = i;
-    result_.clear();
-    result_.reserve(ids.size());
-    dissect(ids);
-    return result_;
-  }
-
-private:
-  static constexpr std::size_t leaf_size = 16;
-
-  void dissect(std::vector<Index>& ids) {
-    if (ids.size() <= leaf_size) {
-      for (Index i : ids) result_.push_back(static_cast<int>(i));
-      return;
-    }
-    Eigen::Vector3d low = points_[ids[0]], high = low;
-    for (Index i : ids) {
-      low = low.cwiseMin(points_[i]);
-      high = high.cwiseMax(points_[i]);
-    }
-    int axis = 0;
-    (high - low).maxCoeff(&axis);
-    const std::size_t half = ids.size() / 2;
-    std::nth_element(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(half), ids.end(), [&](Index a, Index b) {
-      const double pa = points_[a][axis], pb = points_[b][axis];
-      return pa < pb || (pa == pb && a < b);
-    });
-    ++current_;
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      stamp_[ids[k]] = current_;
-      side_[ids[k]] = k < half ? 0 : 1;
-    }
-    std::vector<Index> first, second, separator;
-    for (std::size_t k = 0; k < half; ++k) {
-      const Index i = ids[k];
-      bool touches = false;
-      for (Index j = offsets_[i]; j < offsets_[i + 1] && !touches; ++j) {
-        const Index n = neighbours_[j];
-        touches = stamp_[n] == current_ && side_[n] == 1;
-      }
-      (touches ? separator : first).push_back(i);
-    }
-    second.assign(ids.begin() + static_cast<std::ptrdiff_t>(half), ids.end());
-    std::vector<Index>().swap(ids);
-    dissect(first);
-    dissect(second);
-    for (Index i : separator) result_.push_back(static_cast<int>(i));
-  }
-
-  const std::vector<Eigen::Vector3d>& points_;
-  const std::vector<Index>& offsets_;
-  const std::vector<Index>& neighbours_;
-  std::vector<std::uint8_t> side_;
-  std::vector<Index> stamp_;
-  Index current_ = 0;
-  std::vector<int> result_;
-};
-
-}  // namespace
-
-int CrossField::index_sum() const {
-  int sum = 0;
-  for (const Singularity& s : singularities) sum += s.index;
-  return sum;
-}
-
-double cross_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& normal) {
-  const Eigen::Vector3d pa = a - a.dot(normal) * normal;
-  const Eigen::Vector3d pb = b - b.dot(normal) * normal;
-  const double angle = std::atan2(normal.dot(pa.cross(pb)), pa.dot(pb));
-  return std::abs(wrap_quarter(angle));
-}
-
-Eigen::Vector3d closest_cross_direction(const Eigen::Vector3d& direction, const Eigen::Vector3d& normal,
-                                        const Eigen::Vector3d& target) {
-  const Eigen::Vector3d quarter_turn = normal.cross(direction);
-  const Eigen::Vector3d candidates[4] = {direction, quarter_turn, -direction, -quarter_turn};
-  int best = 0;
-  for (int d = 1; d < 4; ++d)
-    if (candidates[d].dot(target) > candidates[best].dot(target)) best = d;
-  return candidates[best];
-}
-
-CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& curvature, const FieldOptions& options) {
-  const std::size_t face_count = surface.num_faces();
-  const std::size_t vertex_count = surface.num_vertices();
-  if (curvature.face_anisotropy.size() != face_count)
-    throw fabcore::InputError("cross-field: the curvature has " + std::to_string(curvature.face_anisotropy.size()) +
-                              " faces but the surface has " + std::to_string(face_count));
-
-  std::vector<FaceFrame> frames(face_count);
-  std::vector<Eigen::Vector3d> centroids(face_count);
-  for (Index f = 0; f < face_count; ++f) {
+std::vector<FaceFrame> face_frames(const TriangleSurface& surface) {
+  std::vector<FaceFrame> frames(surface.num_faces());
+  for (Index f = 0; f < surface.num_faces(); ++f) {
     const auto& t = surface.triangles[f];
     frames[f].normal = surface.face_normal(f);
     frames[f].e1 = (surface.positions[t[1]] - surface.positions[t[0]]).normalized();
     frames[f].e2 = frames[f].normal.cross(frames[f].e1);
-    centroids[f] = surface.face_centroid(f);
+    frames[f].centroid = surface.face_centroid(f);
   }
-  // The alignment energy is weight / length^2 times the anisotropy-weighted area integral of
-  // |u - c|^2, while the Dirichlet energy is scale free: so the field trades curvature
-  // alignment for smoothness over distances of about `length`, whatever the resolution.
-  const double smoothing_length = options.smoothing_length * surface.bounding_box_diagonal();
-  const double alignment_scale = options.alignment_weight / std::max(smoothing_length * smoothing_length, 1e-300);
+  return frames;
+}
 
-  // Hard constraints: a boundary face follows its longest boundary edge.
-  std::vector<Complex> fixed_value(face_count, Complex(0.0, 0.0));
-  std::vector<std::uint8_t> fixed(face_count, 0);
-  if (options.align_boundary) {
-    std::vector<double> fixed_length(face_count, 0.0);
-    for (Index e = 0; e < surface.num_edges(); ++e) {
-      if (!surface.is_boundary_edge(e)) continue;
-      const Index f = surface.edge_faces[e][0];
-      const Eigen::Vector3d edge = surface.positions[surface.edge_vertices[e][1]] - surface.positions[surface.edge_vertices[e][0]];
-      if (edge.norm() <= fixed_length[f]) continue;
-      fixed_length[f] = edge.norm();
-      fixed[f] = 1;
-      fixed_value[f] = std::polar(1.0, 4.0 * frames[f].angle_of(edge));
-    }
+// Hard constraints: a boundary face follows its longest boundary edge.
+BoundaryConstraints boundary_constraints(const TriangleSurface& surface, const std::vector<FaceFrame>& frames,
+                                         const FieldOptions& options) {
+  const std::size_t face_count = surface.num_faces();
+  BoundaryConstraints constraints;
+  constraints.value.assign(face_count, Complex(0.0, 0.0));
+  constraints.fixed.assign(face_count, 0);
+  if (!options.align_boundary) return constraints;
+  std::vector<double> fixed_length(face_count, 0.0);
+  for (Index e = 0; e < surface.num_edges(); ++e) {
+    if (!surface.is_boundary_edge(e)) continue;
+    const Index f = surface.edge_faces[e][0];
+    const Eigen::Vector3d edge = surface.positions[surface.edge_vertices[e][1]] - surface.positions[surface.edge_vertices[e][0]];
+    if (edge.norm() <= fixed_length[f]) continue;
+    fixed_length[f] = edge.norm();
+    constraints.fixed[f] = 1;
+    constraints.value[f] = std::polar(1.0, 4.0 * frames[f].angle_of(edge));
   }
+  return constraints;
+}
 
-  std::vector<Index> unknown(face_count, invalid_index);
-  Index free_count = 0;
-  for (Index f = 0; f < face_count; ++f)
-    if (!fixed[f]) unknown[f] = free_count++;
-
-  // Hermitian system A u = b over the free faces: the real diagonal and, for each pair of
-  // neighbouring faces, the complex entry below the diagonal (column < row), in edge order;
-  // only the lower triangle, which is the part SparseCholesky reads.
-  struct Block {
-    Index column, row;
-    Complex value;
-  };
-  std::vector<double> diagonal(free_count, 0.0);
-  std::vector<Block> blocks;
-  blocks.reserve(surface.num_edges());
-  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(free_count));
-  auto add_rhs = [&](Index row, Complex value) { rhs(row) += value; };
-
+// The connection Dirichlet energy: weight * |u_f transport - u_g|^2 per interior edge,
+// with a fixed neighbour's share moved to the right-hand side.
+void add_smoothness(const TriangleSurface& surface, const std::vector<FaceFrame>& frames,
+                    const BoundaryConstraints& constraints, PowerSystem& system) {
+  const std::vector<std::uint8_t>& fixed = constraints.fixed;
+  const std::vector<Index>& unknown = system.unknown;
   for (Index e = 0; e < surface.num_edges(); ++e) {
     const Index f = surface.edge_faces[e][0];
     const Index g = surface.edge_faces[e][1];
     if (g == invalid_index) continue;
     const Eigen::Vector3d edge = surface.positions[surface.edge_vertices[e][1]] - surface.positions[surface.edge_vertices[e][0]];
-    const double distance = (centroids[f] - centroids[g]).norm();
+    const double distance = (frames[f].centroid - frames[g].centroid).norm();
     // Faces folded onto each other (centroids that nearly coincide) would get an unbounded
     // weight that swamps the rest of the system; a thousand times the edge's own weight
     // on a regular mesh is the most any pair gets.
     const double weight = edge.norm() / std::max({distance, 1e-3 * edge.norm(), 1e-300});
     // u_g ~ u_f * transport for a field that does not turn across the edge.
     const Complex transport = std::polar(1.0, 4.0 * (frames[g].angle_of(edge) - frames[f].angle_of(edge)));
-    // weight * |u_f transport - u_g|^2
-    if (!fixed[f]) diagonal[unknown[f]] += weight;
-    if (!fixed[g]) diagonal[unknown[g]] += weight;
+    if (!fixed[f]) system.diagonal[unknown[f]] += weight;
+    if (!fixed[g]) system.diagonal[unknown[g]] += weight;
     if (!fixed[f] && !fixed[g]) {
       // Row f, column g holds -weight conj(transport); row g, column f its conjugate.
       if (unknown[f] > unknown[g])
-        blocks.push_back({unknown[g], unknown[f], -weight * std::conj(transport)});
+        system.blocks.push_back({unknown[g], unknown[f], -weight * std::conj(transport)});
       else
-        blocks.push_back({unknown[f], unknown[g], -weight * transport});
+        system.blocks.push_back({unknown[f], unknown[g], -weight * transport});
     } else if (!fixed[g]) {
-      add_rhs(unknown[g], weight * fixed_value[f] * transport);
+      system.rhs(unknown[g]) += weight * constraints.value[f] * transport;
     } else if (!fixed[f]) {
-      add_rhs(unknown[f], weight * fixed_value[g] * std::conj(transport));
+      system.rhs(unknown[f]) += weight * constraints.value[g] * std::conj(transport);
     }
   }
-  for (Index f = 0; f < face_count; ++f) {
-    if (fixed[f]) continue;
+}
+
+// The soft alignment to the major principal direction, weighted by anisotropy and area.
+void add_alignment(const TriangleSurface& surface, const Curvature& curvature, const std::vector<FaceFrame>& frames,
+                   const BoundaryConstraints& constraints, const FieldOptions& options, PowerSystem& system) {
+  // The alignment energy is weight / length^2 times the anisotropy-weighted area integral of
+  // |u - c|^2, while the Dirichlet energy is scale free: so the field trades curvature
+  // alignment for smoothness over distances of about `length`, whatever the resolution.
+  const double smoothing_length = options.smoothing_length * surface.bounding_box_diagonal();
+  const double alignment_scale = options.alignment_weight / std::max(smoothing_length * smoothing_length, 1e-300);
+  for (Index f = 0; f < surface.num_faces(); ++f) {
+    if (constraints.fixed[f]) continue;
     const double anisotropy = curvature.face_anisotropy[f];
     const double weight = alignment_scale * anisotropy * surface.face_area(f);
     // A tiny pull towards zero keeps components without any constraint definite; it
     // scales |u|, never its angle.
-    diagonal[unknown[f]] += weight + 1e-9;
+    system.diagonal[system.unknown[f]] += weight + 1e-9;
     if (weight > 0.0) {
       const Complex target = std::polar(1.0, 4.0 * frames[f].angle_of(curvature.face_major_direction[f]));
-      add_rhs(unknown[f], weight * target);
+      system.rhs(system.unknown[f]) += weight * target;
     }
   }
+}
 
-  std::vector<Complex> power(face_count);
-  if (free_count > 0) {
-    const fabcore::ComplexSparseMatrix matrix = lower_hermitian_matrix(free_count, diagonal, blocks);
-    // The neighbours of each free face, for the elimination order.
-    std::vector<Index> neighbour_offsets(static_cast<std::size_t>(free_count) + 1, 0);
-    for (const Block& b : blocks) ++neighbour_offsets[b.column + 1], ++neighbour_offsets[b.row + 1];
-    for (Index i = 0; i < free_count; ++i) neighbour_offsets[i + 1] += neighbour_offsets[i];
-    std::vector<Index> neighbours(neighbour_offsets.back());
-    {
-      std::vector<Index> fill(neighbour_offsets.begin(), neighbour_offsets.end() - 1);
-      for (const Block& b : blocks) neighbours[fill[b.column]++] = b.row, neighbours[fill[b.row]++] = b.column;
-    }
-    std::vector<Eigen::Vector3d> free_centroids(free_count);
-    for (Index f = 0; f < face_count; ++f)
-      if (!fixed[f]) free_centroids[unknown[f]] = centroids[f];
-    const std::vector<int> ordering = GeometricDissection(free_centroids, neighbour_offsets, neighbours).order();
-    // CHOLMOD keeps this ordering only when its factor is sparser than AMD's.
-    fabcore::SparseCholesky solver;
-    try {
-      solver.analyse(matrix, ordering);
-      solver.factorise(matrix);
-    } catch (const fabcore::NumericalError& error) {
-      throw fabcore::NumericalError(std::string("cross-field: the smoothness system is not positive definite (") +
-                                    error.what() + ")");
-    }
-    const Eigen::VectorXcd solution = solver.solve(rhs);
-    if (!solution.allFinite()) throw fabcore::NumericalError("cross-field: the solve returned non-finite values");
-    for (Index f = 0; f < face_count; ++f)
-      if (!fixed[f]) power[f] = solution(unknown[f]);
+PowerSystem assemble_power_system(const TriangleSurface& surface, const Curvature& curvature,
+                                  const std::vector<FaceFrame>& frames, const BoundaryConstraints& constraints,
+                                  const FieldOptions& options) {
+  const std::size_t face_count = surface.num_faces();
+  PowerSystem system;
+  system.unknown.assign(face_count, invalid_index);
+  for (Index f = 0; f < face_count; ++f)
+    if (!constraints.fixed[f]) system.unknown[f] = system.free_count++;
+  system.diagonal.assign(system.free_count, 0.0);
+  system.blocks.reserve(surface.num_edges());
+  system.rhs = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(system.free_count));
+  add_smoothness(surface, frames, constraints, system);
+  add_alignment(surface, curvature, frames, constraints, options, system);
+  return system;
+}
+
+// The nested-dissection order of the free faces, from their centroids and the neighbours
+// the off-diagonal blocks join.
+std::vector<int> elimination_order(const PowerSystem& system, const std::vector<FaceFrame>& frames) {
+  const Index free_count = system.free_count;
+  std::vector<Index> neighbour_offsets(static_cast<std::size_t>(free_count) + 1, 0);
+  for (const Block& b : system.blocks) ++neighbour_offsets[b.column + 1], ++neighbour_offsets[b.row + 1];
+  for (Index i = 0; i < free_count; ++i) neighbour_offsets[i + 1] += neighbour_offsets[i];
+  std::vector<Index> neighbours(neighbour_offsets.back());
+  {
+    std::vector<Index> fill(neighbour_offsets.begin(), neighbour_offsets.end() - 1);
+    for (const Block& b : system.blocks) neighbours[fill[b.column]++] = b.row, neighbours[fill[b.row]++] = b.column;
   }
+  std::vector<Eigen::Vector3d> free_centroids(free_count);
+  for (Index f = 0; f < system.unknown.size(); ++f)
+    if (system.unknown[f] != invalid_index) free_centroids[system.unknown[f]] = frames[f].centroid;
+  return internal::nested_dissection_order(free_centroids, neighbour_offsets, neighbours);
+}
 
-  CrossField field;
-  field.face_direction.resize(face_count);
-  field.face_normal.resize(face_count);
-  field.face_fixed = fixed;
-  std::vector<double> theta(face_count);
-  for (Index f = 0; f < face_count; ++f) {
-    const Complex u = fixed[f] ? fixed_value[f] : power[f];
-    theta[f] = std::abs(u) > 0.0 ? std::arg(u) / 4.0 : 0.0;
-    field.face_direction[f] = std::cos(theta[f]) * frames[f].e1 + std::sin(theta[f]) * frames[f].e2;
-    field.face_normal[f] = frames[f].normal;
+// The fourth power of each face's direction: the solution on the free faces, the
+// constraint on the fixed ones.
+std::vector<Complex> solve_power_system(const PowerSystem& system, const std::vector<FaceFrame>& frames,
+                                        const BoundaryConstraints& constraints) {
+  std::vector<Complex> power = constraints.value;
+  if (system.free_count == 0) return power;
+  const fabcore::ComplexSparseMatrix matrix = lower_hermitian_matrix(system.free_count, system.diagonal, system.blocks);
+  const std::vector<int> ordering = elimination_order(system, frames);
+  // CHOLMOD keeps this ordering only when its factor is sparser than AMD's.
+  fabcore::SparseCholesky solver;
+  try {
+    solver.analyse(matrix, ordering);
+    solver.factorise(matrix);
+  } catch (const fabcore::NumericalError& error) {
+    throw fabcore::NumericalError(std::string("cross-field: the smoothness system is not positive definite (") +
+                                  error.what() + ")");
   }
+  const Eigen::VectorXcd solution = solver.solve(system.rhs);
+  if (!solution.allFinite()) throw fabcore::NumericalError("cross-field: the solve returned non-finite values");
+  for (Index f = 0; f < power.size(); ++f)
+    if (!constraints.fixed[f]) power[f] = solution(system.unknown[f]);
+  return power;
+}
 
-  // Vertex crosses: corner-angle weighted mean of the fourth powers of the incident faces.
+// Vertex crosses: corner-angle weighted mean of the fourth powers of the incident faces,
+// in the tangent plane of the vertex normal.
+void vertex_crosses(const TriangleSurface& surface, CrossField& field) {
+  const std::size_t vertex_count = surface.num_vertices();
   field.vertex_normal = vertex_normals(surface);
   field.vertex_direction.resize(vertex_count);
   for (Index v = 0; v < vertex_count; ++v) {
@@ -335,10 +276,14 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
     }
     field.vertex_direction[v] = direction;
   }
+}
 
-  // Index of each interior vertex: the turn of the field relative to the discrete
-  // Levi-Civita transport around its fan, plus the angle defect (the holonomy).
-  for (Index v = 0; v < vertex_count; ++v) {
+// Index of each interior vertex: the turn of the field relative to the discrete
+// Levi-Civita transport around its fan, plus the angle defect (the holonomy).
+std::vector<Singularity> singularities(const TriangleSurface& surface, const std::vector<FaceFrame>& frames,
+                                       const std::vector<double>& theta) {
+  std::vector<Singularity> found;
+  for (Index v = 0; v < surface.num_vertices(); ++v) {
     if (surface.vertex_on_boundary[v]) continue;
     const Index begin = surface.ring_offsets[v], end = surface.ring_offsets[v + 1];
     double turn = 0.0;
@@ -354,11 +299,67 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
       const Eigen::Vector3d w = surface.positions[surface.ring_vertices[next]] - surface.positions[v];
       angle_sum += std::atan2(edge.cross(w).norm(), edge.dot(w));
     }
-    const double defect = 2.0 * pi - angle_sum;
+    const double defect = 2.0 * fabcore::pi - angle_sum;
     const int index = static_cast<int>(std::lround((turn + defect) / quarter));
-    if (index != 0) field.singularities.push_back({v, index});
+    if (index != 0) found.push_back({v, index});
   }
+  return found;
+}
+
+// Face directions from their fourth powers, then the vertex crosses and the singularities.
+CrossField extract_cross_field(const TriangleSurface& surface, const std::vector<FaceFrame>& frames,
+                               const BoundaryConstraints& constraints, const std::vector<Complex>& power) {
+  const std::size_t face_count = surface.num_faces();
+  CrossField field;
+  field.face_direction.resize(face_count);
+  field.face_normal.resize(face_count);
+  field.face_fixed = constraints.fixed;
+  std::vector<double> theta(face_count);
+  for (Index f = 0; f < face_count; ++f) {
+    const Complex u = power[f];
+    theta[f] = std::abs(u) > 0.0 ? std::arg(u) / 4.0 : 0.0;
+    field.face_direction[f] = std::cos(theta[f]) * frames[f].e1 + std::sin(theta[f]) * frames[f].e2;
+    field.face_normal[f] = frames[f].normal;
+  }
+  vertex_crosses(surface, field);
+  field.singularities = singularities(surface, frames, theta);
   return field;
+}
+
+}  // namespace
+
+int CrossField::index_sum() const {
+  int sum = 0;
+  for (const Singularity& s : singularities) sum += s.index;
+  return sum;
+}
+
+double cross_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d pa = a - a.dot(normal) * normal;
+  const Eigen::Vector3d pb = b - b.dot(normal) * normal;
+  const double angle = std::atan2(normal.dot(pa.cross(pb)), pa.dot(pb));
+  return std::abs(wrap_quarter(angle));
+}
+
+Eigen::Vector3d closest_cross_direction(const Eigen::Vector3d& direction, const Eigen::Vector3d& normal,
+                                        const Eigen::Vector3d& target) {
+  const Eigen::Vector3d quarter_turn = normal.cross(direction);
+  const Eigen::Vector3d candidates[4] = {direction, quarter_turn, -direction, -quarter_turn};
+  int best = 0;
+  for (int d = 1; d < 4; ++d)
+    if (candidates[d].dot(target) > candidates[best].dot(target)) best = d;
+  return candidates[best];
+}
+
+CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& curvature, const FieldOptions& options) {
+  if (curvature.face_anisotropy.size() != surface.num_faces())
+    throw fabcore::InputError("cross-field: the curvature has " + std::to_string(curvature.face_anisotropy.size()) +
+                              " faces but the surface has " + std::to_string(surface.num_faces()));
+  const std::vector<FaceFrame> frames = face_frames(surface);
+  const BoundaryConstraints constraints = boundary_constraints(surface, frames, options);
+  const PowerSystem system = assemble_power_system(surface, curvature, frames, constraints, options);
+  const std::vector<Complex> power = solve_power_system(system, frames, constraints);
+  return extract_cross_field(surface, frames, constraints, power);
 }
 
 }  // namespace devfab
