@@ -1,0 +1,254 @@
+// The devfab command (see command.h): arguments read by fabcore::CommandLine, the stages
+// called in pipeline order, the four outputs written atomically once all are built.
+#include "devfab/command.h"
+
+#include "devfab/field.h"
+#include "devfab/output.h"
+#include "devfab/paths.h"
+#include "devfab/prepare.h"
+#include "devfab/procedural.h"
+#include "devfab/version.h"
+
+#include "fabcore/command_line.h"
+#include "fabcore/error.h"
+#include "fabcore/mesh_io.h"
+#include "fabcore/stage_timer.h"
+
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace devfab {
+namespace {
+
+const char* const help = "see devfab --help";
+
+// printf formatting, so that the report keeps its number formats exactly.
+[[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
+  std::va_list arguments;
+  va_start(arguments, pattern);
+  std::va_list measure;
+  va_copy(measure, arguments);
+  const int length = std::vsnprintf(nullptr, 0, pattern, measure);
+  va_end(measure);
+  std::string text(static_cast<std::size_t>(length > 0 ? length : 0), '\0');
+  std::vsnprintf(text.data(), text.size() + 1, pattern, arguments);
+  va_end(arguments);
+  return text;
+}
+
+struct FieldArguments {
+  std::string mesh;
+  std::string out;
+  std::size_t paths = 200;
+  bool bench = false;
+  bool quiet = false;
+  std::vector<std::size_t> sizes{10000, 50000, 200000};
+  PrepareOptions prepare;
+  FieldOptions field;
+};
+
+FieldArguments parse_field(const std::vector<std::string>& arguments) {
+  FieldArguments parsed;
+  bool paths_given = false;
+  fabcore::CommandLine line(arguments, help, 1);
+  while (line.next()) {
+    if (line.is("--out")) {
+      parsed.out = line.value();
+    } else if (line.is("--paths")) {
+      const double count = line.number();
+      if (count < 0) line.fail("--paths must be >= 0");
+      parsed.paths = static_cast<std::size_t>(count);
+      paths_given = true;
+    } else if (line.is("--alignment")) {
+      parsed.field.alignment_weight = line.number();
+      if (parsed.field.alignment_weight < 0) line.fail("--alignment must be >= 0");
+    } else if (line.is("--smoothing-length")) {
+      parsed.field.smoothing_length = line.number();
+      if (!(parsed.field.smoothing_length > 0)) line.fail("--smoothing-length must be > 0");
+    } else if (line.is("--target-edge")) {
+      parsed.prepare.target_edge_fraction = line.number();
+      if (!(parsed.prepare.target_edge_fraction > 0)) line.fail("--target-edge must be > 0");
+    } else if (line.is("--remesh")) {
+      parsed.prepare.force_remesh = true;
+    } else if (line.is("--no-remesh")) {
+      parsed.prepare.allow_remesh = false;
+    } else if (line.is("--quiet")) {
+      parsed.quiet = true;
+    } else if (line.is("--bench")) {
+      parsed.bench = true;
+    } else if (line.is("--sizes")) {
+      parsed.sizes.clear();
+      for (double size : line.numbers()) {
+        if (size < 100) line.fail("--sizes entries must be >= 100");
+        parsed.sizes.push_back(static_cast<std::size_t>(size));
+      }
+    } else if (line.is_option()) {
+      line.unknown_option("devfab field");
+    } else if (parsed.mesh.empty()) {
+      parsed.mesh = line.current();
+    } else {
+      line.fail("more than one mesh given: " + line.current());
+    }
+  }
+  if (parsed.bench) {
+    if (!paths_given) parsed.paths = 1000;
+    return parsed;
+  }
+  if (parsed.mesh.empty()) line.fail("devfab field needs a MESH");
+  if (parsed.out.empty()) line.fail("devfab field needs --out DIR");
+  return parsed;
+}
+
+void write_outputs(const std::string& folder, const std::string& field_text, const std::string& singularity_text,
+                   const std::string& paths_text, const std::string& picture) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw fabcore::InputError(folder + ": cannot create the output folder (" + error.message() + ")");
+  const std::filesystem::path out(folder);
+  fabcore::write_file_atomic((out / "cross_field.csv").string(), field_text);
+  fabcore::write_file_atomic((out / "singularities.csv").string(), singularity_text);
+  fabcore::write_file_atomic((out / "paths.obj").string(), paths_text);
+  fabcore::write_file_atomic((out / "field.svg").string(), picture);
+}
+
+int run_field(const FieldArguments& arguments, std::ostream& out) {
+  const fabcore::MeshData data = fabcore::read_mesh(arguments.mesh);
+  PrepareReport report;
+  const TriangleSurface surface = prepare_surface(data, arguments.mesh, arguments.prepare, &report);
+  const Curvature curvature = compute_curvature(surface);
+  const CrossField field = compute_cross_field(surface, curvature, arguments.field);
+  const FieldGraph graph(surface, field);
+  const double limit = 4.0 * surface.bounding_box_diagonal();
+  const std::vector<TracedPath> kept = select_compatible_paths(trace_candidates(graph, arguments.paths, limit));
+  const SurfaceProjector projector(surface);
+  const std::vector<Polyline> polylines = smooth_paths(surface, projector, kept);
+
+  // Everything is built before the first file is written.
+  write_outputs(arguments.out, cross_field_csv(surface, curvature, field), singularities_csv(surface, field),
+                polylines_obj(polylines), field_svg(surface, field, polylines));
+  if (!arguments.quiet) {
+    out << arguments.mesh << ": " << report.summary() << "\n";
+    out << "prepared " << surface.num_vertices() << " vertices, " << surface.num_faces()
+        << " faces, Euler characteristic " << surface.euler_characteristic() << "; curvature radius "
+        << format("%.4g", curvature.radius);
+    if (curvature.unfitted_vertices > 0)
+      out << " (" << curvature.unfitted_vertices << " vertices in tiny components left flat)";
+    out << "\n";
+    out << field.singularities.size() << " singularities, index sum " << field.index_sum() << " quarters; "
+        << kept.size() << " paths kept of " << arguments.paths << " requested\n";
+    out << "wrote " << arguments.out << "/{cross_field.csv,singularities.csv,paths.obj,field.svg}\n";
+  }
+  return 0;
+}
+
+// The result of `stage`, with the seconds it took added to `seconds`.
+template <class Stage>
+auto timed(double& seconds, Stage stage) {
+  const fabcore::StageTimer timer(seconds);
+  return stage();
+}
+
+int run_bench(const FieldArguments& arguments, std::ostream& out) {
+  out << format("%10s %10s %10s %10s %10s %10s %10s %8s %10s\n", "faces", "prepare_s", "curvature_s", "field_s",
+                "graph_s", "trace_s", "smooth_s", "paths", "f+g+t+s_s");
+  for (std::size_t size : arguments.sizes) {
+    const fabcore::MeshData data = make_torus_with_faces(size);
+    PrepareOptions options = arguments.prepare;
+    options.allow_remesh = false;
+    double prepare_seconds = 0.0, curvature_seconds = 0.0, field_seconds = 0.0;
+    double graph_seconds = 0.0, trace_seconds = 0.0, smooth_seconds = 0.0;
+    const TriangleSurface surface = timed(prepare_seconds, [&] { return prepare_surface(data, "torus", options); });
+    const Curvature curvature = timed(curvature_seconds, [&] { return compute_curvature(surface); });
+    const CrossField field =
+        timed(field_seconds, [&] { return compute_cross_field(surface, curvature, arguments.field); });
+    const FieldGraph graph = timed(graph_seconds, [&] { return FieldGraph(surface, field); });
+    const std::vector<TracedPath> paths = timed(trace_seconds, [&] {
+      return trace_candidates(graph, arguments.paths, 4.0 * surface.bounding_box_diagonal());
+    });
+    const SurfaceProjector projector = timed(smooth_seconds, [&] { return SurfaceProjector(surface); });
+    timed(smooth_seconds, [&] { return smooth_paths(surface, projector, paths); });
+    out << format("%10zu %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %8zu %10.3f\n", surface.num_faces(),
+                  prepare_seconds, curvature_seconds, field_seconds, graph_seconds, trace_seconds, smooth_seconds,
+                  paths.size(), field_seconds + graph_seconds + trace_seconds + smooth_seconds);
+    out.flush();
+  }
+  return 0;
+}
+
+int run_generate(const std::vector<std::string>& arguments) {
+  fabcore::CommandLine line(arguments, help, 1);
+  std::vector<std::string> operands;
+  while (line.next()) {
+    if (line.is_option()) line.unknown_option("devfab generate");
+    operands.push_back(line.current());
+  }
+  if (operands.size() != 2) line.fail("devfab generate needs SHAPE and FILE");
+  const std::string& shape = operands[0];
+  fabcore::MeshData mesh;
+  if (shape == "cylinder") mesh = make_cylinder(1.0, 3.0, 48, 28);
+  else if (shape == "cone") mesh = make_cone(1.5, 0.5, 3.0, 48, 30);
+  else if (shape == "torus") mesh = make_torus(3.0, 1.0, 96, 32);
+  else if (shape == "disk") mesh = make_disk(1.0, 20);
+  else if (shape == "ellipsoid") mesh = make_ellipsoid(1.5, 1.0, 0.7, 4);
+  else line.fail("unknown shape '" + shape + "' (cylinder, cone, torus, disk, ellipsoid)");
+  fabcore::write_mesh(operands[1], mesh);
+  return 0;
+}
+
+}  // namespace
+
+std::string usage() {
+  return "usage:\n"
+         "  devfab field MESH --out DIR [options]   cross-field, singularities and traced paths of MESH\n"
+         "      (.obj, .off or .ply) written to DIR/cross_field.csv, singularities.csv, paths.obj, field.svg\n"
+         "      --paths N           candidate paths to trace (default 200; paths.obj keeps those that do\n"
+         "                          not cross an earlier one tangentially)\n"
+         "      --alignment W       weight of the curvature alignment (default 1)\n"
+         "      --smoothing-length F  distance over which the field trades curvature alignment for\n"
+         "                          smoothness, as a fraction of the bounding-box diagonal (0.05)\n"
+         "      --target-edge F     remeshing edge length as a fraction of the bounding-box diagonal (0.01)\n"
+         "      --remesh / --no-remesh   force or forbid isotropic remeshing (default: when triangles are poor)\n"
+         "      --quiet             no report on standard output\n"
+         "  devfab field --bench [--sizes N,N,...] [--paths N]\n"
+         "      seconds of each stage on generated tori (default 10000,50000,200000 faces, 1000 paths),\n"
+         "      and the sum of the field, graph, tracing and smoothing stages\n"
+         "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid\n"
+         "  devfab --help | --version\n"
+         "exit status: 0 success, 2 bad input or arguments, 3 numerical failure\n";
+}
+
+int devfab_main(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
+  try {
+    if (arguments.empty()) {
+      err << usage();
+      return 2;
+    }
+    const std::string& command = arguments.front();
+    if (command == "--help" || command == "-h" || command == "help") {
+      out << usage();
+      return 0;
+    }
+    if (command == "--version") {
+      out << "devfab " << version() << "\n";
+      return 0;
+    }
+    if (command == "field") {
+      const FieldArguments parsed = parse_field(arguments);
+      return parsed.bench ? run_bench(parsed, out) : run_field(parsed, out);
+    }
+    if (command == "generate") return run_generate(arguments);
+    fabcore::CommandLine(arguments, help).fail("unknown command '" + command + "'");
+  } catch (const fabcore::Error& error) {
+    err << "devfab: " << error.what() << "\n";
+    return fabcore::exit_status(error);
+  } catch (const std::exception& error) {
+    err << "devfab: unexpected failure: " << error.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace devfab
