@@ -1,6 +1,7 @@
 // Procedural surfaces (see procedural.h).
 #include "devfab/procedural.h"
 
+#include "fabcore/constants.h"
 #include "fabcore/error.h"
 
 #include <cmath>
@@ -10,13 +11,16 @@
 namespace devfab {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 using fabcore::Index;
+using fabcore::pi;
+
+// Whether the last row of offset rows joins back to the first (a tube closed around).
+enum class Rows { open, closed };
 
 // Rows of `around` vertices, row j turned by half a step when j is odd, joined into
-// triangles; `closed_rows` joins the last row back to the first (needs an even row count).
-void add_offset_rows(fabcore::MeshData& mesh, Index first, int around, int rows, bool closed_rows) {
-  const int row_pairs = closed_rows ? rows : rows - 1;
+// triangles; Rows::closed joins the last row back to the first (needs an even row count).
+void add_offset_rows(fabcore::MeshData& mesh, Index first, int around, int rows, Rows closure) {
+  const int row_pairs = closure == Rows::closed ? rows : rows - 1;
   auto id = [&](int row, int i) {
     return first + static_cast<Index>(((row % rows) * around) + ((i % around) + around) % around);
   };
@@ -52,7 +56,7 @@ fabcore::MeshData make_cone(double bottom_radius, double top_radius, double heig
       mesh.positions.emplace_back(radius * std::cos(angle), radius * std::sin(angle), t * height);
     }
   }
-  add_offset_rows(mesh, 0, around, rings, false);
+  add_offset_rows(mesh, 0, around, rings, Rows::open);
   return mesh;
 }
 
@@ -73,7 +77,7 @@ fabcore::MeshData make_torus(double major, double minor, int around_major, int a
       mesh.positions.emplace_back(ring * std::cos(phi), ring * std::sin(phi), minor * std::sin(psi));
     }
   }
-  add_offset_rows(mesh, 0, around_major, around_minor, true);
+  add_offset_rows(mesh, 0, around_major, around_minor, Rows::closed);
   return mesh;
 }
 

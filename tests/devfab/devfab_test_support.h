@@ -6,14 +6,14 @@
 #include "devfab/prepare.h"
 #include "devfab/procedural.h"
 
+#include "fabcore/constants.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace devfab_test {
-
-constexpr double pi = 3.14159265358979323846;
 
 struct Pipeline {
   devfab::TriangleSurface surface;

@@ -4,6 +4,7 @@
 // the remeshing headers.
 #include "devfab/prepare.h"
 
+#include "fabcore/constants.h"
 #include "fabcore/error.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -36,15 +37,13 @@ using FaceHandle = Mesh::Face_index;
 using HalfedgeHandle = Mesh::Halfedge_index;
 using EdgeHandle = Mesh::Edge_index;
 
-constexpr double pi = 3.14159265358979323846;
-
 [[noreturn]] void refuse(const std::string& source, const std::string& defect) {
   throw fabcore::InputError(source + ": " + defect);
 }
 
 double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const Eigen::Vector3d corners[3] = {a, b, c};
-  double smallest = pi;
+  double smallest = fabcore::pi;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d u = corners[(i + 1) % 3] - corners[i];
     const Eigen::Vector3d v = corners[(i + 2) % 3] - corners[i];
@@ -268,8 +267,8 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
     HalfedgeHandle h = mesh.halfedge(f);
     const double angle = smallest_angle(to_eigen(mesh.point(mesh.source(h))), to_eigen(mesh.point(mesh.target(h))),
                                         to_eigen(mesh.point(mesh.target(mesh.next(h)))));
-    if (angle < options.poor_angle_degrees * pi / 180.0) ++report.poor_triangles;
-    if (angle < options.needle_angle_degrees * pi / 180.0) ++needles;
+    if (angle < options.poor_angle_degrees * fabcore::pi / 180.0) ++report.poor_triangles;
+    if (angle < options.needle_angle_degrees * fabcore::pi / 180.0) ++needles;
   }
   const bool coarse = mesh.number_of_faces() < options.minimum_faces;
   if (coarse && options.allow_remesh)

@@ -7,7 +7,7 @@
 
 namespace {
 
-using devfab_test::pi;
+using fabcore::pi;
 
 // Fraction of faces whose field lies within `degrees` of the analytic principal
 // frame given by `axis_direction(centroid, normal)`.
@@ -125,7 +125,7 @@ TEST(DevfabCrossField, EachComponentGetsItsOwnField) {
     if (p.surface.face_centroid(f).x() < 3.0) continue;
     ++cylinder_faces;
     if (devfab::cross_angle(p.field.face_direction[f], Eigen::Vector3d::UnitZ(), p.field.face_normal[f]) <
-        3.0 * devfab_test::pi / 180.0)
+        3.0 * fabcore::pi / 180.0)
       ++aligned;
   }
   EXPECT_EQ(cylinder_faces, cylinder.num_faces());

@@ -21,7 +21,7 @@ TEST(DevfabCurvature, CylinderHasOneCurvatureAroundTheAxis) {
   for (devfab::Index f = 0; f < s.num_faces(); ++f) {
     EXPECT_NEAR(c.face_major_curvature[f], 1.0 / radius, 0.02 / radius) << "face " << f;
     EXPECT_NEAR(c.face_minor_curvature[f], 0.0, 0.02 / radius) << "face " << f;
-    EXPECT_LT(std::abs(c.face_major_direction[f].z()), std::sin(2.0 * devfab_test::pi / 180.0)) << "face " << f;
+    EXPECT_LT(std::abs(c.face_major_direction[f].z()), std::sin(2.0 * fabcore::pi / 180.0)) << "face " << f;
     EXPECT_GT(c.face_anisotropy[f], 0.97);
   }
 }

@@ -8,7 +8,7 @@
 
 namespace {
 
-using devfab_test::pi;
+using fabcore::pi;
 
 constexpr int around = 40;
 constexpr int rings = 24;

@@ -159,7 +159,7 @@ TEST(DevfabPrepare, RemeshesNeedlesKeepingTheBoundary) {
     for (int i = 0; i < 3; ++i) {
       const Eigen::Vector3d u = s.positions[t[(i + 1) % 3]] - s.positions[t[i]];
       const Eigen::Vector3d v = s.positions[t[(i + 2) % 3]] - s.positions[t[i]];
-      if (std::atan2(u.cross(v).norm(), u.dot(v)) < 20.0 * devfab_test::pi / 180.0) {
+      if (std::atan2(u.cross(v).norm(), u.dot(v)) < 20.0 * fabcore::pi / 180.0) {
         ++poor;
         break;
       }
