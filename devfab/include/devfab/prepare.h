@@ -2,8 +2,14 @@
 // manifold, well-shaped triangle surface, repairing what can be repaired and refusing the
 // rest with an InputError that names the defect. The result is plain index arrays with the
 // connectivity the later stages need (edges, their faces, ordered vertex fans).
+//
+// TriangleSurface is the flat (index-array) view of a triangle fabcore::HalfedgeMesh, the
+// one mesh type of the toolkit: to_triangle_surface and to_halfedge_mesh convert between
+// them, so a mesh built or checked with core's tools passes through devfab's stages and
+// back without a detour through polygon data.
 #pragma once
 
+#include "fabcore/halfedge_mesh.h"
 #include "fabcore/mesh_data.h"
 
 #include <Eigen/Core>
@@ -18,7 +24,9 @@ namespace devfab {
 using fabcore::Index;
 using fabcore::invalid_index;
 
-// A manifold triangle surface (with or without boundary), compact indices, no garbage.
+// A manifold triangle surface (with or without boundary), compact indices, no garbage, no
+// isolated vertices. The arrays spell out what a HalfedgeMesh navigates to, laid out for
+// the stages' loops over edges and fans.
 struct TriangleSurface {
   std::vector<Eigen::Vector3d> positions;
   std::vector<std::array<Index, 3>> triangles;  // counter-clockwise seen from outside
@@ -93,7 +101,19 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
                                 const PrepareOptions& options = {},
                                 PrepareReport* report = nullptr);
 
-// Back to plain mesh data (for writing or for core's tools).
+// Back to plain mesh data (for writing).
 fabcore::MeshData to_mesh_data(const TriangleSurface& surface);
+
+// The flat view of a triangle half-edge mesh, as it is: no repair, no remeshing (for
+// polygon data that still needs them, prepare_surface). Vertices, faces and their corner
+// order are kept; edge e is the mesh's edge e. Throws fabcore::InputError naming the first
+// face that is not a triangle, or the first vertex in no face.
+TriangleSurface to_triangle_surface(const fabcore::HalfedgeMesh& mesh);
+
+// The half-edge mesh of the surface, with the same vertices and faces in the same order
+// (face f leaves triangles[f][0]). Throws fabcore::InputError where HalfedgeMesh refuses the
+// triangles, e.g. a face of (near) zero area, which preparation does not remove unless it is
+// exactly degenerate.
+fabcore::HalfedgeMesh to_halfedge_mesh(const TriangleSurface& surface);
 
 }  // namespace devfab

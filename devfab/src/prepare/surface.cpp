@@ -1,4 +1,4 @@
-// Measures and conversions of the prepared triangle surface.
+// Measures of the prepared triangle surface.
 #include "devfab/prepare.h"
 
 #include <algorithm>
@@ -42,13 +42,6 @@ Eigen::Vector3d TriangleSurface::face_centroid(Index f) const {
 
 long TriangleSurface::euler_characteristic() const {
   return static_cast<long>(num_vertices()) - static_cast<long>(num_edges()) + static_cast<long>(num_faces());
-}
-
-fabcore::MeshData to_mesh_data(const TriangleSurface& surface) {
-  fabcore::MeshData data;
-  data.positions = surface.positions;
-  for (const auto& t : surface.triangles) data.add_face({t[0], t[1], t[2]});
-  return data;
 }
 
 }  // namespace devfab
