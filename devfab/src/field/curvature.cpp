@@ -78,29 +78,12 @@ void gather_neighbourhood(const TriangleSurface& surface, Index center, double r
   candidates.resize(keep);
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3d> vertex_normals(const TriangleSurface& surface) {
-  std::vector<Eigen::Vector3d> normals(surface.num_vertices(), Eigen::Vector3d::Zero());
-  for (Index f = 0; f < surface.num_faces(); ++f) {
-    const auto& t = surface.triangles[f];
-    const Eigen::Vector3d weighted =
-        (surface.positions[t[1]] - surface.positions[t[0]]).cross(surface.positions[t[2]] - surface.positions[t[0]]);
-    for (Index v : t) normals[v] += weighted;
-  }
-  for (auto& n : normals) {
-    const double length = n.norm();
-    n = length > 0.0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::UnitZ();
-  }
-  return normals;
-}
-
-Curvature compute_curvature(const TriangleSurface& surface, const CurvatureOptions& options) {
+// Per vertex: the jet fit over its neighbourhood, the principal curvatures ordered by
+// magnitude. Fills result's vertex arrays and returns the minor directions, which the face
+// tensors need.
+std::vector<Eigen::Vector3d> fit_vertex_curvatures(const TriangleSurface& surface, const CurvatureOptions& options,
+                                                   Curvature& result) {
   const std::size_t vertex_count = surface.num_vertices();
-  const std::size_t face_count = surface.num_faces();
-  Curvature result;
-  result.radius = options.radius_factor * surface.mean_edge_length();
-  result.vertex_normal = vertex_normals(surface);
   result.vertex_major_direction.assign(vertex_count, Eigen::Vector3d::Zero());
   result.vertex_major_curvature.assign(vertex_count, 0.0);
   result.vertex_minor_curvature.assign(vertex_count, 0.0);
@@ -161,7 +144,14 @@ Curvature compute_curvature(const TriangleSurface& surface, const CurvatureOptio
     }
   }
   for (std::uint8_t u : unfitted) result.unfitted_vertices += u;
+  return minor_direction;
+}
 
+// Per face: the mean of its corners' curvature tensors, diagonalised in the face plane,
+// and the anisotropy, zero where the surface is flat at the scale of the bounding box.
+void average_face_curvatures(const TriangleSurface& surface, const CurvatureOptions& options,
+                             const std::vector<Eigen::Vector3d>& minor_direction, Curvature& result) {
+  const std::size_t face_count = surface.num_faces();
   const double flat = options.flat_threshold / std::max(surface.bounding_box_diagonal(), 1e-300);
   result.face_major_direction.resize(face_count);
   result.face_minor_direction.resize(face_count);
@@ -197,6 +187,31 @@ Curvature compute_curvature(const TriangleSurface& surface, const CurvatureOptio
     result.face_minor_curvature[f] = k_minor;
     result.face_anisotropy[f] = std::abs(k_major) > flat ? 1.0 - std::abs(k_minor) / std::abs(k_major) : 0.0;
   }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> vertex_normals(const TriangleSurface& surface) {
+  std::vector<Eigen::Vector3d> normals(surface.num_vertices(), Eigen::Vector3d::Zero());
+  for (Index f = 0; f < surface.num_faces(); ++f) {
+    const auto& t = surface.triangles[f];
+    const Eigen::Vector3d weighted =
+        (surface.positions[t[1]] - surface.positions[t[0]]).cross(surface.positions[t[2]] - surface.positions[t[0]]);
+    for (Index v : t) normals[v] += weighted;
+  }
+  for (auto& n : normals) {
+    const double length = n.norm();
+    n = length > 0.0 ? Eigen::Vector3d(n / length) : Eigen::Vector3d::UnitZ();
+  }
+  return normals;
+}
+
+Curvature compute_curvature(const TriangleSurface& surface, const CurvatureOptions& options) {
+  Curvature result;
+  result.radius = options.radius_factor * surface.mean_edge_length();
+  result.vertex_normal = vertex_normals(surface);
+  const std::vector<Eigen::Vector3d> minor_direction = fit_vertex_curvatures(surface, options, result);
+  average_face_curvatures(surface, options, minor_direction, result);
   return result;
 }
 

@@ -114,26 +114,11 @@ TriangleSurface export_surface(const Mesh& mesh) {
   return surface;
 }
 
-}  // namespace
+using Triangle = std::array<std::size_t, 3>;
 
-std::string PrepareReport::summary() const {
-  std::ostringstream out;
-  out << "input " << input_vertices << " vertices, " << input_faces << " faces; " << components
-      << (components == 1 ? " component" : " components") << "; " << poor_triangles
-      << " poor triangles";
-  if (remeshed) out << "; remeshed with target edge length " << target_edge_length;
-  for (const std::string& repair : repairs) out << "; " << repair;
-  return out.str();
-}
-
-TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string& source,
-                                const PrepareOptions& options, PrepareReport* report_out) {
-  PrepareReport report;
-  report.input_vertices = data.num_vertices();
-  report.input_faces = data.num_faces();
+void refuse_unusable_coordinates(const fabcore::MeshData& data, const std::string& source) {
   if (data.num_faces() == 0 || data.positions.empty())
     refuse(source, "the mesh is empty (no faces); give a triangle or polygon mesh");
-
   for (std::size_t v = 0; v < data.positions.size(); ++v) {
     if (!data.positions[v].allFinite()) {
       std::ostringstream out;
@@ -141,9 +126,12 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
       refuse(source, out.str());
     }
   }
+}
 
-  // The soup, triangulated by fans; faces with a repeated vertex are degenerate.
-  std::vector<std::array<std::size_t, 3>> triangles;
+// The soup, triangulated by fans; faces with a repeated vertex are degenerate.
+std::vector<Triangle> triangulate_polygons(const fabcore::MeshData& data, const std::string& source,
+                                           PrepareReport& report) {
+  std::vector<Triangle> triangles;
   std::size_t fanned = 0;
   std::size_t repeated_vertex_faces = 0;
   for (std::size_t f = 0; f < data.num_faces(); ++f) {
@@ -170,50 +158,59 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
   if (fanned > 0) report.repairs.push_back("triangulated " + std::to_string(fanned) + " polygons");
   if (repeated_vertex_faces > 0)
     report.repairs.push_back("removed " + std::to_string(repeated_vertex_faces) + " faces with a repeated vertex");
+  return triangles;
+}
 
-  // Duplicate faces (same vertex set) are dropped; an edge shared by more than two of the
-  // remaining faces cannot be repaired without guessing which sheet is meant.
-  {
-    std::map<std::array<std::size_t, 3>, std::size_t> seen;
-    std::vector<std::array<std::size_t, 3>> unique;
-    for (const auto& t : triangles) {
-      std::array<std::size_t, 3> key = t;
-      std::sort(key.begin(), key.end());
-      if (seen.emplace(key, unique.size()).second) unique.push_back(t);
-    }
-    if (unique.size() != triangles.size())
-      report.repairs.push_back("removed " + std::to_string(triangles.size() - unique.size()) + " duplicate faces");
-    triangles.swap(unique);
-    std::map<std::pair<std::size_t, std::size_t>, int> edge_use;
-    for (const auto& t : triangles)
-      for (int i = 0; i < 3; ++i) {
-        const std::size_t a = t[i], b = t[(i + 1) % 3];
-        ++edge_use[{std::min(a, b), std::max(a, b)}];
-      }
-    std::size_t non_manifold = 0;
-    std::pair<std::size_t, std::size_t> first{0, 0};
-    int first_count = 0;
-    for (const auto& [edge, count] : edge_use)
-      if (count > 2) {
-        if (non_manifold == 0) {
-          first = edge;
-          first_count = count;
-        }
-        ++non_manifold;
-      }
-    if (non_manifold > 0) {
-      std::ostringstream out;
-      out << non_manifold << " non-manifold edge(s): the edge between vertices (counted from 0) " << first.first << " and "
-          << first.second << " is shared by " << first_count
-          << " faces; split the surface so every edge has at most two faces";
-      refuse(source, out.str());
-    }
+// Duplicate faces (same vertex set) are dropped, the first of each kept.
+void remove_duplicate_faces(std::vector<Triangle>& triangles, PrepareReport& report) {
+  std::map<Triangle, std::size_t> seen;
+  std::vector<Triangle> unique;
+  for (const auto& t : triangles) {
+    Triangle key = t;
+    std::sort(key.begin(), key.end());
+    if (seen.emplace(key, unique.size()).second) unique.push_back(t);
   }
-  if (triangles.empty()) refuse(source, "the mesh has no non-degenerate faces");
+  if (unique.size() != triangles.size())
+    report.repairs.push_back("removed " + std::to_string(triangles.size() - unique.size()) + " duplicate faces");
+  triangles.swap(unique);
+}
 
+// An edge shared by more than two faces cannot be repaired without guessing which sheet is
+// meant.
+void refuse_non_manifold_edges(const std::vector<Triangle>& triangles, const std::string& source) {
+  std::map<std::pair<std::size_t, std::size_t>, int> edge_use;
+  for (const auto& t : triangles)
+    for (int i = 0; i < 3; ++i) {
+      const std::size_t a = t[i], b = t[(i + 1) % 3];
+      ++edge_use[{std::min(a, b), std::max(a, b)}];
+    }
+  std::size_t non_manifold = 0;
+  std::pair<std::size_t, std::size_t> first{0, 0};
+  int first_count = 0;
+  for (const auto& [edge, count] : edge_use)
+    if (count > 2) {
+      if (non_manifold == 0) {
+        first = edge;
+        first_count = count;
+      }
+      ++non_manifold;
+    }
+  if (non_manifold > 0) {
+    std::ostringstream out;
+    out << non_manifold << " non-manifold edge(s): the edge between vertices (counted from 0) " << first.first << " and "
+        << first.second << " is shared by " << first_count
+        << " faces; split the surface so every edge has at most two faces";
+    refuse(source, out.str());
+  }
+}
+
+// CGAL's soup repair and orientation, the conversion to a Surface_mesh, and the removal of
+// what is left degenerate.
+Mesh repaired_mesh(const std::vector<Eigen::Vector3d>& positions, const std::vector<Triangle>& triangles,
+                   const std::string& source, PrepareReport& report) {
   std::vector<Point> points;
-  points.reserve(data.positions.size());
-  for (const auto& p : data.positions) points.emplace_back(p.x(), p.y(), p.z());
+  points.reserve(positions.size());
+  for (const auto& p : positions) points.emplace_back(p.x(), p.y(), p.z());
   std::vector<std::vector<std::size_t>> polygons;
   polygons.reserve(triangles.size());
   for (const auto& t : triangles) polygons.push_back({t[0], t[1], t[2]});
@@ -250,18 +247,19 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
                              " degenerate (zero-area) faces");
   if (mesh.is_empty() || mesh.number_of_faces() == 0)
     refuse(source, "the mesh has no faces left after removing degenerate ones");
+  return mesh;
+}
 
-  {
-    auto component = mesh.add_property_map<FaceHandle, std::size_t>("f:devfab_component", 0).first;
-    report.components = PMP::connected_components(mesh, component);
-    mesh.remove_property_map(component);
-  }
-  if (report.components > 1 && !options.allow_components) {
-    refuse(source, "the mesh has " + std::to_string(report.components) +
-                       " connected components; give one component per file");
-  }
+std::size_t count_components(Mesh& mesh) {
+  auto component = mesh.add_property_map<FaceHandle, std::size_t>("f:devfab_component", 0).first;
+  const std::size_t count = PMP::connected_components(mesh, component);
+  mesh.remove_property_map(component);
+  return count;
+}
 
-  // Triangle quality decides whether to remesh.
+// Triangle quality decides whether to remesh: isotropically to the target edge length,
+// boundaries kept; needles that may not be remeshed are refused.
+void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions& options, PrepareReport& report) {
   std::size_t needles = 0;
   for (FaceHandle f : mesh.faces()) {
     HalfedgeHandle h = mesh.halfedge(f);
@@ -310,6 +308,37 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
                        std::to_string(options.needle_angle_degrees) +
                        " degrees and remeshing is disabled; allow remeshing or fix the mesh");
   }
+}
+
+}  // namespace
+
+std::string PrepareReport::summary() const {
+  std::ostringstream out;
+  out << "input " << input_vertices << " vertices, " << input_faces << " faces; " << components
+      << (components == 1 ? " component" : " components") << "; " << poor_triangles
+      << " poor triangles";
+  if (remeshed) out << "; remeshed with target edge length " << target_edge_length;
+  for (const std::string& repair : repairs) out << "; " << repair;
+  return out.str();
+}
+
+TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string& source,
+                                const PrepareOptions& options, PrepareReport* report_out) {
+  PrepareReport report;
+  report.input_vertices = data.num_vertices();
+  report.input_faces = data.num_faces();
+  refuse_unusable_coordinates(data, source);
+  std::vector<Triangle> triangles = triangulate_polygons(data, source, report);
+  remove_duplicate_faces(triangles, report);
+  refuse_non_manifold_edges(triangles, source);
+  if (triangles.empty()) refuse(source, "the mesh has no non-degenerate faces");
+  Mesh mesh = repaired_mesh(data.positions, triangles, source, report);
+  report.components = count_components(mesh);
+  if (report.components > 1 && !options.allow_components) {
+    refuse(source, "the mesh has " + std::to_string(report.components) +
+                       " connected components; give one component per file");
+  }
+  remesh_if_poor(mesh, source, options, report);
   mesh.collect_garbage();
 
   TriangleSurface surface = export_surface(mesh);
