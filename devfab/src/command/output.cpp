@@ -21,6 +21,112 @@ std::string pixel(double value) {
   return buffer;
 }
 
+// Orthographic camera looking along the view direction, z up on the screen, framing the
+// given points in `width` pixels.
+class Camera {
+public:
+  static constexpr double margin = 20.0;
+
+  Camera(const Eigen::Vector3d& view_direction, const std::vector<Eigen::Vector3d>& points, int width)
+      : view_(view_direction.normalized()) {
+    right_ = view_.cross(Eigen::Vector3d::UnitZ());
+    if (right_.norm() < 1e-6) right_ = Eigen::Vector3d::UnitX();
+    right_.normalize();
+    up_ = right_.cross(view_).normalized();
+    low_ = Eigen::Vector2d(1e300, 1e300);
+    Eigen::Vector2d high(-1e300, -1e300);
+    for (const auto& p : points) {
+      low_ = low_.cwiseMin(screen(p));
+      high = high.cwiseMax(screen(p));
+    }
+    const double extent = std::max(high.x() - low_.x(), 1e-300);
+    scale_ = (width - 2 * margin) / extent;
+    // Room below the picture for the caption.
+    height_ = static_cast<int>(std::ceil((high.y() - low_.y()) * scale_ + 2 * margin + 40));
+  }
+
+  const Eigen::Vector3d& view() const { return view_; }
+  int height() const { return height_; }
+  Eigen::Vector2d to_pixels(const Eigen::Vector3d& p) const {
+    const Eigen::Vector2d s = screen(p);
+    return Eigen::Vector2d(margin + (s.x() - low_.x()) * scale_, margin + (s.y() - low_.y()) * scale_);
+  }
+
+private:
+  Eigen::Vector2d screen(const Eigen::Vector3d& p) const { return Eigen::Vector2d(p.dot(right_), -p.dot(up_)); }
+
+  Eigen::Vector3d view_, right_, up_;
+  Eigen::Vector2d low_;
+  double scale_ = 1.0;
+  int height_ = 0;
+};
+
+// An element of the picture at its depth along the view.
+struct Item {
+  double depth;
+  std::string text;
+};
+
+// Shaded faces (unless there are too many) and a field cross on every stride-th face that
+// faces the camera, about maximum_crosses of them.
+std::vector<Item> face_items(const TriangleSurface& surface, const CrossField& field, const Camera& camera,
+                             const PictureOptions& options) {
+  double area = 0.0;
+  for (Index f = 0; f < surface.num_faces(); ++f) area += surface.face_area(f);
+  const std::size_t face_count = surface.num_faces();
+  const std::size_t crosses = std::min(options.maximum_crosses, face_count);
+  const std::size_t stride = std::max<std::size_t>(1, face_count / std::max<std::size_t>(crosses, 1));
+  const double arm = 0.3 * std::sqrt(area / std::max<double>(static_cast<double>(crosses), 1.0));
+  const bool shade = face_count <= options.maximum_faces;
+  const Eigen::Vector3d& view = camera.view();
+
+  std::vector<Item> items;
+  for (Index f = 0; f < face_count; ++f) {
+    const Eigen::Vector3d& n = field.face_normal[f];
+    const double facing = -n.dot(view);
+    const bool sampled = f % stride == 0;
+    if (!shade && (!sampled || facing <= 0.0)) continue;
+    const Eigen::Vector3d c = surface.face_centroid(f);
+    std::string text;
+    if (shade) {
+      const int grey = static_cast<int>(90 + 150 * std::abs(facing));
+      const auto& t = surface.triangles[f];
+      text += "<polygon points=\"";
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector2d q = camera.to_pixels(surface.positions[t[i]]);
+        text += pixel(q.x()) + "," + pixel(q.y()) + (i < 2 ? " " : "");
+      }
+      char fill[64];
+      std::snprintf(fill, sizeof fill, "\" fill=\"rgb(%d,%d,%d)\" stroke=\"none\"/>\n", grey, grey, grey + (grey < 245 ? 10 : 0));
+      text += fill;
+    }
+    if (sampled && facing > 0.0) {
+      const Eigen::Vector3d d = field.face_direction[f];
+      const Eigen::Vector3d q = n.cross(d);
+      const Eigen::Vector2d a = camera.to_pixels(c - arm * d), b = camera.to_pixels(c + arm * d);
+      const Eigen::Vector2d e = camera.to_pixels(c - arm * q), g = camera.to_pixels(c + arm * q);
+      text += "<path d=\"M" + pixel(a.x()) + " " + pixel(a.y()) + "L" + pixel(b.x()) + " " + pixel(b.y()) + "M" +
+              pixel(e.x()) + " " + pixel(e.y()) + "L" + pixel(g.x()) + " " + pixel(g.y()) +
+              "\" stroke=\"#8b1a1a\" stroke-width=\"1.2\"/>\n";
+    }
+    if (!text.empty()) items.push_back({c.dot(view), std::move(text)});
+  }
+  return items;
+}
+
+// A dot per singularity on the side facing the camera, drawn just in front of its faces.
+void add_singularity_items(const TriangleSurface& surface, const CrossField& field, const Camera& camera,
+                           std::vector<Item>& items) {
+  for (const Singularity& s : field.singularities) {
+    const Eigen::Vector3d& p = surface.positions[s.vertex];
+    if (field.vertex_normal[s.vertex].dot(camera.view()) > 0.0) continue;
+    const Eigen::Vector2d q = camera.to_pixels(p);
+    const char* colour = s.index > 0 ? "#1f5fd1" : "#e07b00";
+    items.push_back({p.dot(camera.view()) - 1e-9, "<circle cx=\"" + pixel(q.x()) + "\" cy=\"" + pixel(q.y()) +
+                                                        "\" r=\"5\" fill=\"" + colour + "\" stroke=\"black\"/>\n"});
+  }
+}
+
 }  // namespace
 
 std::string cross_field_csv(const TriangleSurface& surface, const Curvature& curvature, const CrossField& field) {
@@ -62,82 +168,14 @@ std::string polylines_obj(const std::vector<Polyline>& polylines) {
 
 std::string field_svg(const TriangleSurface& surface, const CrossField& field, const std::vector<Polyline>& paths,
                       const PictureOptions& options) {
-  // Orthographic camera looking along view_direction, z up on the screen.
-  const Eigen::Vector3d view = options.view_direction.normalized();
-  Eigen::Vector3d right = view.cross(Eigen::Vector3d::UnitZ());
-  if (right.norm() < 1e-6) right = Eigen::Vector3d::UnitX();
-  right.normalize();
-  const Eigen::Vector3d up = right.cross(view).normalized();
-  auto screen = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.dot(right), -p.dot(up)); };
-
-  Eigen::Vector2d low(1e300, 1e300), high(-1e300, -1e300);
-  for (const auto& p : surface.positions) {
-    low = low.cwiseMin(screen(p));
-    high = high.cwiseMax(screen(p));
-  }
-  const double extent = std::max(high.x() - low.x(), 1e-300);
-  const double margin = 20.0;
-  const double scale = (options.width - 2 * margin) / extent;
-  const int height = static_cast<int>(std::ceil((high.y() - low.y()) * scale + 2 * margin + 40));
-  auto to_pixels = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector2d s = screen(p);
-    return Eigen::Vector2d(margin + (s.x() - low.x()) * scale, margin + (s.y() - low.y()) * scale);
-  };
-
-  double area = 0.0;
-  for (Index f = 0; f < surface.num_faces(); ++f) area += surface.face_area(f);
-  const std::size_t face_count = surface.num_faces();
-  const std::size_t crosses = std::min(options.maximum_crosses, face_count);
-  const std::size_t stride = std::max<std::size_t>(1, face_count / std::max<std::size_t>(crosses, 1));
-  const double arm = 0.3 * std::sqrt(area / std::max<double>(static_cast<double>(crosses), 1.0));
-  const bool shade = face_count <= options.maximum_faces;
-
-  struct Item {
-    double depth;
-    std::string text;
-  };
-  std::vector<Item> items;
-  for (Index f = 0; f < face_count; ++f) {
-    const Eigen::Vector3d& n = field.face_normal[f];
-    const double facing = -n.dot(view);
-    const bool sampled = f % stride == 0;
-    if (!shade && (!sampled || facing <= 0.0)) continue;
-    const Eigen::Vector3d c = surface.face_centroid(f);
-    std::string text;
-    if (shade) {
-      const int grey = static_cast<int>(90 + 150 * std::abs(facing));
-      const auto& t = surface.triangles[f];
-      text += "<polygon points=\"";
-      for (int i = 0; i < 3; ++i) {
-        const Eigen::Vector2d q = to_pixels(surface.positions[t[i]]);
-        text += pixel(q.x()) + "," + pixel(q.y()) + (i < 2 ? " " : "");
-      }
-      char fill[64];
-      std::snprintf(fill, sizeof fill, "\" fill=\"rgb(%d,%d,%d)\" stroke=\"none\"/>\n", grey, grey, grey + (grey < 245 ? 10 : 0));
-      text += fill;
-    }
-    if (sampled && facing > 0.0) {
-      const Eigen::Vector3d d = field.face_direction[f];
-      const Eigen::Vector3d q = n.cross(d);
-      const Eigen::Vector2d a = to_pixels(c - arm * d), b = to_pixels(c + arm * d);
-      const Eigen::Vector2d e = to_pixels(c - arm * q), g = to_pixels(c + arm * q);
-      text += "<path d=\"M" + pixel(a.x()) + " " + pixel(a.y()) + "L" + pixel(b.x()) + " " + pixel(b.y()) + "M" +
-              pixel(e.x()) + " " + pixel(e.y()) + "L" + pixel(g.x()) + " " + pixel(g.y()) +
-              "\" stroke=\"#8b1a1a\" stroke-width=\"1.2\"/>\n";
-    }
-    if (!text.empty()) items.push_back({c.dot(view), std::move(text)});
-  }
-  for (const Singularity& s : field.singularities) {
-    const Eigen::Vector3d& p = surface.positions[s.vertex];
-    if (field.vertex_normal[s.vertex].dot(view) > 0.0) continue;
-    const Eigen::Vector2d q = to_pixels(p);
-    const char* colour = s.index > 0 ? "#1f5fd1" : "#e07b00";
-    items.push_back({p.dot(view) - 1e-9, "<circle cx=\"" + pixel(q.x()) + "\" cy=\"" + pixel(q.y()) +
-                                               "\" r=\"5\" fill=\"" + colour + "\" stroke=\"black\"/>\n"});
-  }
+  const Camera camera(options.view_direction, surface.positions, options.width);
+  std::vector<Item> items = face_items(surface, field, camera, options);
+  add_singularity_items(surface, field, camera, items);
   // Far to near (painter's algorithm).
   std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth > b.depth; });
 
+  // The paths over everything, then the caption.
+  const int height = camera.height();
   std::ostringstream out;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << options.width << "\" height=\"" << height
       << "\" viewBox=\"0 0 " << options.width << " " << height << "\">\n";
@@ -147,13 +185,13 @@ std::string field_svg(const TriangleSurface& surface, const CrossField& field, c
     if (line.size() < 2) continue;
     out << "<polyline fill=\"none\" stroke=\"#1a9e3a\" stroke-opacity=\"0.7\" stroke-width=\"1.5\" points=\"";
     for (const auto& p : line) {
-      const Eigen::Vector2d q = to_pixels(p);
+      const Eigen::Vector2d q = camera.to_pixels(p);
       out << pixel(q.x()) << "," << pixel(q.y()) << " ";
     }
     out << "\"/>\n";
   }
-  out << "<text x=\"" << margin << "\" y=\"" << height - 12 << "\" font-family=\"sans-serif\" font-size=\"14\">"
-      << "cross-field (red crosses), singularities +1/4 blue, -1/4 orange, paths green; " << face_count
+  out << "<text x=\"" << Camera::margin << "\" y=\"" << height - 12 << "\" font-family=\"sans-serif\" font-size=\"14\">"
+      << "cross-field (red crosses), singularities +1/4 blue, -1/4 orange, paths green; " << surface.num_faces()
       << " faces, " << field.singularities.size() << " singularities</text>\n";
   out << "</svg>\n";
   return out.str();
