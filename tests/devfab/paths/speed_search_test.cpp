@@ -22,8 +22,12 @@ const devfab_test::Pipeline& cylinder() {
   return p;
 }
 
+// Distances from the source along the arcs, or to it (against them).
+enum class Way { from_source, to_source };
+
 // Dijkstra from `source` over the arcs, the reference for the landmark table.
-std::vector<double> reference_distances(const devfab::FieldGraph& graph, devfab::Index source, bool reverse) {
+std::vector<double> reference_distances(const devfab::FieldGraph& graph, devfab::Index source, Way way) {
+  const bool reverse = way == Way::to_source;
   const std::size_t nodes = graph.num_nodes();
   std::vector<double> distance(nodes, std::numeric_limits<double>::infinity());
   std::vector<std::uint8_t> done(nodes, 0);
@@ -59,8 +63,8 @@ TEST(DevfabSpeedSearch, LandmarkDistancesAreTheGraphDistances) {
     for (devfab::Index x = 0; x < graph.num_nodes() && landmark == devfab::invalid_index; ++x)
       if (graph.distance_from_landmark(l, x) == 0.0f && graph.distance_to_landmark(l, x) == 0.0f) landmark = x;
     ASSERT_NE(landmark, devfab::invalid_index);
-    const std::vector<double> from = reference_distances(graph, landmark, false);
-    const std::vector<double> to = reference_distances(graph, landmark, true);
+    const std::vector<double> from = reference_distances(graph, landmark, Way::from_source);
+    const std::vector<double> to = reference_distances(graph, landmark, Way::to_source);
     std::size_t finite = 0;
     for (devfab::Index x = 0; x < graph.num_nodes(); ++x) {
       ASSERT_EQ(std::isfinite(from[x]), std::isfinite(graph.distance_from_landmark(l, x))) << "node " << x;

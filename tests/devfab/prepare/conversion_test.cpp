@@ -21,14 +21,18 @@ using Edge = std::pair<devfab::Index, devfab::Index>;
 
 Edge undirected(devfab::Index a, devfab::Index b) { return {std::min(a, b), std::max(a, b)}; }
 
-std::set<Edge> surface_edges(const devfab::TriangleSurface& s, bool boundary_only) {
+enum class Edges { all, boundary };
+
+std::set<Edge> surface_edges(const devfab::TriangleSurface& s, Edges which) {
+  const bool boundary_only = which == Edges::boundary;
   std::set<Edge> edges;
   for (devfab::Index e = 0; e < s.num_edges(); ++e)
     if (!boundary_only || s.is_boundary_edge(e)) edges.insert(undirected(s.edge_vertices[e][0], s.edge_vertices[e][1]));
   return edges;
 }
 
-std::set<Edge> mesh_edges(const fabcore::HalfedgeMesh& m, bool boundary_only) {
+std::set<Edge> mesh_edges(const fabcore::HalfedgeMesh& m, Edges which) {
+  const bool boundary_only = which == Edges::boundary;
   std::set<Edge> edges;
   for (devfab::Index e = 0; e < m.num_edges(); ++e) {
     const devfab::Index h = m.edge_halfedge(e);
@@ -115,8 +119,8 @@ TEST(DevfabConversion, RoundTripKeepsPositionsTrianglesAndOrientation) {
     EXPECT_EQ(back.positions, surface.positions);
     EXPECT_EQ(back.triangles, surface.triangles);
     EXPECT_EQ(back.vertex_on_boundary, surface.vertex_on_boundary);
-    EXPECT_EQ(surface_edges(back, false), surface_edges(surface, false));
-    EXPECT_EQ(surface_edges(back, true), surface_edges(surface, true));
+    EXPECT_EQ(surface_edges(back, Edges::all), surface_edges(surface, Edges::all));
+    EXPECT_EQ(surface_edges(back, Edges::boundary), surface_edges(surface, Edges::boundary));
     expect_consistent(back);
     for (devfab::Index f = 0; f < back.num_faces(); ++f) EXPECT_EQ(back.face_normal(f), surface.face_normal(f));
     // The same fans: a boundary fan from the same first neighbour, an interior one up to
@@ -144,10 +148,10 @@ TEST(DevfabConversion, HalfedgeMeshWithBoundaryKeepsItsBoundaryEdges) {
   ASSERT_EQ(s.num_faces(), 54u);
   EXPECT_EQ(s.num_edges(), mesh.num_edges());
   EXPECT_EQ(s.euler_characteristic(), 1);
-  const std::set<Edge> boundary = surface_edges(s, true);
+  const std::set<Edge> boundary = surface_edges(s, Edges::boundary);
   EXPECT_EQ(boundary.size(), 18u);
-  EXPECT_EQ(boundary, mesh_edges(mesh, true));
-  EXPECT_EQ(surface_edges(s, false), mesh_edges(mesh, false));
+  EXPECT_EQ(boundary, mesh_edges(mesh, Edges::boundary));
+  EXPECT_EQ(surface_edges(s, Edges::all), mesh_edges(mesh, Edges::all));
   std::size_t boundary_vertices = 0;
   for (devfab::Index v = 0; v < s.num_vertices(); ++v) {
     EXPECT_EQ(s.vertex_on_boundary[v] == 1, mesh.is_boundary_vertex(v)) << "vertex " << v;
