@@ -79,7 +79,7 @@ void AdhesionLinks::rebuild_table(std::size_t particle_count) {
 }
 
 double AdhesionLinks::add_forces(const Adhesion& parameters, const Vectors& positions, int threads,
-                                 Vectors* forces, bool want_energy) const {
+                                 Vectors* forces, Energy want) const {
   if (forces != nullptr && !links_.empty()) {
     const auto n = static_cast<std::int64_t>(by_particle_.offsets.size() - 1);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -97,7 +97,7 @@ double AdhesionLinks::add_forces(const Adhesion& parameters, const Vectors& posi
     }
   }
   double energy = 0.0;
-  if (want_energy) {
+  if (want == Energy::Sum) {
     for (const Link& link : links_) {
       const double stretch = (positions[link.first] - positions[link.second]).norm() - link.rest_length;
       energy += 0.5 * parameters.stiffness * stretch * stretch;

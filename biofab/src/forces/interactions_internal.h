@@ -5,6 +5,7 @@
 
 #include "biofab/forces.h"
 #include "biofab/particles.h"
+#include "forces/terms_internal.h"
 #include "particles/neighbours_internal.h"
 
 #include <cstddef>
@@ -15,10 +16,10 @@ namespace biofab::detail {
 // Lennard-Jones between particles of different spheroids (capped, shifted, cut off).
 double lennard_jones_potential(const LennardJones& parameters, double r);
 double lennard_jones_derivative(const LennardJones& parameters, double r);  // dV/dr
-// Adds forces; returns the energy (each pair once) when want_energy.
+// Adds forces (when not null); returns the energy (each pair once) with Energy::Sum, else 0.
 double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& particles,
                          const Vectors& positions, const NeighbourTable& pairs, int threads,
-                         Vectors* forces, bool want_energy);
+                         Vectors* forces, Energy energy);
 
 // Persistent adhesion links between particles of different spheroids.
 class AdhesionLinks {
@@ -31,7 +32,7 @@ public:
   // Creates links for new contacts, creeps rest lengths, breaks over-stretched links.
   void update(const Adhesion& parameters, const ParticleSystem& particles, const NeighbourTable& pairs);
   double add_forces(const Adhesion& parameters, const Vectors& positions, int threads, Vectors* forces,
-                    bool want_energy) const;
+                    Energy energy) const;
   std::size_t size() const { return links_.size(); }
 
 private:

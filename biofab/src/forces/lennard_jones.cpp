@@ -40,7 +40,8 @@ double lennard_jones_derivative(const LennardJones& parameters, double r) {
 
 double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& particles,
                          const Vectors& positions, const NeighbourTable& pairs, int threads,
-                         Vectors* forces, bool want_energy) {
+                         Vectors* forces, Energy want) {
+  const bool want_energy = want == Energy::Sum;
   const std::size_t count = particles.size();
   std::vector<double> energies(want_energy ? count : 0, 0.0);
   const auto n = static_cast<std::int64_t>(count);

@@ -210,8 +210,9 @@ Eigen::Matrix3d SolidElasticity::kirchhoff_stress(std::size_t i, const Eigen::Ma
   return lambda_[i] * strain.trace() * Eigen::Matrix3d::Identity() + 2.0 * mu_[i] * strain;
 }
 
-void SolidElasticity::compute_stresses(const Vectors& positions, bool include_volume_term,
-                                       bool update_plasticity, int threads, std::vector<double>* energies) {
+void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plasticity, int threads,
+                                       std::vector<double>* energies) {
+  const bool flow = plasticity == Plasticity::Flow;
   const auto n = static_cast<std::int64_t>(size());
   if (energies != nullptr) energies->assign(size(), 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -222,7 +223,7 @@ void SolidElasticity::compute_stresses(const Vectors& positions, bool include_vo
     const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic);
     Eigen::Matrix3d piola = f * sigma;
     double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
-    if (include_volume_term && volume_constant_[i] > 0.0) {
+    if (volume_constant_[i] > 0.0) {
       const double excess = f.determinant() - 1.0;
       piola += volume_constant_[i] * excess * cofactor(f);
       energy += 0.5 * volume_constant_[i] * excess * excess;
@@ -246,20 +247,19 @@ void SolidElasticity::compute_stresses(const Vectors& positions, bool include_vo
     stresses_[i] = rest_volumes_[i] * piola;
     if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
     // A non-finite strain fails the step (at its force); it must not poison the plastic strain.
-    if (update_plasticity && creep_[i] > 0.0 && elastic.allFinite()) {
+    if (flow && creep_[i] > 0.0 && elastic.allFinite()) {
       plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
     }
   }
 }
 
-bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, bool include_volume_term,
-                                     Matrix9d& hessian) const {
+bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, Matrix9d& hessian) const {
   // Differentiates P(F) = F S + k_v (det F - 1) cof F along each unit direction of F:
   // dP = dF S + F dS + k_v ((cof F : dF) cof F + (det F - 1) d cof F), with
   // dS = lambda tr(dE) I + 2 mu dE and dE = sym(F^T dF).
   const Eigen::Matrix3d f = deformation_gradient(i, positions);
   const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic_strain(i, f));
-  const bool volume = include_volume_term && volume_constant_[i] > 0.0;
+  const bool volume = volume_constant_[i] > 0.0;
   const Eigen::Matrix3d cof = cofactor(f);
   const double excess = f.determinant() - 1.0;
   for (int column = 0; column < 9; ++column) {

@@ -5,6 +5,7 @@
 
 #include "biofab/particles.h"
 #include "biofab/simulation.h"
+#include "forces/terms_internal.h"
 #include "particles/neighbours_internal.h"
 
 #include <Eigen/Core>
@@ -30,10 +31,9 @@ public:
   Eigen::Matrix3d deformation_gradient(std::size_t i, const Vectors& positions) const;
 
   // Stresses (volume-weighted first Piola-Kirchhoff P_i) at `positions`, kept for
-  // add_forces(); with update_plasticity the plastic strain flows afterwards (thesis
+  // add_forces(); with Plasticity::Flow the plastic strain flows afterwards (thesis
   // algorithm 2). Returns per-particle energies in `energies` when not null.
-  void compute_stresses(const Vectors& positions, bool include_volume_term, bool update_plasticity,
-                        int threads, std::vector<double>* energies);
+  void compute_stresses(const Vectors& positions, Plasticity plasticity, int threads, std::vector<double>* energies);
   // forces[k] += -dU/dx_k from the last compute_stresses().
   void add_forces(Vectors& forces, int threads) const;
 
@@ -41,12 +41,12 @@ public:
   // times v_i, with the current plastic strain, projected to positive semi-definite by
   // clamping negative eigenvalues to zero (Teran et al. 2005). Returns whether a clamp
   // changed it (by more than round-off).
-  bool energy_hessian(std::size_t i, const Vectors& positions, bool include_volume_term, Matrix9d& hessian) const;
+  bool energy_hessian(std::size_t i, const Vectors& positions, Matrix9d& hessian) const;
   // Hessian of particle i's hourglass penalty (quadratic in the positions, so constant):
   // coefficients(a, b) I3 is the block of the nodes a, b of i's neighbourhood, node 0 being
   // i and node a > 0 its rest neighbour a - 1. Empty when the penalty is off.
   Eigen::MatrixXd hourglass_hessian(std::size_t i) const;
-  // The plastic flow of compute_stresses(..., update_plasticity = true) alone.
+  // The plastic flow of compute_stresses(..., Plasticity::Flow) alone.
   void flow_plasticity(const Vectors& positions, int threads);
   // c_ij per neighbour slot and d_i = sum_j c_ij: dF_i/dx_j = e (x) c_ij, dF_i/dx_i = -e (x) d_i.
   const Vectors& mls_weights() const { return weights_; }

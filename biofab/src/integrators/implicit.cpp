@@ -117,7 +117,7 @@ ImplicitSystem::Assembly ImplicitSystem::assemble(const SolidElasticity& solid, 
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t q = 0; q < count; ++q) {
     const auto i = static_cast<std::size_t>(q);
-    projected_[i] = solid.energy_hessian(i, positions, true, hessians_[i]) ? 1 : 0;
+    projected_[i] = solid.energy_hessian(i, positions, hessians_[i]) ? 1 : 0;
   }
   Assembly result;
   for (std::size_t i = 0; i < particles_; ++i) {

@@ -11,6 +11,7 @@
 #include "particles/rest_volumes_internal.h"
 
 #include "fabcore/error.h"
+#include "fabcore/stage_timer.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -18,7 +19,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -29,7 +29,6 @@ namespace {
 
 using detail::Index;
 using detail::Vectors;
-using Clock = std::chrono::steady_clock;
 
 enum Stage { Neighbours, Elasticity, Fluid, InteractionStage, Integrate, ImplicitSolve, StageCount };
 constexpr std::array<const char*, StageCount> stage_names = {"neighbours",   "elasticity", "fluid",
@@ -84,6 +83,10 @@ constexpr const char* lower_the_step = "; lower the time step (stable_time_step(
 
 }  // namespace
 
+// Which part of the solid a force evaluation includes: all of it, or (implicit integrator,
+// which takes the elastic, volume and hourglass terms itself) none.
+enum class SolidTerms { Include, Leave };
+
 struct Simulation::State {
   ParticleSystem particles;
   EngineSettings settings;
@@ -108,34 +111,46 @@ struct Simulation::State {
 
   bool fluid() const { return settings.model == Model::Fluid; }
   bool implicit_solid() const { return settings.integrator == Integrator::Implicit; }
+  double& stage(Stage which) { return seconds[which]; }
 
-  // The conservative terms: elastic-plastic solid (unless include_solid is false),
-  // Lennard-Jones, adhesion.
-  double conservative(const Vectors& positions, const detail::NeighbourTable* pair_table, bool update_plasticity,
-                      Vectors* out_forces, bool want_energy, bool include_solid = true) {
-    double energy = include_solid ? solid_terms(positions, update_plasticity, out_forces, want_energy) : 0.0;
-    const auto start = Clock::now();
+  // The phases of a step, in order (Simulation::step).
+  void find_step_pairs();
+  void compute_forces();
+  void check_forces();
+  void integrate_velocities(double dt);
+  void collide();
+  void move(double dt);
+  void check_motion();
+
+  // The conservative terms: the elastic-plastic solid (unless left out), Lennard-Jones and
+  // adhesion, added to *out_forces when not null; returns their energy with Energy::Sum.
+  double conservative(const Vectors& positions, const detail::NeighbourTable& pair_table, Vectors* out_forces,
+                      detail::Energy energy, detail::Plasticity plasticity, SolidTerms solid_terms_wanted) {
+    double total = solid_terms_wanted == SolidTerms::Include ? solid_terms(positions, plasticity, out_forces, energy)
+                                                             : 0.0;
+    fabcore::StageTimer timer(stage(InteractionStage));
     const Interactions& terms = settings.interactions;
     if (terms.lennard_jones) {
-      energy += detail::add_lennard_jones(*terms.lennard_jones, particles, positions, *pair_table, threads,
-                                          out_forces, want_energy);
+      total += detail::add_lennard_jones(*terms.lennard_jones, particles, positions, pair_table, threads, out_forces,
+                                         energy);
     }
-    if (terms.adhesion) energy += links.add_forces(*terms.adhesion, positions, threads, out_forces, want_energy);
-    seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
-    return energy;
+    if (terms.adhesion) total += links.add_forces(*terms.adhesion, positions, threads, out_forces, energy);
+    return total;
   }
 
-  // The elastic, volume and hourglass energy (when want_energy) and forces (added to
+  // The elastic, volume and hourglass energy (with Energy::Sum) and forces (added to
   // out_forces when not null), in a fixed order.
-  double solid_terms(const Vectors& positions, bool update_plasticity, Vectors* out_forces, bool want_energy) {
+  double solid_terms(const Vectors& positions, detail::Plasticity plasticity, Vectors* out_forces,
+                     detail::Energy energy) {
     std::vector<double> energies;
-    const auto start = Clock::now();
-    solid.compute_stresses(positions, true, update_plasticity, threads, want_energy ? &energies : nullptr);
-    if (out_forces != nullptr) solid.add_forces(*out_forces, threads);
-    seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
-    double energy = 0.0;
-    for (double e : energies) energy += e;
-    return energy;
+    {
+      fabcore::StageTimer timer(stage(Elasticity));
+      solid.compute_stresses(positions, plasticity, threads, energy == detail::Energy::Sum ? &energies : nullptr);
+      if (out_forces != nullptr) solid.add_forces(*out_forces, threads);
+    }
+    double total = 0.0;
+    for (double e : energies) total += e;
+    return total;
   }
 
   // Assembles the stiffness at `positions`, failing the step on a non-finite one.
@@ -152,10 +167,8 @@ struct Simulation::State {
   void implicit_velocities(double dt, const Vectors& explicit_forces);
 
   detail::NeighbourTable pairs_at(const Vectors& positions, double radius) {
-    const auto start = Clock::now();
-    detail::NeighbourTable table = detail::find_pairs(positions, radius, threads);
-    seconds[Neighbours] += std::chrono::duration<double>(Clock::now() - start).count();
-    return table;
+    fabcore::StageTimer timer(stage(Neighbours));
+    return detail::find_pairs(positions, radius, threads);
   }
 
   std::vector<double> current_fluid_density() {
@@ -180,7 +193,7 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
   // The incremental potential at y, and into *forces (unless null) the solid's forces there.
   auto potential = [&](const Vectors& y, Vectors* forces) {
     if (forces != nullptr) forces->assign(n, Eigen::Vector3d::Zero());
-    const double energy = solid_terms(y, false, forces, true);
+    const double energy = solid_terms(y, detail::Plasticity::Hold, forces, detail::Energy::Sum);
     double inertia = 0.0, drag = 0.0, work = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d displacement = y[i] - start_positions[i];
@@ -195,7 +208,7 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
   const double tolerance = 1e-9 * largest_support;
   Eigen::VectorXd rhs(3 * static_cast<Eigen::Index>(n));
   for (int iteration = 0; iteration < settings.newton_iterations; ++iteration) {
-    const auto start = Clock::now();
+    fabcore::StageTimer solve_timer(stage(ImplicitSolve));
     assemble_stiffness(x);
     // rhs = -dt^2 grad: the Newton step solves (M + dt r + dt^2 K) dx = rhs.
     for (std::size_t i = 0; i < n; ++i) {
@@ -219,7 +232,7 @@ void Simulation::State::implicit_velocities(double dt, const Vectors& explicit_f
       throw fabcore::NumericalError(text.str());
     }
     const Eigen::VectorXd change = implicit.solve(rhs);
-    seconds[ImplicitSolve] += std::chrono::duration<double>(Clock::now() - start).count();
+    solve_timer.stop();
     ++newton_iterations;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d delta = change.segment<3>(3 * static_cast<Eigen::Index>(i));
@@ -299,107 +312,141 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
+// A step in its phases: the pairs at the current positions, the forces, their check,
+// the new velocities (symplectic kick or backward Euler), the collisions, damping and the
+// move, and the check of the motion. A failed check leaves the step's start.
 void Simulation::step(double dt) {
   if (!(std::isfinite(dt) && dt > 0.0)) throw fabcore::InputError("time step: must be a finite number > 0");
   State& s = *state_;
-  ParticleSystem& p = s.particles;
+  s.find_step_pairs();
+  s.compute_forces();
+  s.check_forces();
+  s.integrate_velocities(dt);
+  s.collide();
+  s.move(dt);
+  s.check_motion();
+  s.time += dt;
+  ++s.steps;
+}
+
+void Simulation::State::find_step_pairs() {
+  if (pair_radius > 0.0) pairs = pairs_at(particles.positions, pair_radius);
+}
+
+// The forces at the step's start: implicitly the solid is left out (the Newton step takes
+// it), so `forces` holds the explicit terms only.
+void Simulation::State::compute_forces() {
+  const ParticleSystem& p = particles;
   const std::size_t n = p.size();
-  const Interactions& terms = s.settings.interactions;
-
-  const bool implicit = s.implicit_solid();
-  if (s.pair_radius > 0.0) s.pairs = s.pairs_at(p.positions, s.pair_radius);
-  s.forces.assign(n, Eigen::Vector3d::Zero());
-  // Implicitly the solid is left out here: s.forces holds the explicit terms only.
-  s.conservative(p.positions, &s.pairs, !implicit, &s.forces, false, !implicit);
-
-  if (s.fluid()) {
-    const auto start = Clock::now();
-    detail::fluid_densities(p, s.solid.support_radii(), s.pairs, s.threads, s.fluid_density);
+  const bool implicit_step = implicit_solid();
+  forces.assign(n, Eigen::Vector3d::Zero());
+  conservative(p.positions, pairs, &forces, detail::Energy::Skip,
+               implicit_step ? detail::Plasticity::Hold : detail::Plasticity::Flow,
+               implicit_step ? SolidTerms::Leave : SolidTerms::Include);
+  if (fluid()) {
+    fabcore::StageTimer timer(stage(Fluid));
+    detail::fluid_densities(p, solid.support_radii(), pairs, threads, fluid_density);
     for (std::size_t i = 0; i < n; ++i) {
-      const double density = s.fluid_density[i];
-      if (!(std::isfinite(density) && density > 0.0)) fail("density", i, density, s.steps, s.time, lower_the_step);
+      const double density = fluid_density[i];
+      if (!(std::isfinite(density) && density > 0.0)) fail("density", i, density, steps, time, lower_the_step);
       const Material& material = p.materials[p.spheroid[i]];
       const double pressure = material.stiffness * (density - material.rest_density);
-      if (!std::isfinite(pressure / (density * density))) {
-        fail("pressure", i, pressure, s.steps, s.time, lower_the_step);
-      }
+      if (!std::isfinite(pressure / (density * density))) fail("pressure", i, pressure, steps, time, lower_the_step);
     }
-    detail::add_fluid_forces(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.settings.gradient_correction,
-                             s.threads, s.forces);
+    detail::add_fluid_forces(p, solid.support_radii(), pairs, fluid_density, settings.gradient_correction, threads,
+                             forces);
     if (detail::has_surface_tension(p)) {
-      detail::add_surface_tension(p, s.solid.support_radii(), s.pairs, s.fluid_density, s.threads, s.forces);
+      detail::add_surface_tension(p, solid.support_radii(), pairs, fluid_density, threads, forces);
     }
-    s.seconds[Fluid] += std::chrono::duration<double>(Clock::now() - start).count();
   }
-  auto start = Clock::now();
-  if (terms.attraction) detail::add_attraction(*terms.attraction, p, s.forces);
-  if (terms.adhesion) s.links.update(*terms.adhesion, p, s.pairs);
-  s.seconds[InteractionStage] += std::chrono::duration<double>(Clock::now() - start).count();
+  fabcore::StageTimer timer(stage(InteractionStage));
+  const Interactions& terms = settings.interactions;
+  if (terms.attraction) detail::add_attraction(*terms.attraction, p, forces);
+  if (terms.adhesion) links.update(*terms.adhesion, p, pairs);
+}
 
-  start = Clock::now();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!s.forces[i].allFinite()) fail("force", i, first_non_finite(s.forces[i]), s.steps, s.time, lower_the_step);
+void Simulation::State::check_forces() {
+  fabcore::StageTimer timer(stage(Integrate));
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    if (!forces[i].allFinite()) fail("force", i, first_non_finite(forces[i]), steps, time, lower_the_step);
   }
   // Kept so that a failed step leaves the (finite) positions and velocities it started from.
-  s.saved_positions = p.positions;
-  s.saved_velocities = p.velocities;
-  const Medium& medium = s.settings.medium;
-  double largest_acceleration = 0.0;
-  const auto count = static_cast<std::int64_t>(n);
-  if (implicit) {
-    s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
+  saved_positions = particles.positions;
+  saved_velocities = particles.velocities;
+}
+
+void Simulation::State::integrate_velocities(double dt) {
+  ParticleSystem& p = particles;
+  if (implicit_solid()) {
     // Writes the velocities only once it has succeeded, so a failure leaves the step's start.
-    s.implicit_velocities(dt, s.forces);
+    implicit_velocities(dt, forces);
     // Plastic flow from the strain at the start of the step, as in the explicit scheme.
-    start = Clock::now();
-    s.solid.flow_plasticity(p.positions, s.threads);
-    s.seconds[Elasticity] += std::chrono::duration<double>(Clock::now() - start).count();
-    start = Clock::now();
+    fabcore::StageTimer timer(stage(Elasticity));
+    solid.flow_plasticity(p.positions, threads);
   } else {
-#pragma omp parallel for schedule(static) num_threads(s.threads)
+    fabcore::StageTimer timer(stage(Integrate));
+    const Medium& medium = settings.medium;
+    const auto count = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t q = 0; q < count; ++q) {
       const auto i = static_cast<std::size_t>(q);
-      const Eigen::Vector3d acceleration = s.forces[i] / p.masses[i] + s.settings.gravity;
+      const Eigen::Vector3d acceleration = forces[i] / p.masses[i] + settings.gravity;
       p.velocities[i] += dt * acceleration;
       if (medium.resistance > 0.0) p.velocities[i] /= 1.0 + dt * medium.resistance / p.masses[i];
     }
   }
+  fabcore::StageTimer timer(stage(Integrate));
   // Implicitly, the acceleration of the explicit terms alone (stable_time_step()).
-  for (std::size_t i = 0; i < n; ++i) {
-    largest_acceleration = std::max(largest_acceleration, (s.forces[i] / p.masses[i] + s.settings.gravity).norm());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    largest = std::max(largest, (forces[i] / p.masses[i] + settings.gravity).norm());
   }
-  s.largest_acceleration = largest_acceleration;
-  if (terms.elastic_collisions) detail::apply_collisions(*terms.elastic_collisions, p, s.pairs, s.threads);
+  largest_acceleration = largest;
+}
+
+void Simulation::State::collide() {
+  fabcore::StageTimer timer(stage(Integrate));
+  const Interactions& terms = settings.interactions;
+  if (terms.elastic_collisions) detail::apply_collisions(*terms.elastic_collisions, particles, pairs, threads);
+}
+
+void Simulation::State::move(double dt) {
+  fabcore::StageTimer timer(stage(Integrate));
+  ParticleSystem& p = particles;
+  const Medium& medium = settings.medium;
   const double keep = medium.damping > 0.0 ? std::pow(1.0 - medium.damping, dt / damping_reference_step) : 1.0;
-#pragma omp parallel for schedule(static) num_threads(s.threads)
+  const auto count = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t q = 0; q < count; ++q) {
     const auto i = static_cast<std::size_t>(q);
     p.velocities[i] *= keep;
     p.positions[i] += dt * p.velocities[i];
   }
-  for (std::size_t i = 0; i < n; ++i) {
+}
+
+void Simulation::State::check_motion() {
+  fabcore::StageTimer timer(stage(Integrate));
+  ParticleSystem& p = particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
     const bool velocity_finite = p.velocities[i].allFinite();
     const bool position_finite = p.positions[i].allFinite();
     // A finite but absurd displacement has diverged as well: the next deformation gradients
     // and densities would overflow, so the run stops while everything derived is finite.
     const double displacement = position_finite ? (p.positions[i] - p.rest_positions[i]).norm() : 0.0;
-    if (velocity_finite && position_finite && displacement <= s.divergence_bound) continue;
+    if (velocity_finite && position_finite && displacement <= divergence_bound) continue;
     const double value = !velocity_finite ? first_non_finite(p.velocities[i])
                          : !position_finite ? first_non_finite(p.positions[i])
                                             : p.positions[i].cwiseAbs().maxCoeff();
-    p.positions.swap(s.saved_positions);
-    p.velocities.swap(s.saved_velocities);
+    p.positions.swap(saved_positions);
+    p.velocities.swap(saved_velocities);
     if (velocity_finite && position_finite) {
       std::ostringstream advice;
       advice << ", " << displacement << " from its rest position (more than " << divergence_factor
              << " times the scene size): the run diverged" << lower_the_step;
-      fail("position", i, value, s.steps, s.time, advice.str().c_str());
+      fail("position", i, value, steps, time, advice.str().c_str());
     }
-    fail(velocity_finite ? "position" : "velocity", i, value, s.steps, s.time, lower_the_step);
+    fail(velocity_finite ? "position" : "velocity", i, value, steps, time, lower_the_step);
   }
-  s.seconds[Integrate] += std::chrono::duration<double>(Clock::now() - start).count();
-  s.time += dt;
-  ++s.steps;
 }
 
 std::size_t Simulation::advance(double duration, double max_dt, double safety, StepRange* range) {
@@ -585,7 +632,7 @@ double Simulation::potential_energy() const {
   const Vectors& x = s.particles.positions;
   detail::NeighbourTable table;
   if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
-  return s.conservative(x, &table, false, nullptr, true);
+  return s.conservative(x, table, nullptr, detail::Energy::Sum, detail::Plasticity::Hold, SolidTerms::Include);
 }
 
 std::vector<Eigen::Vector3d> Simulation::stiffness_product(const std::vector<Eigen::Vector3d>& direction) const {
@@ -619,7 +666,7 @@ std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {
   detail::NeighbourTable table;
   if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
   Vectors forces(x.size(), Eigen::Vector3d::Zero());
-  s.conservative(x, &table, false, &forces, false);
+  s.conservative(x, table, &forces, detail::Energy::Skip, detail::Plasticity::Hold, SolidTerms::Include);
   return forces;
 }
 
