@@ -1,6 +1,7 @@
 // Benchmark of fabcore::KdTree against nanoflann on uniform random points in the unit
 // cube: tree build, 15-nearest-neighbour queries and fixed-radius queries (a ball holds
 // about 30 points), single-threaded, every point of the set queried in the same order.
+#include "fabcore/constants.h"
 #include "fabcore/kd_tree.h"
 
 #include <benchmark/benchmark.h>
@@ -20,7 +21,7 @@ namespace {
 constexpr int leaf_size = 12;
 constexpr std::size_t neighbour_count = 15;
 constexpr double points_per_ball = 30.0;
-constexpr double pi = 3.14159265358979323846;
+using fabcore::pi;
 
 const std::vector<Eigen::Vector3d>& uniform_points(std::size_t count) {
   static std::map<std::size_t, std::vector<Eigen::Vector3d>> cache;

@@ -3,6 +3,7 @@
 // planar ones point to +z. Triangles unless the name says otherwise.
 #pragma once
 
+#include "fabcore/constants.h"
 #include "fabcore/mesh_data.h"
 
 #include <Eigen/Core>
@@ -13,7 +14,7 @@
 
 namespace fabcore::test_meshes {
 
-inline constexpr double pi = 3.14159265358979323846;
+using fabcore::pi;
 
 namespace detail {
 // Splits the quad a, b, c, d (counter-clockwise) into two triangles along a-c.

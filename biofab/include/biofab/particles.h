@@ -33,7 +33,7 @@ struct Material {
   double viscosity = 1.0;        // [VC] fluid dynamic viscosity mu >= 0
   double surface_tension = 0.0;  // fluid surface tension sigma >= 0 by the cohesion and
                                  // curvature terms of Akinci et al. 2013, calibrated on the
-                                 // scene sampling (fluid.cpp); 0 leaves the term out
+                                 // scene sampling (src/forces/surface_tension.cpp); 0 leaves the term out
   double density = 1.0;          // mass density of the material (particle mass = density * volume)
 };
 

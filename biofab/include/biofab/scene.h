@@ -43,7 +43,7 @@ struct SurfaceSettings {  // "output.surface": false, true or an object
 struct OutputSettings {
   bool particles = true;                            // "particles": DIR/particles/frame_%05d.ply
   bool metrics = true;                              // "metrics": DIR/metrics.csv (and pairs.csv)
-  // "accuracy": the accuracy indicators in metrics.csv and report.json (indicators.h); they
+  // "accuracy": the accuracy indicators in metrics.csv and report.json (output.h); they
   // cost one energy evaluation and one neighbour search per frame.
   bool accuracy = true;
   SurfaceSettings surface;                          // "surface"
@@ -80,7 +80,7 @@ inline constexpr const char* builtin_scene_name = "built-in scene (thesis figure
 double particle_spacing(const Scene& scene);
 std::size_t total_particles(const Scene& scene);
 
-// Samples every spheroid (sampling.h) with its own seed derived from the scene seed; masses
+// Samples every spheroid (particles.h) with its own seed derived from the scene seed; masses
 // are material density * sphere volume / particle count.
 ParticleSystem build_particles(const Scene& scene);
 

@@ -73,7 +73,7 @@ struct EngineSettings {
   // 0 (default) is the thesis model; 0.05-0.2 damps particle-scale zig-zag modes.
   double hourglass_control = 0.0;
   // Fluid model only: the pressure force with the kernel gradient correction of Bonet & Lok
-  // 1999 (see fluid.cpp), exact for a linear pressure field. The plain spiky gradient
+  // 1999 (see src/forces/fluid_pressure.cpp), exact for a linear pressure field. The plain spiky gradient
   // (false, default, the thesis model) underestimates a pressure gradient by the lattice sum
   // sum_j V_j |W'_ij| x_ij^2 / r_ij (0.956 on a regular lattice at h = 2 s), so a settled
   // column carries about 5 % too steep a pressure. Costs one more pass over the pairs.

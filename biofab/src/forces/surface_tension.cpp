@@ -23,7 +23,7 @@ namespace {
 // Laplace pressure 2 sigma / R (and the time a drop takes to round) independent of the
 // resolution. c is set from the Laplace pressure k (rho_centre - rho0) of settled drops on
 // the scene sampling (jitter 0.25, 300 to 3 000 particles): 0.88 to 1.14 times 2 sigma / R
-// at sigma = 0.5 and 1 (engine_surface_tension_test.cpp checks 300). The particle
+// at sigma = 0.5 and 1 (tests/biofab/forces/surface_tension_test.cpp checks 300). The particle
 // arrangement is part of the surface model: a jittered simple cubic lattice (jitter 0.1)
 // reads about 1.3 times 2 sigma / R and a face-centred cubic one 2.5 times.
 constexpr double surface_tension_calibration = 5.5;

@@ -1,5 +1,5 @@
 // Simulation: composes the force terms a scene asks for and advances them by symplectic
-// Euler (thesis algorithms 1 and 2) or by backward Euler for the solid (implicit.h), with
+// Euler (thesis algorithms 1 and 2) or by backward Euler for the solid (implicit_internal.h), with
 // NaN/Inf detection, a stable time step estimate and fixed-order diagnostics.
 #include "biofab/simulation.h"
 

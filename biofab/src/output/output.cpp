@@ -113,7 +113,7 @@ std::string report_json(const RunReport& report) {
   json["simulated_time"] = report.simulated_time;
   if (report.has_indicators) {
     // The run's own accuracy: drifts of what the model conserves, energy behaviour, change
-    // of the rest neighbourhoods and the step against the stable limit (indicators.h).
+    // of the rest neighbourhoods and the step against the stable limit (output.h).
     const RunIndicators& a = report.indicators;
     nlohmann::ordered_json accuracy;
     if (report.fluid) {
