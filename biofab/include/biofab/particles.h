@@ -24,8 +24,13 @@ struct Material {
   double young_modulus = 3.0;    // [YM] E > 0
   double poisson_ratio = 0.45;   // [PR] -1 < nu < 0.5
   double volume_constant = 1.4;  // [VolC] k_v >= 0, volume energy v_i 1/2 k_v (det F - 1)^2
-  double plastic_limit = 0.1;    // [PL] gamma1 >= 0, yield on the deviatoric elastic strain norm
-  double plastic_max = 0.5;      // gamma2 >= 0, maximum plastic strain norm
+  // Plasticity (thesis algorithm 2 after O'Brien et al. 2002, in logarithmic strain so that
+  // plastic flow keeps the volume): the elastic limit is the yield, the plastic limit the
+  // largest plastic strain (thesis 7.1: "the elastic limit will tell us when the spheroids
+  // will switch to plastic deformation; a larger plastic limit allows more plastic
+  // deformation").
+  double elastic_limit = 0.05;   // gamma1 >= 0, yield: norm of the deviatoric elastic log strain
+  double plastic_limit = 0.5;    // [PL] gamma2 >= 0, largest norm of the plastic log strain; 0 = elastic
   double plastic_creep = 1.0;    // 0..1, fraction of the excess strain that flows per step
                                  // (O'Brien et al. 2002 creep); 0 disables plasticity
   double stiffness = 1.0;        // [S] fluid equation of state k >= 0, p = k (rho - rho0)

@@ -165,8 +165,8 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
     lambda_[i] = lame_lambda(material);
     mu_[i] = lame_mu(material);
     volume_constant_[i] = material.volume_constant;
-    yield_[i] = material.plastic_limit;
-    plastic_max_[i] = material.plastic_max;
+    yield_[i] = material.elastic_limit;
+    plastic_max_[i] = material.plastic_limit;
     creep_[i] = material.plastic_creep;
   }
   // Hourglass stiffness k_i = c E_i v_i / sum_j w_ij |x0_ij|^2, so that the penalty
@@ -187,6 +187,7 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
   has_hourglass_ = hourglass > 0.0;
   rest_positions_ = particles.rest_positions;
   plastic_strains_.assign(n, Eigen::Matrix3d::Zero());
+  inverse_stretches_.assign(n, Eigen::Matrix3d::Identity());
   stresses_.assign(n, Eigen::Matrix3d::Zero());
 }
 
@@ -203,7 +204,8 @@ Eigen::Matrix3d SolidElasticity::deformation_gradient(std::size_t i, const Vecto
 }
 
 Eigen::Matrix3d SolidElasticity::elastic_strain(std::size_t i, const Eigen::Matrix3d& f) const {
-  return 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity()) - plastic_strains_[i];
+  const Eigen::Matrix3d& a = inverse_stretches_[i];
+  return 0.5 * (a * f.transpose() * f * a - Eigen::Matrix3d::Identity());
 }
 
 Eigen::Matrix3d SolidElasticity::kirchhoff_stress(std::size_t i, const Eigen::Matrix3d& strain) const {
@@ -221,7 +223,9 @@ void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plas
     const Eigen::Matrix3d f = deformation_gradient(i, positions);
     const Eigen::Matrix3d elastic = elastic_strain(i, f);
     const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic);
-    Eigen::Matrix3d piola = f * sigma;
+    // P = dpsi/dF of psi(E_e) with E_e = 1/2 (A F^T F A - I): F A S A.
+    const Eigen::Matrix3d& a = inverse_stretches_[i];
+    Eigen::Matrix3d piola = f * (a * sigma * a);
     double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
     if (volume_constant_[i] > 0.0) {
       const double excess = f.determinant() - 1.0;
@@ -247,26 +251,27 @@ void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plas
     stresses_[i] = rest_volumes_[i] * piola;
     if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
     // A non-finite strain fails the step (at its force); it must not poison the plastic strain.
-    if (flow && creep_[i] > 0.0 && elastic.allFinite()) {
-      plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
+    if (flow && creep_[i] > 0.0 && plastic_max_[i] > 0.0 && elastic.allFinite()) {
+      plastic_flow(f, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i], inverse_stretches_[i]);
     }
   }
 }
 
 bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, Matrix9d& hessian) const {
-  // Differentiates P(F) = F S + k_v (det F - 1) cof F along each unit direction of F:
-  // dP = dF S + F dS + k_v ((cof F : dF) cof F + (det F - 1) d cof F), with
-  // dS = lambda tr(dE) I + 2 mu dE and dE = sym(F^T dF).
+  // Differentiates P(F) = F A S A + k_v (det F - 1) cof F along each unit direction of F
+  // (A the inverse plastic stretch, held): dP = dF A S A + F A dS A + k_v ((cof F : dF) cof F
+  // + (det F - 1) d cof F), with dS = lambda tr(dE) I + 2 mu dE and dE = A sym(F^T dF) A.
   const Eigen::Matrix3d f = deformation_gradient(i, positions);
-  const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic_strain(i, f));
+  const Eigen::Matrix3d& a = inverse_stretches_[i];
+  const Eigen::Matrix3d sigma = a * kirchhoff_stress(i, elastic_strain(i, f)) * a;
   const bool volume = volume_constant_[i] > 0.0;
   const Eigen::Matrix3d cof = cofactor(f);
   const double excess = f.determinant() - 1.0;
   for (int column = 0; column < 9; ++column) {
     Eigen::Matrix3d df = Eigen::Matrix3d::Zero();
     df(column % 3, column / 3) = 1.0;
-    const Eigen::Matrix3d dstrain = 0.5 * (df.transpose() * f + f.transpose() * df);
-    const Eigen::Matrix3d dsigma = kirchhoff_stress(i, dstrain);  // linear in the strain
+    const Eigen::Matrix3d dstrain = 0.5 * a * (df.transpose() * f + f.transpose() * df) * a;
+    const Eigen::Matrix3d dsigma = a * kirchhoff_stress(i, dstrain) * a;  // linear in the strain
     Eigen::Matrix3d dp = df * sigma + f * dsigma;
     if (volume) {
       Eigen::Matrix3d dcof;
@@ -316,9 +321,9 @@ void SolidElasticity::flow_plasticity(const Vectors& positions, int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < n; ++p) {
     const auto i = static_cast<std::size_t>(p);
-    if (!(creep_[i] > 0.0)) continue;
-    const Eigen::Matrix3d elastic = elastic_strain(i, deformation_gradient(i, positions));
-    if (elastic.allFinite()) plastic_flow(elastic, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i]);
+    if (!(creep_[i] > 0.0 && plastic_max_[i] > 0.0)) continue;
+    const Eigen::Matrix3d f = deformation_gradient(i, positions);
+    if (f.allFinite()) plastic_flow(f, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i], inverse_stretches_[i]);
   }
 }
 

@@ -59,7 +59,7 @@ public:
   std::size_t ill_conditioned() const { return ill_conditioned_; }
 
 private:
-  // E_i - E_p,i: the Green strain of F minus the plastic strain.
+  // The elastic Green strain 1/2 (A F^T F A - I), A_i the inverse plastic stretch.
   Eigen::Matrix3d elastic_strain(std::size_t i, const Eigen::Matrix3d& f) const;
   // St Venant-Kirchhoff second Piola-Kirchhoff stress lambda tr(E) I + 2 mu E of a strain E.
   Eigen::Matrix3d kirchhoff_stress(std::size_t i, const Eigen::Matrix3d& strain) const;
@@ -79,7 +79,8 @@ private:
   std::vector<Index> slot_owner_;  // i of each slot
   std::vector<double> lambda_, mu_, volume_constant_;
   std::vector<double> yield_, plastic_max_, creep_;
-  std::vector<Eigen::Matrix3d> plastic_strains_;
+  std::vector<Eigen::Matrix3d> plastic_strains_;   // eps_p, the plastic log strain (traceless)
+  std::vector<Eigen::Matrix3d> inverse_stretches_;  // A = exp(-eps_p), identity without plastic flow
   std::vector<Eigen::Matrix3d> stresses_;  // v_i P_i
   std::size_t ill_conditioned_ = 0;
   bool has_hourglass_ = false;
@@ -88,8 +89,14 @@ private:
 // Cofactor matrix d det(F) / dF.
 Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f);
 
-// One plastic flow update of thesis algorithm 2 on the plastic strain of one particle.
-void plastic_flow(const Eigen::Matrix3d& elastic_strain, double yield, double maximum, double creep,
-                  Eigen::Matrix3d& plastic_strain);
+// One plastic flow update of thesis algorithm 2 (O'Brien et al. 2002) for a particle of
+// deformation gradient F, in logarithmic strain: the elastic log strain is
+// 1/2 log(A F^T F A), A = exp(-eps_p) the inverse plastic stretch; where the norm of its
+// deviator exceeds the yield, creep times the excess flows into the plastic log strain eps_p,
+// whose norm is then bounded by `maximum`. eps_p stays traceless, so the plastic stretch
+// exp(eps_p) has determinant 1: plastic flow changes the shape, never the volume. Returns
+// false (and changes nothing) for an inverted or degenerate F.
+bool plastic_flow(const Eigen::Matrix3d& deformation, double yield, double maximum, double creep,
+                  Eigen::Matrix3d& plastic_strain, Eigen::Matrix3d& inverse_stretch);
 
 }  // namespace biofab::detail

@@ -39,10 +39,10 @@ void validate(const Material& m, const std::string& where) {
           "poisson_ratio", "must lie strictly between -1 and 0.5 (0.5 is incompressible)");
   require(std::isfinite(m.volume_constant) && m.volume_constant >= 0.0, where, "volume_constant",
           "must be a finite number >= 0");
+  require(std::isfinite(m.elastic_limit) && m.elastic_limit >= 0.0, where, "elastic_limit",
+          "must be a finite number >= 0 (the yield strain)");
   require(std::isfinite(m.plastic_limit) && m.plastic_limit >= 0.0, where, "plastic_limit",
-          "must be a finite number >= 0");
-  require(std::isfinite(m.plastic_max) && m.plastic_max >= 0.0, where, "plastic_max",
-          "must be a finite number >= 0");
+          "must be a finite number >= 0 (the largest plastic strain, thesis PL; 0 = no plasticity)");
   require(std::isfinite(m.plastic_creep) && m.plastic_creep >= 0.0 && m.plastic_creep <= 1.0, where,
           "plastic_creep", "must lie between 0 and 1");
   require(std::isfinite(m.stiffness) && m.stiffness >= 0.0, where, "stiffness",

@@ -121,8 +121,9 @@ private:
 
 void read_material(const Reader& reader, const Json& object, const std::string& path, Material& material) {
   reader.check_keys(object, path,
-                    {"young_modulus", "poisson_ratio", "volume_constant", "plastic_limit", "plastic_max",
-                     "plastic_creep", "stiffness", "rest_density", "viscosity", "surface_tension", "density"});
+                    {"young_modulus", "poisson_ratio", "volume_constant", "elastic_limit", "plastic_limit",
+                     "plastic_max", "plastic_creep", "stiffness", "rest_density", "viscosity", "surface_tension",
+                     "density"});
   for (const auto& item : object.items()) {
     const std::string& key = item.key();
     const Json& value = item.value();
@@ -136,10 +137,17 @@ void read_material(const Reader& reader, const Json& object, const std::string& 
       material.poisson_ratio = nu;
     } else if (key == "volume_constant") {
       material.volume_constant = reader.non_negative(value, where);
+    } else if (key == "elastic_limit") {
+      material.elastic_limit = reader.non_negative(value, where);
     } else if (key == "plastic_limit") {
       material.plastic_limit = reader.non_negative(value, where);
     } else if (key == "plastic_max") {
-      material.plastic_max = reader.non_negative(value, where);
+      // The first releases read plastic_limit as the yield and plastic_max as the largest
+      // plastic strain; the thesis' PL is the latter (thesis 7.1).
+      reader.fail(where, value,
+                  "no longer a key: plastic_limit is now the largest plastic strain (thesis PL, gamma2) and "
+                  "elastic_limit the yield (gamma1); rename plastic_max to plastic_limit and the old plastic_limit "
+                  "to elastic_limit");
     } else if (key == "plastic_creep") {
       material.plastic_creep = reader.in_closed(value, where, 0.0, 1.0);
     } else if (key == "stiffness") {

@@ -106,7 +106,7 @@ TEST(EngineInteractions, LennardJonesIsCappedAndCutOff) {
 
 TEST(EngineInteractions, FreeBodyConservesMomentum) {
   Material material;
-  material.plastic_limit = 0.02;
+  material.elastic_limit = 0.02;
   ParticleSystem particles = two_spheroids(2.0, 0.3, material);
   randomise_velocities(particles, 0.3, 31);
   Simulation simulation(particles, all_interactions(Model::Solid));
@@ -162,7 +162,7 @@ TEST(EngineInteractions, NearbySpheroidsWithAttractionApproach) {
 
 TEST(EngineInteractions, OneAndTwoThreadsGiveIdenticalResults) {
   Material material;
-  material.plastic_limit = 0.02;
+  material.elastic_limit = 0.02;
   material.surface_tension = 0.05;  // the fluid model's optional term; the solid leaves it out
   ParticleSystem particles = two_spheroids(2.0, 0.3, material);
   randomise_velocities(particles, 0.3, 41);

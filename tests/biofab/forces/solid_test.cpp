@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -91,7 +92,7 @@ void expect_forces_match_energy(Simulation& simulation, double tolerance) {
 TEST(EngineSolid, ForcesAreTheExactGradientOfElasticAndVolumeEnergy) {
   Material material;
   material.volume_constant = 1.4;
-  material.plastic_limit = 0.01;
+  material.elastic_limit = 0.01;
   ParticleSystem particles = block_system(5, 5, 4, material, 3);
   std::mt19937 random(7);
   std::uniform_real_distribution<double> noise(-0.08, 0.08);
@@ -197,8 +198,8 @@ TEST(EngineSolid, SpheroidAtRestStaysAtRest) {
 TEST(EngineSolid, PlasticFlowStopsAtTheYieldAndTheMaximum) {
   for (const double maximum : {10.0, 0.05}) {
     Material material;
-    material.plastic_limit = 0.02;
-    material.plastic_max = maximum;
+    material.elastic_limit = 0.02;
+    material.plastic_limit = maximum;
     ParticleSystem particles = block_system(5, 5, 5, material, 9);
     Simulation simulation(particles, quiet_settings());
     // Uniform simple shear: every particle sees the same exact F.
@@ -208,7 +209,12 @@ TEST(EngineSolid, PlasticFlowStopsAtTheYieldAndTheMaximum) {
     for (auto& x : moved) x = f * x;
     simulation.set_positions(moved);
     simulation.step(1e-9);
-    const Eigen::Matrix3d strain = 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
+    // The elastic log strain 1/2 log(F^T F) (no plastic strain yet); simple shear is isochoric,
+    // so it is its own deviator.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> stretch(f.transpose() * f);
+    const Eigen::Vector3d logarithms = 0.5 * stretch.eigenvalues().array().log();
+    const Eigen::Matrix3d strain =
+        stretch.eigenvectors() * logarithms.asDiagonal() * stretch.eigenvectors().transpose();
     const Eigen::Matrix3d deviator = strain - strain.trace() / 3.0 * Eigen::Matrix3d::Identity();
     const double expected = std::min(deviator.norm() - 0.02, maximum);
     for (double norm : simulation.plastic_strain_norms()) EXPECT_NEAR(norm, expected, 1e-8);
