@@ -1,5 +1,8 @@
 # Settings and helpers shared by the three projects (core, biofab, devfab).
-include_guard(GLOBAL)
+# Guarded per directory, not globally: built together, core/, biofab/ and devfab/ are sibling
+# directories, and each needs the variables below in its own scope (a global guard left
+# biofab and devfab without them, so their installed commands had no RPATH at all).
+include_guard(DIRECTORY)
 # Debian's multiarch library folder (lib/x86_64-linux-gnu) for every prefix, as Debian's
 # packages and /usr/local use it; GNUInstallDirs would pick it only for the /usr prefix.
 if(NOT DEFINED CMAKE_INSTALL_LIBDIR AND CMAKE_LIBRARY_ARCHITECTURE AND EXISTS /etc/debian_version)
@@ -16,17 +19,26 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-# Installed executables find the toolkit's libraries in a non-system prefix.
+# Installed commands find the toolkit's libraries relative to themselves, so that a prefix
+# works wherever it lies and without LD_LIBRARY_PATH (cmake --install --prefix DIR, or a moved
+# DIR): executables look in $ORIGIN/../lib/<multiarch>, the libraries (libbiofab needs
+# libfabcore) next to themselves.
 if(NOT DEFINED CMAKE_INSTALL_RPATH)
-  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  file(RELATIVE_PATH fab_bin_to_lib "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/${fab_bin_to_lib}")
+  set(fab_library_install_rpath "$ORIGIN")
+else()
+  set(fab_library_install_rpath "${CMAKE_INSTALL_RPATH}")
 endif()
 
-# fab_library_properties(target): version and SONAME from the project's version.
+# fab_library_properties(target): version and SONAME from the project's version, and the
+# library's install RPATH.
 function(fab_library_properties target)
   set_target_properties(${target} PROPERTIES
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
-    EXPORT_NAME ${target})
+    EXPORT_NAME ${target}
+    INSTALL_RPATH "${fab_library_install_rpath}")
 endfunction()
 
 # fab_install_library(target RUNTIME_COMPONENT c DEV_COMPONENT c HEADER_DIR d
