@@ -31,6 +31,88 @@ function(check_downstream prefix)
   endif()
 endfunction()
 
+# The commands a prefix must hold: fabcore-info always, biofab and devfab with their halves;
+# the benchmarks only when they were built (Google Benchmark found).
+function(expected_commands prefix out)
+  set(commands fabcore-info)
+  if(WITH_BIOFAB)
+    list(APPEND commands biofab)
+  endif()
+  if(WITH_DEVFAB)
+    list(APPEND commands devfab)
+  endif()
+  foreach(command fabcore-bench biofab-bench)
+    if(EXISTS "${prefix}/bin/${command}")
+      list(APPEND commands ${command})
+    endif()
+  endforeach()
+  set(${out} ${commands} PARENT_SCOPE)
+endfunction()
+
+# The RPATH/RUNPATH entries of an ELF file ("" when it has none).
+function(elf_rpath file out)
+  run(objdump -p "${file}")
+  string(REGEX MATCHALL "(RPATH|RUNPATH) +[^\n]*" entries "${run_output}")
+  string(REGEX REPLACE "(RPATH|RUNPATH) +" "" entries "${entries}")
+  set(${out} "${entries}" PARENT_SCOPE)
+endfunction()
+
+# Runs the installed commands of `prefix` (--help, and fabcore-info on a tetrahedron) with the
+# environment given after ENV; without LD_LIBRARY_PATH unless that environment sets it.
+function(check_commands prefix)
+  cmake_parse_arguments(arg "" "" "ENV" ${ARGN})
+  expected_commands("${prefix}" commands)
+  foreach(command ${commands})
+    set(exe "${prefix}/bin/${command}")
+    if(NOT EXISTS "${exe}")
+      message(FATAL_ERROR "${exe} was not installed")
+    endif()
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH ${arg_ENV} "${exe}" --help
+                    RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT status EQUAL 0 OR out STREQUAL "")
+      message(FATAL_ERROR "the installed ${command} does not start (exit status ${status}): "
+                          "${exe} --help\n${out}${err}")
+    endif()
+  endforeach()
+  set(mesh "${WORK_DIR}/tetrahedron.off")
+  file(WRITE "${mesh}" "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH ${arg_ENV}
+                          "${prefix}/bin/fabcore-info" "${mesh}"
+                  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0 OR NOT out MATCHES "4 vertices, 4 faces.*genus +0")
+    message(FATAL_ERROR "the installed fabcore-info did not describe a tetrahedron "
+                        "(exit status ${status}):\n${out}${err}")
+  endif()
+  string(REPLACE ";" " " commands "${commands}")
+  message(STATUS "commands start from ${prefix}: ${commands}")
+endfunction()
+
+# A prefix install: every command runs without LD_LIBRARY_PATH, because the commands and
+# the libraries carry only RPATHs relative to themselves ($ORIGIN...), so the prefix works
+# anywhere.
+function(check_prefix_commands prefix)
+  expected_commands("${prefix}" commands)
+  file(GLOB libraries "${prefix}/lib/x86_64-linux-gnu/lib*.so.*.*")
+  foreach(command ${commands})
+    list(APPEND elf_files "${prefix}/bin/${command}")
+  endforeach()
+  foreach(file ${elf_files} ${libraries})
+    elf_rpath("${file}" rpath)
+    if(rpath STREQUAL "")
+      message(FATAL_ERROR "${file} has no RPATH: it finds the toolkit's libraries only "
+                          "through LD_LIBRARY_PATH")
+    endif()
+    string(REPLACE ":" ";" entries "${rpath}")
+    foreach(entry ${entries})
+      if(NOT entry MATCHES "^\\$ORIGIN(/|$)")
+        message(FATAL_ERROR "${file} has the RPATH ${rpath}: ${entry} is not relative to the "
+                            "file ($ORIGIN), so the prefix cannot move")
+      endif()
+    endforeach()
+  endforeach()
+  check_commands("${prefix}")
+endfunction()
+
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
@@ -44,6 +126,7 @@ if(MODE STREQUAL "downstream")
     endif()
   endforeach()
   check_downstream("${WORK_DIR}/prefix")
+  check_prefix_commands("${WORK_DIR}/prefix")
 
 elseif(MODE STREQUAL "packages")
   run(${CMAKE_COMMAND} -E chdir "${BUILD_DIR}" cpack -G DEB -B "${WORK_DIR}/debs")
@@ -99,6 +182,11 @@ elseif(MODE STREQUAL "standalone")
     run(${CMAKE_COMMAND} --install "${WORK_DIR}/devfab" --prefix "${prefix}")
   endif()
   check_downstream("${prefix}")
+  # The README's stand-alone steps give a prefix whose commands start as they are; a prefix
+  # that moves keeps working (nothing points back into the build folders).
+  check_prefix_commands("${prefix}")
+  file(RENAME "${prefix}" "${WORK_DIR}/moved-prefix")
+  check_commands("${WORK_DIR}/moved-prefix")
 else()
   message(FATAL_ERROR "unknown MODE '${MODE}'")
 endif()
