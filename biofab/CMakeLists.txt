@@ -49,7 +49,8 @@ if(BIOFAB_BUILD_BENCHMARK AND biofab_bench_sources)
   add_executable(biofab-bench ${biofab_bench_sources})
   target_link_libraries(biofab-bench PRIVATE biofab benchmark::benchmark_main)
   fab_set_warnings(biofab-bench)
-  install(TARGETS biofab-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT biofab-tools)
+  fab_install_command(biofab-bench COMPONENT biofab-tools
+    SUMMARY "benchmark of the biofab implicit integrator against explicit sub-stepping")
 endif()
 
 # A static libbiofab carries its private dependencies into the package config.
@@ -64,7 +65,8 @@ fab_install_library(biofab
   DEV_COMPONENT libbiofab-dev
   HEADER_DIR "${CMAKE_CURRENT_SOURCE_DIR}/include/biofab"
   CONFIG_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/biofabConfig.cmake.in")
-install(TARGETS biofab-command RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT biofab-tools)
+fab_install_command(biofab-command COMPONENT biofab-tools
+  SUMMARY "simulate the fusion of bioprinted cell spheroids by SPH")
 
 if(PROJECT_IS_TOP_LEVEL)
   include(FabPackaging)

@@ -22,7 +22,8 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # Installed commands find the toolkit's libraries relative to themselves, so that a prefix
 # works wherever it lies and without LD_LIBRARY_PATH (cmake --install --prefix DIR, or a moved
 # DIR): executables look in $ORIGIN/../lib/<multiarch>, the libraries (libbiofab needs
-# libfabcore) next to themselves.
+# libfabcore) next to themselves. Under a system prefix such as /usr, where the dynamic
+# loader looks anyway, fab_drop_system_rpath() takes the RPATH out again at install time.
 if(NOT DEFINED CMAKE_INSTALL_RPATH)
   file(RELATIVE_PATH fab_bin_to_lib "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
   set(CMAKE_INSTALL_RPATH "$ORIGIN/${fab_bin_to_lib}")
@@ -30,6 +31,35 @@ if(NOT DEFINED CMAKE_INSTALL_RPATH)
 else()
   set(fab_library_install_rpath "${CMAKE_INSTALL_RPATH}")
 endif()
+
+# fab_drop_system_rpath(component file...): at install time, takes the RPATH out of the
+# installed files (paths relative to the prefix) when the prefix's library folder is one of
+# the compiler's implicit link folders (/usr/lib/<multiarch>, /lib/<multiarch>...), which the
+# dynamic loader searches anyway: Debian's packages (CPack installs them under /usr) must not
+# carry one.
+function(fab_drop_system_rpath component)
+  set(files "")
+  foreach(file IN LISTS ARGN)
+    string(APPEND files " \"${file}\"")
+  endforeach()
+  install(CODE "
+    set(fab_system_dirs \"${CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES}\")
+    get_filename_component(fab_libdir \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}\" ABSOLUTE)
+    list(FIND fab_system_dirs \"\${fab_libdir}\" fab_system)
+    if(NOT fab_system EQUAL -1)
+      foreach(fab_file ${files})
+        file(RPATH_REMOVE FILE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/\${fab_file}\")
+      endforeach()
+    endif()" COMPONENT ${component})
+endfunction()
+
+# fab_install_command(target COMPONENT c SUMMARY text): installs the command (SUMMARY: what
+# it does, in a few words).
+function(fab_install_command target)
+  cmake_parse_arguments(arg "" "COMPONENT;SUMMARY" "" ${ARGN})
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${arg_COMPONENT})
+  fab_drop_system_rpath(${arg_COMPONENT} "${CMAKE_INSTALL_BINDIR}/$<TARGET_FILE_NAME:${target}>")
+endfunction()
 
 # fab_library_properties(target): version and SONAME from the project's version, and the
 # library's install RPATH.
@@ -66,4 +96,9 @@ function(fab_install_library target)
   install(FILES "${CMAKE_CURRENT_BINARY_DIR}/${target}Config.cmake"
     "${CMAKE_CURRENT_BINARY_DIR}/${target}ConfigVersion.cmake" ${arg_EXTRA_CMAKE_FILES}
     DESTINATION ${config_dir} COMPONENT ${arg_DEV_COMPONENT})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "SHARED_LIBRARY")
+    fab_drop_system_rpath(${arg_RUNTIME_COMPONENT}
+      "${CMAKE_INSTALL_LIBDIR}/$<TARGET_FILE_NAME:${target}>")
+  endif()
 endfunction()

@@ -51,7 +51,8 @@ if(FABCORE_BUILD_BENCHMARK AND fabcore_bench_sources)
   target_include_directories(fabcore-bench PRIVATE "${NANOFLANN_INCLUDE_DIR}" "${PROJECT_SOURCE_DIR}/../tests/core")
   target_link_libraries(fabcore-bench PRIVATE fabcore benchmark::benchmark_main OpenMP::OpenMP_CXX)
   fab_set_warnings(fabcore-bench)
-  install(TARGETS fabcore-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT fabcore-tools)
+  fab_install_command(fabcore-bench COMPONENT fabcore-tools
+    SUMMARY "benchmarks of the fabcore KD-tree and sparse Cholesky solver")
 endif()
 
 # fabcore-info: the core demo; reads a mesh, prints its validation report and measures.
@@ -60,7 +61,8 @@ if(fabcore_app_sources)
   add_executable(fabcore-info ${fabcore_app_sources})
   target_link_libraries(fabcore-info PRIVATE fabcore)
   fab_set_warnings(fabcore-info)
-  install(TARGETS fabcore-info RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT fabcore-tools)
+  fab_install_command(fabcore-info COMPONENT fabcore-tools
+    SUMMARY "print the validation report and measures of meshes")
 endif()
 
 if(PROJECT_IS_TOP_LEVEL)

@@ -44,7 +44,8 @@ fab_install_library(devfab
   DEV_COMPONENT libdevfab-dev
   HEADER_DIR "${CMAKE_CURRENT_SOURCE_DIR}/include/devfab"
   CONFIG_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/devfabConfig.cmake.in")
-install(TARGETS devfab-command RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT devfab-tools)
+fab_install_command(devfab-command COMPONENT devfab-tools
+  SUMMARY "ruling patches of triangle meshes: curvature cross-field and paths")
 
 if(PROJECT_IS_TOP_LEVEL)
   include(FabPackaging)

@@ -159,6 +159,18 @@ elseif(MODE STREQUAL "packages")
   message(STATUS "packages: ${found}")
   check_downstream("${root}/usr")
 
+  # Debian's packages carry no RPATH (the libraries lie where the dynamic loader looks), so
+  # the unpacked commands need LD_LIBRARY_PATH here.
+  file(GLOB libraries "${root}/usr/lib/x86_64-linux-gnu/lib*.so.*.*")
+  file(GLOB commands "${root}/usr/bin/*")
+  foreach(file ${libraries} ${commands})
+    elf_rpath("${file}" rpath)
+    if(NOT rpath STREQUAL "")
+      message(FATAL_ERROR "the packaged ${file} has the RPATH ${rpath}")
+    endif()
+  endforeach()
+  check_commands("${root}/usr" ENV "LD_LIBRARY_PATH=${root}/usr/lib/x86_64-linux-gnu")
+
 elseif(MODE STREQUAL "standalone")
   set(prefix "${WORK_DIR}/prefix")
   set(common -G "${GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
