@@ -32,6 +32,16 @@ else()
   set(fab_library_install_rpath "${CMAKE_INSTALL_RPATH}")
 endif()
 
+# Manual pages of the installed commands, written from their --help at build time.
+find_program(HELP2MAN_EXECUTABLE help2man)
+find_program(GZIP_EXECUTABLE gzip)
+get_property(fab_help2man_reported GLOBAL PROPERTY fab_help2man_reported)
+if(NOT HELP2MAN_EXECUTABLE AND NOT fab_help2man_reported)
+  message(STATUS "help2man not found: the commands are installed without manual pages "
+                 "(cmake/install-deps.sh installs it)")
+  set_property(GLOBAL PROPERTY fab_help2man_reported ON)
+endif()
+
 # fab_drop_system_rpath(component file...): at install time, takes the RPATH out of the
 # installed files (paths relative to the prefix) when the prefix's library folder is one of
 # the compiler's implicit link folders (/usr/lib/<multiarch>, /lib/<multiarch>...), which the
@@ -53,12 +63,31 @@ function(fab_drop_system_rpath component)
     endif()" COMPONENT ${component})
 endfunction()
 
-# fab_install_command(target COMPONENT c SUMMARY text): installs the command (SUMMARY: what
-# it does, in a few words).
+# fab_install_command(target COMPONENT c SUMMARY text): installs the command with its
+# manual page (share/man/man1/<name>.1.gz, from `<name> --help` through help2man; the NAME
+# line is `<name> - <text>`) when help2man is found.
 function(fab_install_command target)
   cmake_parse_arguments(arg "" "COMPONENT;SUMMARY" "" ${ARGN})
   install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${arg_COMPONENT})
   fab_drop_system_rpath(${arg_COMPONENT} "${CMAKE_INSTALL_BINDIR}/$<TARGET_FILE_NAME:${target}>")
+  if(NOT HELP2MAN_EXECUTABLE OR NOT GZIP_EXECUTABLE OR CMAKE_CROSSCOMPILING)
+    return()
+  endif()
+  get_target_property(name ${target} OUTPUT_NAME)
+  if(NOT name)
+    set(name ${target})
+  endif()
+  # The version comes from the project, not from `--version`, which not every command has.
+  set(page "${CMAKE_CURRENT_BINARY_DIR}/man/${name}.1")
+  add_custom_command(OUTPUT "${page}.gz"
+    COMMAND ${HELP2MAN_EXECUTABLE} --no-info --section=1 "--version-string=${PROJECT_VERSION}"
+            "--name=${arg_SUMMARY}" "--output=${page}" "$<TARGET_FILE:${target}>"
+    COMMAND ${GZIP_EXECUTABLE} -9nf "${page}"
+    DEPENDS ${target}
+    COMMENT "Writing the manual page of ${name} from its --help"
+    VERBATIM)
+  add_custom_target(${target}-manpage ALL DEPENDS "${page}.gz")
+  install(FILES "${page}.gz" DESTINATION "${CMAKE_INSTALL_MANDIR}/man1" COMPONENT ${arg_COMPONENT})
 endfunction()
 
 # fab_library_properties(target): version and SONAME from the project's version, and the

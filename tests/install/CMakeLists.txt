@@ -14,9 +14,15 @@ endif()
 if(TARGET devfab::devfab)
   set(fab_with_devfab ON)
 endif()
+# FabCommon.cmake writes the manual pages when it finds help2man.
+set(fab_with_manpages OFF)
+if(HELP2MAN_EXECUTABLE)
+  set(fab_with_manpages ON)
+endif()
 set(fab_install_args
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
   -DWITH_BIOFAB=${fab_with_biofab} -DWITH_DEVFAB=${fab_with_devfab}
+  -DWITH_MANPAGES=${fab_with_manpages}
   -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
   # The downstream program is compiled like the toolkit (the asan preset's sanitizers must
   # reach the executable too, or the runtime refuses to start).

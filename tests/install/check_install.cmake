@@ -1,5 +1,5 @@
 # cmake -DMODE=downstream|packages|standalone -DSOURCE_DIR=.. -DBUILD_DIR=.. -DWORK_DIR=..
-#       -DWITH_BIOFAB=ON|OFF -DWITH_DEVFAB=ON|OFF -P check_install.cmake
+#       -DWITH_BIOFAB=ON|OFF -DWITH_DEVFAB=ON|OFF [-DWITH_MANPAGES=ON|OFF] -P check_install.cmake
 cmake_minimum_required(VERSION 3.22)
 
 function(run)
@@ -89,7 +89,7 @@ endfunction()
 
 # A prefix install: every command runs without LD_LIBRARY_PATH, because the commands and
 # the libraries carry only RPATHs relative to themselves ($ORIGIN...), so the prefix works
-# anywhere.
+# anywhere; and each command has its manual page when help2man made them.
 function(check_prefix_commands prefix)
   expected_commands("${prefix}" commands)
   file(GLOB libraries "${prefix}/lib/x86_64-linux-gnu/lib*.so.*.*")
@@ -110,6 +110,13 @@ function(check_prefix_commands prefix)
       endif()
     endforeach()
   endforeach()
+  if(WITH_MANPAGES)
+    foreach(command ${commands})
+      if(NOT EXISTS "${prefix}/share/man/man1/${command}.1.gz")
+        message(FATAL_ERROR "no manual page share/man/man1/${command}.1.gz in ${prefix}")
+      endif()
+    endforeach()
+  endif()
   check_commands("${prefix}")
 endfunction()
 
