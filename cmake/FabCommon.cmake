@@ -42,6 +42,17 @@ if(NOT HELP2MAN_EXECUTABLE AND NOT fab_help2man_reported)
   set_property(GLOBAL PROPERTY fab_help2man_reported ON)
 endif()
 
+# The Debian copyright and changelog that every package carries, the changelog compressed as
+# Debian wants it (gzip -9n: best compression, no name or time stamp).
+set(fab_debian_dir "${CMAKE_BINARY_DIR}/fab-debian")
+configure_file("${CMAKE_CURRENT_LIST_DIR}/debian/copyright" "${fab_debian_dir}/copyright" COPYONLY)
+configure_file("${CMAKE_CURRENT_LIST_DIR}/debian/changelog" "${fab_debian_dir}/changelog" COPYONLY)
+execute_process(COMMAND "${GZIP_EXECUTABLE}" -9n -c "${fab_debian_dir}/changelog"
+                OUTPUT_FILE "${fab_debian_dir}/changelog.gz" RESULT_VARIABLE fab_gzip_status)
+if(NOT fab_gzip_status EQUAL 0)
+  message(FATAL_ERROR "gzip could not compress ${fab_debian_dir}/changelog")
+endif()
+
 # fab_drop_system_rpath(component file...): at install time, takes the RPATH out of the
 # installed files (paths relative to the prefix) when the prefix's library folder is one of
 # the compiler's implicit link folders (/usr/lib/<multiarch>, /lib/<multiarch>...), which the
@@ -63,13 +74,27 @@ function(fab_drop_system_rpath component)
     endif()" COMPONENT ${component})
 endfunction()
 
+# fab_install_package_docs(component): installs the copyright and the changelog into
+# share/doc/<component> (each component is one Debian package of the same name), once.
+function(fab_install_package_docs component)
+  get_property(done GLOBAL PROPERTY fab_package_docs_${component})
+  if(done)
+    return()
+  endif()
+  set_property(GLOBAL PROPERTY fab_package_docs_${component} ON)
+  install(FILES "${fab_debian_dir}/copyright" "${fab_debian_dir}/changelog.gz"
+    DESTINATION "${CMAKE_INSTALL_DATAROOTDIR}/doc/${component}" COMPONENT ${component})
+endfunction()
+
 # fab_install_command(target COMPONENT c SUMMARY text): installs the command with its
 # manual page (share/man/man1/<name>.1.gz, from `<name> --help` through help2man; the NAME
-# line is `<name> - <text>`) when help2man is found.
+# line is `<name> - <text>`) when help2man is found, and the package's copyright and
+# changelog.
 function(fab_install_command target)
   cmake_parse_arguments(arg "" "COMPONENT;SUMMARY" "" ${ARGN})
   install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${arg_COMPONENT})
   fab_drop_system_rpath(${arg_COMPONENT} "${CMAKE_INSTALL_BINDIR}/$<TARGET_FILE_NAME:${target}>")
+  fab_install_package_docs(${arg_COMPONENT})
   if(NOT HELP2MAN_EXECUTABLE OR NOT GZIP_EXECUTABLE OR CMAKE_CROSSCOMPILING)
     return()
   endif()
@@ -103,7 +128,8 @@ endfunction()
 # fab_install_library(target RUNTIME_COMPONENT c DEV_COMPONENT c HEADER_DIR d
 #                     CONFIG_TEMPLATE f [EXTRA_CMAKE_FILES f...])
 # Installs the library (runtime component), its headers and the CMake package config
-# (dev component) so that find_package(<target> CONFIG) gives <target>::<target>.
+# (dev component) so that find_package(<target> CONFIG) gives <target>::<target>, and each
+# component's copyright and changelog.
 function(fab_install_library target)
   cmake_parse_arguments(arg "" "RUNTIME_COMPONENT;DEV_COMPONENT;HEADER_DIR;CONFIG_TEMPLATE"
                         "EXTRA_CMAKE_FILES" ${ARGN})
@@ -130,4 +156,6 @@ function(fab_install_library target)
     fab_drop_system_rpath(${arg_RUNTIME_COMPONENT}
       "${CMAKE_INSTALL_LIBDIR}/$<TARGET_FILE_NAME:${target}>")
   endif()
+  fab_install_package_docs(${arg_RUNTIME_COMPONENT})
+  fab_install_package_docs(${arg_DEV_COMPONENT})
 endfunction()
