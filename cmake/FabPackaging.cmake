@@ -2,6 +2,9 @@
 #   libfabcore0 libfabcore-dev fabcore-tools   libbiofab0 libbiofab-dev biofab-tools
 #   libdevfab0 libdevfab-dev devfab-tools
 # `cpack -G DEB` in a build folder writes them; a lab installs only the half it needs.
+# They are meant to be lintian-clean: each carries usr/share/doc/<package>/copyright and
+# changelog.gz (FabCommon.cmake installs them), the commands their manual pages, the
+# libraries an ldconfig trigger and no RPATH.
 include_guard(GLOBAL)
 
 set(CPACK_GENERATOR "DEB")
@@ -23,9 +26,11 @@ set(CPACK_DEBIAN_ENABLE_COMPONENT_DEPENDS ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_RESOURCE_FILE_LICENSE "${CMAKE_CURRENT_LIST_DIR}/../LICENSE")
 set(CPACK_PACKAGE_DIRECTORY "${CMAKE_BINARY_DIR}/packages")
-# Shared libraries need ldconfig after install and removal.
+# Shared libraries need ldconfig after install and removal: a trigger, as Debian wants. CPack
+# also writes postinst and postrm scripts that call ldconfig; the post-build script drops them.
 set(fab_ldconfig_dir "${CMAKE_BINARY_DIR}/cpack-triggers")
 file(WRITE "${fab_ldconfig_dir}/triggers" "activate-noawait ldconfig\n")
+set(CPACK_POST_BUILD_SCRIPTS "${CMAKE_CURRENT_LIST_DIR}/debian/drop-ldconfig-scripts.cmake")
 
 set(fab_dev_depends_fabcore "libeigen3-dev, libsuitesparse-dev")
 set(fab_dev_depends_biofab "libfabcore-dev")
