@@ -2,7 +2,7 @@
 #  install.downstream   cmake --install into a scratch prefix, then build and run examples/downstream
 #                       and the installed commands (without LD_LIBRARY_PATH)
 #  install.packages     cpack -G DEB, unpack the .deb files, build the downstream project against
-#                       them and run the packaged commands
+#                       them, run the packaged commands, and lintian on the packages when installed
 #  install.standalone   core, biofab and devfab configured, built and installed one by one,
 #                       biofab without CGAL and devfab without OpenVDB; the installed commands
 #                       run from that prefix and from the prefix moved elsewhere

@@ -202,6 +202,20 @@ elseif(MODE STREQUAL "packages")
     endif()
   endforeach()
 
+  # lintian, when installed (cmake/install-deps.sh installs it): no error and no warning.
+  find_program(LINTIAN lintian)
+  if(LINTIAN)
+    execute_process(COMMAND "${LINTIAN}" --fail-on error,warning ${debs}
+                    RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT status EQUAL 0 OR out MATCHES "(^|\n)[EW]: ")
+      message(FATAL_ERROR "lintian reports on the packages (exit status ${status}):\n${out}${err}")
+    endif()
+    string(REPLACE ";" " " packages "${found}")
+    message(STATUS "lintian: no error and no warning on ${packages}")
+  else()
+    message(STATUS "lintian not found: the packages are not checked with it")
+  endif()
+
 elseif(MODE STREQUAL "standalone")
   set(prefix "${WORK_DIR}/prefix")
   set(common -G "${GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
