@@ -136,16 +136,14 @@ public:
                 RunReport& report)
       : scene_(scene), simulation_(simulation), out_(out), particle_folder_(join_path(out, "particles")),
         stages_(stages), report_(report) {
-    // Morphology: pairs fixed by the initial centres; slabs two particle radii thick and
-    // extents enlarged by a particle radius on each side.
+    // Morphology: pairs fixed by the initial centres; each particle stands for its mass over
+    // its material's density, the volume the scene sampled it with.
     std::vector<Eigen::Vector3d> centres;
-    for (const SpheroidSpec& spec : scene.spheroids) {
-      centres.push_back(spec.center);
-      radii_.push_back(spec.radius);
-    }
+    for (const SpheroidSpec& spec : scene.spheroids) centres.push_back(spec.center);
     pairs_ = adjacent_pairs(centres);
-    morphology_.tolerance = 0.5 * particle_spacing(scene);
-    morphology_.padding = morphology_.tolerance;
+    const ParticleSystem& particles = simulation.particles();
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      volumes_.push_back(particles.masses[i] / particles.materials[particles.spheroid[i]].density);
     morphology_.view = scene.output.view;
     // Measured only with metrics.csv and output.accuracy (a run without them pays nothing).
     if (scene.output.metrics && scene.output.accuracy) indicators_.emplace(simulation);
@@ -204,7 +202,7 @@ private:
     row.frame = frame;
     row.time = simulation_.time();
     const ParticleSystem& p = simulation_.particles();
-    row.pairs = measure_pairs(p.positions, p.spheroid, radii_, pairs_, morphology_);
+    row.pairs = measure_pairs(p.positions, p.spheroid, volumes_, pairs_, morphology_);
     // One volume for both columns and the indicators (for the fluid it takes a neighbour search).
     const StateMeasures measured = measure_state(simulation_);
     row.total_volume = measured.total_volume;
@@ -230,7 +228,7 @@ private:
   std::string out_, particle_folder_;
   StageSeconds& stages_;
   RunReport& report_;
-  std::vector<double> radii_;
+  std::vector<double> volumes_;  // of each particle, for the morphology
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
   MorphologyOptions morphology_;
   std::optional<AccuracyIndicators> indicators_;
