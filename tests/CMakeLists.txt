@@ -18,6 +18,8 @@ fab_add_test_suite(fabcore-tests core fabcore::fabcore)
 if(TARGET biofab::biofab)
   find_package(nlohmann_json 3 REQUIRED)
   fab_add_test_suite(biofab-tests biofab biofab::biofab nlohmann_json::nlohmann_json)
+  # Tests of a stage's internals include its src/<stage>/*_internal.h.
+  target_include_directories(biofab-tests PRIVATE "${PROJECT_SOURCE_DIR}/biofab/src")
 endif()
 if(TARGET devfab::devfab)
   fab_add_test_suite(devfab-tests devfab devfab::devfab)

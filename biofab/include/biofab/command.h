@@ -34,6 +34,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 std::string check_scene(const Scene& scene, std::string* refusal = nullptr);
 
 // The whole command line (arguments without the program name). Returns the exit status:
+// 1 when `biofab verify` misses its target (the table and files are written all the same),
 // 0 done, 2 bad input (one line on `err`), 3 numerical failure (one line on `err`).
 // `terminal`: stderr is a terminal, so progress is drawn as a bar.
 int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err,

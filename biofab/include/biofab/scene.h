@@ -75,9 +75,10 @@ Scene parse_scene(const std::string& text, const std::string& source);
 std::string builtin_scene_text();
 inline constexpr const char* builtin_scene_name = "built-in scene (thesis figure 5.4)";
 
-// Smallest particle spacing (4/3 pi r^3 / n)^(1/3) over the spheroids: the length scale of
-// the interaction defaults.
+// Smallest particle spacing (4/3 pi r^3 / n)^(1/3) over the spheroids.
 double particle_spacing(const Scene& scene);
+// Mean spheroid radius: the length scale of the interaction defaults (forces.h).
+double mean_radius(const Scene& scene);
 std::size_t total_particles(const Scene& scene);
 
 // Samples every spheroid (particles.h) with its own seed derived from the scene seed; masses

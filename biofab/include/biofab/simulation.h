@@ -54,24 +54,42 @@ struct EngineSettings {
   Model model = Model::Solid;
   Interactions interactions;
   Medium medium;
-  int neighbours = 15;  // nearest neighbours fixing each support radius (thesis 4.1), >= 4
+  // Nearest neighbours fixing each support radius (>= 4). The thesis (4.1) takes 15; on the
+  // scene sampling (a lattice jittered by a quarter spacing) so few leave the nodal MLS
+  // integration soft modes through which a solid relaxes non-affinely, 40 % to 50 % too soft
+  // in uniaxial tension and torsion; 30, with the hourglass control below, make the
+  // simulated material the material asked for (E within 2 %, nu within 0.01, the torsion
+  // period within 1.5 % from 3 600 particles: `biofab verify tension` and `torsion`).
+  int neighbours = 30;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // uniform acceleration
   // Rest volume v_i of each particle, the weight of its strain energy.
-  // Kernel (default): the kernel density v_i = m_i / rho_i of Müller et al. 2004. Surface
-  //   particles are inflated by the truncated kernel, so the volumes sum to more than the
-  //   sampled volume.
+  // Kernel: the kernel density v_i = m_i / rho_i of Müller et al. 2004. Surface particles
+  //   are inflated by the truncated kernel, so the volumes sum to more than the sampled
+  //   volume and a body comes out stiff (33 % at 128 particles, 13 % at 432 in uniaxial
+  //   tension).
   // Normalised: the kernel volumes rescaled per spheroid to sum to mass / density.
-  // Sampled: v_i = m_i / density, each particle's share of the sampled volume (exact for a
-  //   regular lattice).
+  // Sampled (default): v_i = m_i / density, each particle's share of the sampled volume
+  //   (exact for a regular lattice), so an affine deformation has the continuum energy.
   // The diagnostics total_volume() and particle_densities() are scaled to the sampled volume
   // whichever is chosen.
-  RestVolumes rest_volumes = RestVolumes::Kernel;
+  RestVolumes rest_volumes = RestVolumes::Sampled;
   // Penalty c >= 0 on the zero-energy (hourglass) modes of the nodal MLS integration
-  // (Ganzenmüller 2015): energy 1/2 k_i sum_j w_ij |x_j - x_i - F_i (x0_j - x0_i)|^2 with
-  // k_i = c E_i v_i / sum_j w_ij |x0_j - x0_i|^2. Zero for every affine motion, so it leaves
-  // the continuum response (and the patch, rigid and uniaxial behaviour) unchanged.
-  // 0 (default) is the thesis model; 0.05-0.2 damps particle-scale zig-zag modes.
-  double hourglass_control = 0.0;
+  // (after Ganzenmüller 2015): energy 1/2 k_i sum_j w_ij |r_ij|^2 with k_i = c E_i v_i /
+  // sum_j w_ij |x0_j - x0_i|^2, r_ij the misfit of the offset x_j - x_i by the weighted
+  // least-squares quadratic field of i's neighbourhood (Ganzenmüller fits a linear one, which
+  // also penalises bending at the scale of the support: a coarse beam came out 28 % stiff).
+  // Zero for every affine and quadratic motion, so it leaves the continuum response (and the
+  // patch, rigid, uniaxial and bending behaviour) unchanged. 0 is the thesis model, whose
+  // jittered solids relax through these modes; the default 16 removes them (4 leaves a
+  // jittered block 5 % soft in tension).
+  // Its particle-scale modes bound the explicit time step (stable_time_step()).
+  double hourglass_control = 16.0;
+  // Order of the moving-least-squares fit of the displacement gradient: 1 is Müller et al.
+  // 2004's linear fit anchored at the particle, whose gradient is that of the neighbourhood's
+  // centroid (on the surface, inside the body: thin parts bend too easily); 2 (default) fits
+  // a quadratic field and takes its gradient at the particle, exact for quadratic fields
+  // (bending), so a coarse beam bends as Euler-Bernoulli's (biofab verify cantilever).
+  int mls_order = 2;
   // Fluid model only: the pressure force with the kernel gradient correction of Bonet & Lok
   // 1999 (see src/forces/fluid_pressure.cpp), exact for a linear pressure field. The plain spiky gradient
   // (false, default, the thesis model) underestimates a pressure gradient by the lattice sum
@@ -139,7 +157,8 @@ public:
   // the viscous limit 0.125 hs^2 / nu_kin (fluid) and the force limit 0.25 sqrt(hs / |a|max)
   // over all particles, with hs = h_i / 2 the smoothing length of the support radius h_i,
   // c the P-wave speed sqrt((lambda + 2 mu + k_v) / rho) (and sqrt(k) for the fluid), and
-  // |a| from the last force evaluation.
+  // |a| from the last force evaluation, and 1 / omega_hg, omega_hg a bound on the frequency of
+  // the hourglass penalty's modes (EngineSettings::hourglass_control).
   // With the implicit integrator the elastic and volume terms set no limit: the acoustic
   // limit is 0.25 hs / (c + |v|max) with c = 0 for the solid and sqrt(k) for the fluid
   // pressure, the viscous limit is unchanged, and |a| is the acceleration of the explicit

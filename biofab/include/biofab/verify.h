@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace biofab {
@@ -25,7 +26,11 @@ struct VerifyLevel {
   // Poisson's ratio; coalescence: 1 - the moment ratio, the merged drop's departure from a
   // sphere), else 0.
   double second_error = 0.0;
+  // Further measured quantities by name, those a problem's target judges beside the error
+  // (tension: E and nu on the scene sampling); extra columns of convergence.csv.
+  std::vector<std::pair<std::string, double>> quantities;
   std::string details;  // further measured figures of the level, for the printed table
+  double quantity(const std::string& name) const;  // NaN when the level has none of that name
 };
 
 struct VerifyResult {

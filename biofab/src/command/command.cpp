@@ -125,7 +125,8 @@ std::string usage() {
          "  --force        run a fixed time.dt above the stable time step (refused otherwise)\n"
          "  --quiet        no progress output\n"
          "\n"
-         "exit status: 0 done, 2 bad input (scene, arguments), 3 numerical failure\n";
+         "exit status: 0 done, 1 a verification target missed (biofab verify), 2 bad input (scene,\n"
+         "arguments), 3 numerical failure\n";
 }
 
 int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err, bool terminal) {

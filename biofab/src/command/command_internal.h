@@ -43,7 +43,8 @@ std::string time_step_excess(const Scene& scene, double stable);
 // Fields a scene sets that its model leaves out: they cost nothing, but the user should know.
 std::vector<std::string> ignored_fields(const Scene& scene);
 
-// `biofab verify`: runs the problem, writes DIR/convergence.csv and .svg, prints the table.
+// `biofab verify`: runs the problem, writes DIR/convergence.csv and .svg, prints the table;
+// returns 1 when the problem's target is missed at the finest level, else 0.
 struct VerifyOptions {
   std::string problem;
   std::string out_dir;  // empty: biofab-verify-PROBLEM

@@ -26,7 +26,8 @@ int verify_command(const VerifyOptions& options, std::ostream& out) {
   fabcore::write_file_atomic(join_path(out_dir, "convergence.svg"), convergence_svg(result));
   out << convergence_table(result);
   out << "wrote " << join_path(out_dir, "convergence.csv") << " and " << join_path(out_dir, "convergence.svg") << "\n";
-  return 0;
+  // A missed target is a result, not an error: the table is written, and the status says so.
+  return result.target_met.has_value() && !*result.target_met ? 1 : 0;
 }
 
 }  // namespace biofab::detail

@@ -10,7 +10,7 @@
 namespace biofab::detail {
 
 void AdhesionLinks::update(const Adhesion& parameters, const ParticleSystem& particles,
-                           const NeighbourTable& pairs) {
+                           const InteractionParticles& known, const NeighbourTable& pairs) {
   const Vectors& x = particles.positions;
   bool changed = false;
   // Creep and break existing links.
@@ -38,8 +38,9 @@ void AdhesionLinks::update(const Adhesion& parameters, const ParticleSystem& par
       const Index j = pairs.indices[slot];
       if (j <= i || particles.spheroid[j] == particles.spheroid[i]) continue;
       const double r = (x[i] - x[j]).norm();
-      if (r >= parameters.contact_distance || r <= 0.0) continue;
-      const Link candidate{static_cast<Index>(i), j, r};
+      // Touching: closer than the sum of the two particles' radii.
+      if (r >= known.radii[i] + known.radii[j] || r <= 0.0) continue;
+      const Link candidate{static_cast<Index>(i), j, r, parameters.modulus * 0.5 * (known.radii[i] + known.radii[j])};
       const auto less = [](const Link& a, const Link& b) {
         return a.first != b.first ? a.first < b.first : a.second < b.second;
       };
@@ -78,8 +79,13 @@ void AdhesionLinks::rebuild_table(std::size_t particle_count) {
   }
 }
 
-double AdhesionLinks::add_forces(const Adhesion& parameters, const Vectors& positions, int threads,
-                                 Vectors* forces, Energy want) const {
+double AdhesionLinks::largest_stiffness() const {
+  double largest = 0.0;
+  for (const Link& link : links_) largest = std::max(largest, link.stiffness);
+  return largest;
+}
+
+double AdhesionLinks::add_forces(const Vectors& positions, int threads, Vectors* forces, Energy want) const {
   if (forces != nullptr && !links_.empty()) {
     const auto n = static_cast<std::int64_t>(by_particle_.offsets.size() - 1);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -91,7 +97,7 @@ double AdhesionLinks::add_forces(const Adhesion& parameters, const Vectors& posi
         const Index other = link.first == i ? link.second : link.first;
         const Eigen::Vector3d offset = positions[i] - positions[other];
         const double r = offset.norm();
-        if (r > 0.0) force -= (parameters.stiffness * (r - link.rest_length) / r) * offset;
+        if (r > 0.0) force -= (link.stiffness * (r - link.rest_length) / r) * offset;
       }
       (*forces)[i] += force;
     }
@@ -100,7 +106,7 @@ double AdhesionLinks::add_forces(const Adhesion& parameters, const Vectors& posi
   if (want == Energy::Sum) {
     for (const Link& link : links_) {
       const double stretch = (positions[link.first] - positions[link.second]).norm() - link.rest_length;
-      energy += 0.5 * parameters.stiffness * stretch * stretch;
+      energy += 0.5 * link.stiffness * stretch * stretch;
     }
   }
   return energy;

@@ -2,6 +2,8 @@
 // equal and opposite per pair, spread by mass.
 #include "forces/interactions_internal.h"
 
+#include "fabcore/constants.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,20 +11,21 @@
 
 namespace biofab::detail {
 
-void add_attraction(const Attraction& parameters, const ParticleSystem& particles, Vectors& forces) {
+void add_attraction(const Attraction& parameters, const ParticleSystem& particles, const InteractionParticles& known,
+                    Vectors& forces) {
   const std::size_t spheroids = particles.num_spheroids();
-  std::vector<double> mass(spheroids, 0.0), radius(spheroids, 0.0);
+  std::vector<double> mass(spheroids, 0.0), volume(spheroids, 0.0), radius(spheroids, 0.0);
   Vectors centre(spheroids, Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < particles.size(); ++i) {
     mass[particles.spheroid[i]] += particles.masses[i];
+    volume[particles.spheroid[i]] += known.volumes[i];
     centre[particles.spheroid[i]] += particles.masses[i] * particles.positions[i];
   }
+  // The gap between spheroids is measured with the radius of the sphere of each one's
+  // volume: a length of the body, not of its particles.
   for (std::size_t s = 0; s < spheroids; ++s) {
     if (mass[s] > 0.0) centre[s] /= mass[s];
-  }
-  for (std::size_t i = 0; i < particles.size(); ++i) {
-    const std::uint32_t s = particles.spheroid[i];
-    radius[s] = std::max(radius[s], (particles.positions[i] - centre[s]).norm());
+    radius[s] = std::cbrt(3.0 * volume[s] / (4.0 * fabcore::pi));
   }
   // Acceleration of each spheroid: equal and opposite pair forces along the line of centres.
   Vectors acceleration(spheroids, Eigen::Vector3d::Zero());

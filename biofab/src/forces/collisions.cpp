@@ -10,10 +10,9 @@
 namespace biofab::detail {
 
 void apply_collisions(const ElasticCollisions& parameters, ParticleSystem& particles,
-                      const NeighbourTable& pairs, int threads) {
+                      const InteractionParticles& known, const NeighbourTable& pairs, int threads) {
   const std::size_t count = particles.size();
   Vectors change(count, Eigen::Vector3d::Zero());
-  const double contact2 = parameters.contact_distance * parameters.contact_distance;
   const auto n = static_cast<std::int64_t>(count);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < n; ++p) {
@@ -24,7 +23,8 @@ void apply_collisions(const ElasticCollisions& parameters, ParticleSystem& parti
       if (particles.spheroid[j] == particles.spheroid[i]) continue;
       const Eigen::Vector3d offset = particles.positions[i] - particles.positions[j];
       const double r2 = offset.squaredNorm();
-      if (r2 >= contact2 || r2 == 0.0) continue;
+      const double contact = 0.5 * (known.radii[i] + known.radii[j]);  // "the radius of one of the particles"
+      if (r2 >= contact * contact || r2 == 0.0) continue;
       const double approach = (particles.velocities[i] - particles.velocities[j]).dot(offset);
       if (approach >= 0.0) continue;  // separating pairs do not collide
       const double mi = particles.masses[i];

@@ -1,11 +1,11 @@
-// Lennard-Jones between particles of different spheroids (thesis eq. 4.1), capped below
-// lennard_jones_cap_ratio sigma, shifted to zero at the cutoff, a gather over the pairs.
+// Lennard-Jones (thesis eq. 4.1) between the volume elements of different spheroids
+// (forces.h): particles i and j share V_i V_j psi(r), psi shifted to zero at the cutoff and
+// flat inside its minimum, so it only attracts; a gather over the pairs.
 #include "forces/interactions_internal.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <iterator>
 
 namespace biofab::detail {
 
@@ -21,26 +21,23 @@ double raw_derivative(const LennardJones& parameters, double r) {
   return 24.0 * parameters.epsilon / r * (ratio6 - 2.0 * ratio6 * ratio6);
 }
 
+double minimum(const LennardJones& parameters) { return std::pow(2.0, 1.0 / 6.0) * parameters.sigma; }
+
 }  // namespace
 
 double lennard_jones_potential(const LennardJones& parameters, double r) {
   if (r >= parameters.cutoff) return 0.0;
-  const double shift = raw_potential(parameters, parameters.cutoff);
-  const double cap = lennard_jones_cap_ratio * parameters.sigma;
-  if (r < cap) {
-    return raw_potential(parameters, cap) + raw_derivative(parameters, cap) * (r - cap) - shift;
-  }
-  return raw_potential(parameters, r) - shift;
+  return raw_potential(parameters, std::max(r, minimum(parameters))) - raw_potential(parameters, parameters.cutoff);
 }
 
 double lennard_jones_derivative(const LennardJones& parameters, double r) {
-  if (r >= parameters.cutoff) return 0.0;
-  return raw_derivative(parameters, std::max(r, lennard_jones_cap_ratio * parameters.sigma));
+  if (r >= parameters.cutoff || r <= minimum(parameters)) return 0.0;
+  return raw_derivative(parameters, r);
 }
 
 double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& particles,
-                         const Vectors& positions, const NeighbourTable& pairs, int threads,
-                         Vectors* forces, Energy want) {
+                         const InteractionParticles& known, const Vectors& positions, const NeighbourTable& pairs,
+                         int threads, Vectors* forces, Energy want) {
   const bool want_energy = want == Energy::Sum;
   const std::size_t count = particles.size();
   std::vector<double> energies(want_energy ? count : 0, 0.0);
@@ -56,9 +53,9 @@ double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& p
       const Eigen::Vector3d offset = positions[i] - positions[j];
       const double r = offset.norm();
       if (r >= parameters.cutoff) continue;
-      if (want_energy) energy += 0.5 * lennard_jones_potential(parameters, r);
-      // Coincident particles have no direction to push along; the cap bounds the rest.
-      if (r > 0.0) force -= (lennard_jones_derivative(parameters, r) / r) * offset;
+      const double volumes = known.volumes[i] * known.volumes[j];
+      if (want_energy) energy += 0.5 * volumes * lennard_jones_potential(parameters, r);
+      if (r > 0.0) force -= (volumes * lennard_jones_derivative(parameters, r) / r) * offset;
     }
     if (forces != nullptr) (*forces)[i] += force;
     if (want_energy) energies[i] = energy;

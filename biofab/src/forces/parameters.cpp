@@ -1,5 +1,5 @@
-// The interaction and medium parameters of a scene: their defaults, which scale with the
-// particle spacing, and the one check of their ranges.
+// The interaction and medium parameters of a scene: their defaults, lengths a fraction of
+// the spheroids' radius, and the one check of their ranges.
 #include "biofab/forces.h"
 
 #include "fabcore/error.h"
@@ -20,30 +20,22 @@ bool finite_positive(double value) { return std::isfinite(value) && value > 0.0;
 
 }  // namespace
 
-LennardJones default_lennard_jones(double particle_spacing) {
+Contact default_contact() { return Contact{}; }
+
+LennardJones default_lennard_jones(double radius) {
   LennardJones result;
-  result.sigma = particle_spacing / std::pow(2.0, 1.0 / 6.0);
-  result.epsilon = 0.05 * particle_spacing * particle_spacing * particle_spacing;
+  result.sigma = 0.2 * radius;
   result.cutoff = 2.5 * result.sigma;
+  const double sigma4 = result.sigma * result.sigma * result.sigma * result.sigma;
+  result.epsilon = 0.02 * radius / (lennard_jones_adhesion_factor * sigma4);
   return result;
 }
 
-Attraction default_attraction(double particle_spacing) {
-  return Attraction{0.1, 2.0 * particle_spacing};
-}
+Attraction default_attraction(double radius) { return Attraction{0.1, 0.7 * radius}; }
 
-Adhesion default_adhesion(double particle_spacing) {
-  Adhesion result;
-  result.stiffness = 1.0 * particle_spacing;
-  result.contact_distance = particle_spacing;
-  result.yield_strain = 0.1;
-  result.break_strain = 1.0;
-  return result;
-}
+Adhesion default_adhesion() { return Adhesion{}; }
 
-ElasticCollisions default_elastic_collisions(double particle_spacing) {
-  return ElasticCollisions{1.0, 0.5 * particle_spacing};
-}
+ElasticCollisions default_elastic_collisions() { return ElasticCollisions{}; }
 
 Medium default_medium() { return Medium{}; }
 
@@ -55,24 +47,29 @@ void validate(const Medium& medium) {
 }
 
 void validate(const Interactions& terms) {
+  if (terms.contact) {
+    require(finite_positive(terms.contact->modulus_scale), "interactions.contact.modulus_scale",
+            "must be a finite number > 0 (1: the materials' own P-wave moduli)");
+  }
   if (terms.lennard_jones) {
     const LennardJones& lj = *terms.lennard_jones;
-    require(finite_nonnegative(lj.epsilon), "interactions.lennard_jones.epsilon", "must be a finite number >= 0");
-    require(finite_positive(lj.sigma), "interactions.lennard_jones.sigma", "must be a finite number > 0");
-    require(std::isfinite(lj.cutoff) && lj.cutoff > lennard_jones_cap_ratio * lj.sigma,
-            "interactions.lennard_jones.cutoff", "must be finite and larger than 0.8 sigma (2.5 sigma is usual)");
+    require(finite_nonnegative(lj.epsilon), "interactions.lennard_jones.epsilon",
+            "must be a finite number >= 0 (an energy per volume squared)");
+    require(finite_positive(lj.sigma), "interactions.lennard_jones.sigma", "must be a finite number > 0 (a length)");
+    require(std::isfinite(lj.cutoff) && lj.cutoff > std::pow(2.0, 1.0 / 6.0) * lj.sigma,
+            "interactions.lennard_jones.cutoff",
+            "must be finite and beyond the minimum 2^(1/6) sigma (2.5 sigma is usual): inside it the potential is flat");
   }
   if (terms.attraction) {
     require(finite_nonnegative(terms.attraction->strength), "interactions.attraction.strength",
-            "must be a finite number >= 0");
+            "must be a finite number >= 0 (an acceleration)");
     require(!std::isnan(terms.attraction->range) && terms.attraction->range >= 0.0,
-            "interactions.attraction.range", "must be >= 0");
+            "interactions.attraction.range", "must be >= 0 (a length; infinity: always)");
   }
   if (terms.adhesion) {
     const Adhesion& adhesion = *terms.adhesion;
-    require(finite_nonnegative(adhesion.stiffness), "interactions.adhesion.stiffness", "must be a finite number >= 0");
-    require(finite_positive(adhesion.contact_distance), "interactions.adhesion.contact_distance",
-            "must be a finite number > 0");
+    require(finite_nonnegative(adhesion.modulus), "interactions.adhesion.modulus",
+            "must be a finite number >= 0 (a traction per unit strain)");
     require(finite_positive(adhesion.break_strain), "interactions.adhesion.break_strain", "must be a finite number > 0");
     require(finite_nonnegative(adhesion.yield_strain) && adhesion.yield_strain < 1.0,
             "interactions.adhesion.yield_strain", "must lie in [0, 1)");
@@ -81,8 +78,6 @@ void validate(const Interactions& terms) {
     const ElasticCollisions& collisions = *terms.elastic_collisions;
     require(std::isfinite(collisions.restitution) && collisions.restitution >= 0.0 && collisions.restitution <= 1.0,
             "interactions.elastic_collisions.restitution", "must lie in [0, 1] (1 = elastic)");
-    require(finite_positive(collisions.contact_distance), "interactions.elastic_collisions.contact_distance",
-            "must be a finite number > 0");
   }
 }
 

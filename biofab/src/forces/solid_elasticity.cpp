@@ -45,7 +45,33 @@ MomentInverse invert_moment(const Eigen::Matrix3d& moment) {
   return result;
 }
 
+// Pseudo-inverse of the quadratic fit's moment matrix: basis directions that the rest
+// offsets do not span (neighbours on a plane or on a sphere, where a quadratic and a linear
+// function agree) are left out of the fit. `full_rank` tells whether none was.
+Matrix9d pseudo_inverse(const Matrix9d& moment, bool& full_rank) {
+  const Eigen::SelfAdjointEigenSolver<Matrix9d> solver(moment);
+  const Vector9d values = solver.eigenvalues();  // ascending
+  const double largest = values(8);
+  Vector9d inverse_values = Vector9d::Zero();
+  full_rank = largest > 0.0;
+  if (largest > 0.0) {
+    for (int k = 0; k < 9; ++k) {
+      if (values(k) > 1e-9 * largest) inverse_values(k) = 1.0 / values(k);
+      else full_rank = false;
+    }
+  }
+  return solver.eigenvectors() * inverse_values.asDiagonal() * solver.eigenvectors().transpose();
+}
+
 }  // namespace
+
+Vector9d SolidElasticity::quadratic_basis(std::size_t i, const Eigen::Vector3d& rest_offset) const {
+  const Eigen::Vector3d e = rest_offset / support_radii_[i];
+  Vector9d basis;
+  basis << e.x(), e.y(), e.z(), e.x() * e.x(), e.y() * e.y(), e.z() * e.z(), e.x() * e.y(), e.x() * e.z(),
+      e.y() * e.z();
+  return basis;
+}
 
 Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f) {
   Eigen::Matrix3d result;
@@ -56,7 +82,7 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f) {
 }
 
 void SolidElasticity::build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes,
-                            double hourglass) {
+                            double hourglass, int order) {
   const std::size_t n = particles.size();
   const std::size_t spheroids = particles.num_spheroids();
   std::vector<std::vector<Index>> members(spheroids);
@@ -142,6 +168,41 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
       weight_sums_[i] += list_weights[i][a];
     }
   }
+  // The quadratic fit of each neighbourhood's offsets: the misfit the hourglass penalty
+  // measures and, with order 2, the gradient. Its linear part is the gradient at x_i exact to
+  // second order: the linear fit anchored at x_i sees a quadratic field's gradient at the
+  // centroid of the neighbourhood, which on a one-sided surface neighbourhood lies inside the
+  // body (a bent beam 4 particles thick came out 46 % soft with 30 neighbours).
+  quadratic_inverse_.clear();
+  std::vector<char> full_rank(n, 0);
+  if (hourglass > 0.0 || order == 2) {
+    quadratic_inverse_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Matrix9d moment = Matrix9d::Zero();
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Vector9d basis =
+            quadratic_basis(i, particles.rest_positions[neighbours_.indices[slot]] - particles.rest_positions[i]);
+        moment.noalias() += kernel_weights_[slot] * basis * basis.transpose();
+      }
+      bool rank = false;
+      quadratic_inverse_[i] = pseudo_inverse(moment, rank);
+      full_rank[i] = rank ? 1 : 0;
+    }
+  }
+  if (order == 2) {
+    for (std::size_t i = 0; i < n; ++i) {
+      // Where the quadratic basis is degenerate on the neighbourhood its linear part is not
+      // determined by the offsets, and the linear fit (exact for linear fields) stays.
+      if (!full_rank[i]) continue;
+      weight_sums_[i].setZero();
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Vector9d basis =
+            quadratic_basis(i, particles.rest_positions[neighbours_.indices[slot]] - particles.rest_positions[i]);
+        weights_[slot] = (kernel_weights_[slot] / support_radii_[i]) * (quadratic_inverse_[i] * basis).head<3>();
+        weight_sums_[i] += weights_[slot];
+      }
+    }
+  }
   // Reverse table by counting sort, slots in increasing owner order.
   reverse_offsets_.assign(n + 1, 0);
   for (Index j : neighbours_.indices) ++reverse_offsets_[j + 1];
@@ -185,6 +246,20 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
   }
   residuals_.assign(neighbours_.indices.size(), Eigen::Vector3d::Zero());
   has_hourglass_ = hourglass > 0.0;
+  hourglass_frequency_ = 0.0;
+  if (has_hourglass_) {
+    std::vector<double> bound(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const double share = 2.0 * hourglass_stiffness_[i] * kernel_weights_[slot];
+        bound[i] += share;
+        bound[neighbours_.indices[slot]] += share;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      hourglass_frequency_ = std::max(hourglass_frequency_, std::sqrt(bound[i] / particles.masses[i]));
+    }
+  }
   rest_positions_ = particles.rest_positions;
   plastic_strains_.assign(n, Eigen::Matrix3d::Zero());
   inverse_stretches_.assign(n, Eigen::Matrix3d::Identity());
@@ -233,16 +308,28 @@ void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plas
       energy += 0.5 * volume_constant_[i] * excess * excess;
     }
     // Zero-energy (hourglass) modes of nodal integration: penalise the part of each
-    // neighbour offset that F_i does not explain (Ganzenmüller 2015). F_i is the weighted
-    // least-squares fit of these offsets, so the derivative through F_i vanishes and the
-    // exact gradient needs only the residuals.
+    // neighbour offset that no smooth field explains (after Ganzenmüller 2015, who fits a
+    // linear field; fitting a quadratic one leaves bending, whose offsets a linear fit
+    // misses at the scale of the support, without a spurious stiffness). The fit is the
+    // weighted least squares of the offsets, so the derivative through it vanishes and the
+    // exact gradient needs only the misfits.
     if (hourglass_stiffness_[i] > 0.0) {
       const double stiffness = hourglass_stiffness_[i];
+      // The fit of the relative displacements u_j - u_i: the same misfit as of the offsets
+      // (the fit reproduces the rest offsets, a linear field), exactly zero at rest.
+      const Eigen::Vector3d ui = positions[i] - rest_positions_[i];
+      Eigen::Matrix<double, 9, 3> moments = Eigen::Matrix<double, 9, 3>::Zero();
+      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+        const Index j = neighbours_.indices[slot];
+        moments.noalias() += (kernel_weights_[slot] * quadratic_basis(i, rest_positions_[j] - rest_positions_[i])) *
+                             (positions[j] - rest_positions_[j] - ui).transpose();
+      }
+      const Eigen::Matrix<double, 9, 3> fit = quadratic_inverse_[i] * moments;
       double penalty = 0.0;
       for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
         const Index j = neighbours_.indices[slot];
-        const Eigen::Vector3d residual =
-            positions[j] - positions[i] - f * (rest_positions_[j] - rest_positions_[i]);
+        const Eigen::Vector3d residual = positions[j] - rest_positions_[j] - ui -
+                                         fit.transpose() * quadratic_basis(i, rest_positions_[j] - rest_positions_[i]);
         penalty += kernel_weights_[slot] * residual.squaredNorm();
         residuals_[slot] = (stiffness * kernel_weights_[slot]) * residual;
       }
@@ -298,19 +385,25 @@ bool SolidElasticity::energy_hessian(std::size_t i, const Vectors& positions, Ma
 
 Eigen::MatrixXd SolidElasticity::hourglass_hessian(std::size_t i) const {
   if (!(hourglass_stiffness_[i] > 0.0)) return Eigen::MatrixXd();
-  // residual_ij = x_j - x_i - F_i x0_ij is alpha_ij^T x over the neighbourhood (per coordinate),
-  // with alpha_ij(q) = [q = j] - [q = i] - g_q . x0_ij and g_i = -d_i, g_j = c_ij.
+  // residual_ij = y_j - sum_l P_jl y_l with y_l = x_l - x_i and the fit's hat matrix
+  // P_jl = b_j^T M^-1 b_l w_l: alpha_ij^T x over the neighbourhood (per coordinate), with
+  // alpha_ij(l) = [l = j] - P_jl and alpha_ij(i) = -1 + sum_l P_jl.
   const Index begin = neighbours_.offsets[i];
-  const auto nodes = static_cast<Eigen::Index>(neighbours_.count(i) + 1);
+  const auto count = static_cast<Eigen::Index>(neighbours_.count(i));
+  const Eigen::Index nodes = count + 1;
+  Eigen::Matrix<double, 9, Eigen::Dynamic> basis(9, count);
+  for (Eigen::Index a = 0; a < count; ++a) {
+    const Index j = neighbours_.indices[begin + static_cast<Index>(a)];
+    basis.col(a) = quadratic_basis(i, rest_positions_[j] - rest_positions_[i]);
+  }
+  Eigen::MatrixXd hat = basis.transpose() * quadratic_inverse_[i] * basis;  // b_j^T M^-1 b_l
+  for (Eigen::Index l = 0; l < count; ++l) hat.col(l) *= kernel_weights_[begin + static_cast<Index>(l)];
   Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(nodes, nodes);
   Eigen::VectorXd alpha(nodes);
-  for (Eigen::Index a = 1; a < nodes; ++a) {
-    const Index slot = begin + static_cast<Index>(a - 1);
-    const Eigen::Vector3d offset = rest_positions_[neighbours_.indices[slot]] - rest_positions_[i];
-    alpha(0) = -1.0 + weight_sums_[i].dot(offset);
-    for (Eigen::Index b = 1; b < nodes; ++b) {
-      alpha(b) = (a == b ? 1.0 : 0.0) - weights_[begin + static_cast<Index>(b - 1)].dot(offset);
-    }
+  for (Eigen::Index a = 0; a < count; ++a) {
+    const Index slot = begin + static_cast<Index>(a);
+    alpha(0) = -1.0 + hat.row(a).sum();
+    for (Eigen::Index b = 1; b < nodes; ++b) alpha(b) = (a + 1 == b ? 1.0 : 0.0) - hat(a, b - 1);
     coefficients.noalias() += (hourglass_stiffness_[i] * kernel_weights_[slot]) * alpha * alpha.transpose();
   }
   return coefficients;

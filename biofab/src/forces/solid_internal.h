@@ -15,6 +15,7 @@
 namespace biofab::detail {
 
 using Matrix9d = Eigen::Matrix<double, 9, 9>;
+using Vector9d = Eigen::Matrix<double, 9, 1>;
 
 // Elastic-plastic solid of Müller et al. 2004 over fixed rest neighbours.
 // F_i = sum_j (x_j - x_i) c_ij^T with c_ij = w_ij A_i^-1 (x0_j - x0_i), which equals
@@ -24,8 +25,10 @@ class SolidElasticity {
 public:
   // Throws fabcore::InputError when a spheroid has fewer particles than `neighbours` or
   // when particles coincide.
-  // hourglass: coefficient of the zero-energy-mode penalty (EngineSettings::hourglass_control).
-  void build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes, double hourglass);
+  // hourglass: coefficient of the zero-energy-mode penalty (EngineSettings::hourglass_control);
+  // order: of the moving-least-squares fit of the gradient (EngineSettings::mls_order).
+  void build(const ParticleSystem& particles, int neighbours, RestVolumes rest_volumes, double hourglass,
+             int order);
 
   std::size_t size() const { return support_radii_.size(); }
   Eigen::Matrix3d deformation_gradient(std::size_t i, const Vectors& positions) const;
@@ -57,6 +60,12 @@ public:
   const NeighbourTable& rest_neighbours() const { return neighbours_; }
   const std::vector<Eigen::Matrix3d>& plastic_strains() const { return plastic_strains_; }
   std::size_t ill_conditioned() const { return ill_conditioned_; }
+  // An upper bound on the angular frequency of the hourglass penalty's modes (0 without it),
+  // for the explicit time step. Each neighbourhood's penalty is k_n times the complement of a
+  // weighted projection of its offsets, so x^T H_n x <= k_n sum_j w_nj |x_j - x_n|^2
+  // <= 2 k_n sum_j w_nj (|x_j|^2 + |x_n|^2); summed, x^T K x <= sum_q B_q |x_q|^2 and
+  // omega^2 <= max_q B_q / m_q.
+  double hourglass_frequency() const { return hourglass_frequency_; }
 
 private:
   // The elastic Green strain 1/2 (A F^T F A - I), A_i the inverse plastic stretch.
@@ -71,7 +80,12 @@ private:
   Vectors weights_;       // c_ij per neighbour slot
   std::vector<double> kernel_weights_;  // w_ij per neighbour slot
   std::vector<double> hourglass_stiffness_;  // per particle, 0 = off
-  Vectors residuals_;     // k_i w_ij (x_j - x_i - F_i x0_ij) per slot, from compute_stresses
+  Vectors residuals_;     // k_i w_ij r_ij per slot (r_ij: the offset's misfit), from compute_stresses
+  // Per particle with hourglass control: the (pseudo-)inverse of the weighted moment matrix
+  // of the quadratic basis of its rest offsets, the fit that decides each misfit.
+  std::vector<Matrix9d> quadratic_inverse_;
+  // The quadratic basis of a rest offset, scaled by particle i's support radius.
+  Vector9d quadratic_basis(std::size_t i, const Eigen::Vector3d& rest_offset) const;
   Vectors weight_sums_;   // d_i
   // Reverse table: the slots (i, j) with j = k are reverse_slots[reverse_offsets[k] ..].
   std::vector<Index> reverse_offsets_;
@@ -84,6 +98,7 @@ private:
   std::vector<Eigen::Matrix3d> stresses_;  // v_i P_i
   std::size_t ill_conditioned_ = 0;
   bool has_hourglass_ = false;
+  double hourglass_frequency_ = 0.0;
 };
 
 // Cofactor matrix d det(F) / dF.

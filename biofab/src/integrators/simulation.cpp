@@ -47,6 +47,8 @@ void validate(const EngineSettings& settings) {
           "must lie between 4 and 1000 (the thesis uses 15)");
   require(finite_nonnegative(settings.hourglass_control), "engine.hourglass_control",
           "must be a finite number >= 0 (0 = off)");
+  require(settings.mls_order == 1 || settings.mls_order == 2, "engine.mls_order",
+          "must be 1 (the linear fit of Müller et al. 2004) or 2 (quadratic)");
   require(settings.integrator == Integrator::Explicit || settings.integrator == Integrator::Implicit,
           "engine.integrator", "must be \"explicit\" or \"implicit\"");
   require(settings.newton_iterations >= 1 && settings.newton_iterations <= 100, "engine.newton_iterations",
@@ -100,6 +102,8 @@ struct Simulation::State {
   detail::NeighbourTable pairs;
   std::vector<double> fluid_density;
   detail::AdhesionLinks links;
+  detail::InteractionParticles known;  // volumes, radii and moduli of the interactions between spheroids
+  std::vector<double> contact_depth;   // scratch of the contact term
   Vectors forces;
   Vectors saved_positions, saved_velocities;  // at the start of the current step
   double divergence_bound = 0.0;               // largest displacement before a step fails
@@ -111,6 +115,14 @@ struct Simulation::State {
 
   bool fluid() const { return settings.model == Model::Fluid; }
   bool implicit_solid() const { return settings.integrator == Integrator::Implicit; }
+  // Contact acts in the solid model; the fluid's pressure already acts between spheroids.
+  bool contact() const { return settings.interactions.contact.has_value() && !fluid(); }
+  // The search radius of the conservative terms between spheroids (0: none).
+  double conservative_radius() const {
+    double radius = contact() ? largest_support : 0.0;
+    if (settings.interactions.lennard_jones) radius = std::max(radius, settings.interactions.lennard_jones->cutoff);
+    return radius;
+  }
   double& stage(Stage which) { return seconds[which]; }
 
   // The phases of a step, in order (Simulation::step).
@@ -122,19 +134,24 @@ struct Simulation::State {
   void move(double dt);
   void check_motion();
 
-  // The conservative terms: the elastic-plastic solid (unless left out), Lennard-Jones and
-  // adhesion, added to *out_forces when not null; returns their energy with Energy::Sum.
+  // The conservative terms: the elastic-plastic solid (unless left out), contact,
+  // Lennard-Jones and adhesion, added to *out_forces when not null; returns their energy
+  // with Energy::Sum.
   double conservative(const Vectors& positions, const detail::NeighbourTable& pair_table, Vectors* out_forces,
                       detail::Energy energy, detail::Plasticity plasticity, SolidTerms solid_terms_wanted) {
     double total = solid_terms_wanted == SolidTerms::Include ? solid_terms(positions, plasticity, out_forces, energy)
                                                              : 0.0;
     fabcore::StageTimer timer(stage(InteractionStage));
     const Interactions& terms = settings.interactions;
-    if (terms.lennard_jones) {
-      total += detail::add_lennard_jones(*terms.lennard_jones, particles, positions, pair_table, threads, out_forces,
-                                         energy);
+    if (contact()) {
+      total += detail::add_contact(*terms.contact, particles, known, positions, pair_table, threads, out_forces, energy,
+                                   contact_depth);
     }
-    if (terms.adhesion) total += links.add_forces(*terms.adhesion, positions, threads, out_forces, energy);
+    if (terms.lennard_jones) {
+      total += detail::add_lennard_jones(*terms.lennard_jones, particles, known, positions, pair_table, threads,
+                                         out_forces, energy);
+    }
+    if (terms.adhesion) total += links.add_forces(positions, threads, out_forces, energy);
     return total;
   }
 
@@ -287,8 +304,8 @@ Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : stat
   s.threads = s.settings.threads > 0 ? s.settings.threads
               : s.particles.size() >= parallel_from ? std::max(1, omp_get_max_threads())
                                                     : 1;
-  s.solid.build(s.particles, s.settings.neighbours, s.settings.rest_volumes,
-                s.settings.hourglass_control);
+  s.solid.build(s.particles, s.settings.neighbours, s.settings.rest_volumes, s.settings.hourglass_control,
+                s.settings.mls_order);
   s.particles.rest_volumes = s.solid.rest_volumes();
   s.diagnostic_volumes = detail::scaled_to_sampled_volume(s.particles, s.particles.rest_volumes);
   for (double h : s.solid.support_radii()) s.largest_support = std::max(s.largest_support, h);
@@ -301,10 +318,13 @@ Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : stat
     s.divergence_bound = divergence_factor * std::max((high - low).norm(), s.largest_support);
   }
   const Interactions& terms = s.settings.interactions;
-  if (s.fluid()) s.pair_radius = s.largest_support;
-  if (terms.lennard_jones) s.pair_radius = std::max(s.pair_radius, terms.lennard_jones->cutoff);
-  if (terms.adhesion) s.pair_radius = std::max(s.pair_radius, terms.adhesion->contact_distance);
-  if (terms.elastic_collisions) s.pair_radius = std::max(s.pair_radius, terms.elastic_collisions->contact_distance);
+  s.known = detail::InteractionParticles(s.particles, s.solid.support_radii());
+  const double largest_radius =
+      s.known.radii.empty() ? 0.0 : *std::max_element(s.known.radii.begin(), s.known.radii.end());
+  s.pair_radius = s.conservative_radius();
+  if (s.fluid()) s.pair_radius = std::max(s.pair_radius, s.largest_support);
+  if (terms.adhesion) s.pair_radius = std::max(s.pair_radius, 2.0 * largest_radius);
+  if (terms.elastic_collisions) s.pair_radius = std::max(s.pair_radius, largest_radius);
   s.forces.assign(s.particles.size(), Eigen::Vector3d::Zero());
 }
 
@@ -361,8 +381,8 @@ void Simulation::State::compute_forces() {
   }
   fabcore::StageTimer timer(stage(InteractionStage));
   const Interactions& terms = settings.interactions;
-  if (terms.attraction) detail::add_attraction(*terms.attraction, p, forces);
-  if (terms.adhesion) links.update(*terms.adhesion, p, pairs);
+  if (terms.attraction) detail::add_attraction(*terms.attraction, p, known, forces);
+  if (terms.adhesion) links.update(*terms.adhesion, p, known, pairs);
 }
 
 void Simulation::State::check_forces() {
@@ -407,7 +427,7 @@ void Simulation::State::integrate_velocities(double dt) {
 void Simulation::State::collide() {
   fabcore::StageTimer timer(stage(Integrate));
   const Interactions& terms = settings.interactions;
-  if (terms.elastic_collisions) detail::apply_collisions(*terms.elastic_collisions, particles, pairs, threads);
+  if (terms.elastic_collisions) detail::apply_collisions(*terms.elastic_collisions, particles, known, pairs, threads);
 }
 
 void Simulation::State::move(double dt) {
@@ -521,17 +541,24 @@ double Simulation::stable_time_step() const {
     if (speed + fastest > 0.0) limit = std::min(limit, 0.25 * smoothing / (speed + fastest));
     if (s.largest_acceleration > 0.0) limit = std::min(limit, 0.25 * std::sqrt(smoothing / s.largest_acceleration));
   }
+  // The hourglass penalty's particle-scale modes: symplectic Euler is stable below 2 / omega,
+  // taken with a factor 2 to spare (the bound on omega is itself above the true frequency).
+  if (!s.implicit_solid() && s.solid.hourglass_frequency() > 0.0) {
+    limit = std::min(limit, 1.0 / s.solid.hourglass_frequency());
+  }
   if (s.implicit_solid()) {
-    // The explicit pair springs: Lennard-Jones about its minimum (curvature
-    // 36 2^(2/3) epsilon / sigma^2) and adhesion links, between two particles of the
-    // smallest mass (reduced mass m / 2): a quarter of symplectic Euler's 2 / omega.
+    // The explicit pair springs: Lennard-Jones at its steepest (its curvature just outside
+    // the flat core, 36 2^(2/3) epsilon / sigma^2 per volume squared, between the largest
+    // particle volumes) and the stiffest adhesion link, between two particles of the smallest
+    // mass (reduced mass m / 2): a quarter of symplectic Euler's 2 / omega.
     const Interactions& terms = s.settings.interactions;
     double spring = 0.0;
-    if (terms.lennard_jones) {
+    if (terms.lennard_jones && !s.known.volumes.empty()) {
       const LennardJones& lj = *terms.lennard_jones;
-      spring = std::max(spring, 36.0 * std::pow(2.0, 2.0 / 3.0) * lj.epsilon / (lj.sigma * lj.sigma));
+      const double volume = *std::max_element(s.known.volumes.begin(), s.known.volumes.end());
+      spring = std::max(spring, volume * volume * 36.0 * std::pow(2.0, 2.0 / 3.0) * lj.epsilon / (lj.sigma * lj.sigma));
     }
-    if (terms.adhesion) spring = std::max(spring, terms.adhesion->stiffness);
+    if (terms.adhesion) spring = std::max(spring, s.links.largest_stiffness());
     if (spring > 0.0 && !p.masses.empty()) {
       const double lightest = *std::min_element(p.masses.begin(), p.masses.end());
       limit = std::min(limit, 0.5 / std::sqrt(2.0 * spring / lightest));
@@ -631,7 +658,7 @@ double Simulation::potential_energy() const {
   State& s = *state_;
   const Vectors& x = s.particles.positions;
   detail::NeighbourTable table;
-  if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
+  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, s.conservative_radius());
   return s.conservative(x, table, nullptr, detail::Energy::Sum, detail::Plasticity::Hold, SolidTerms::Include);
 }
 
@@ -664,7 +691,7 @@ std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {
   State& s = *state_;
   const Vectors& x = s.particles.positions;
   detail::NeighbourTable table;
-  if (s.settings.interactions.lennard_jones) table = s.pairs_at(x, s.settings.interactions.lennard_jones->cutoff);
+  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, s.conservative_radius());
   Vectors forces(x.size(), Eigen::Vector3d::Zero());
   s.conservative(x, table, &forces, detail::Energy::Skip, detail::Plasticity::Hold, SolidTerms::Include);
   return forces;

@@ -311,7 +311,8 @@ void read_engine(const Reader& reader, const Json& root, Scene& scene) {
   if (root.contains("engine")) {
     const Json& object = root["engine"];
     reader.check_keys(object, "engine",
-                      {"integrator", "newton_iterations", "hourglass_control", "rest_volumes", "gradient_correction"});
+                      {"integrator", "newton_iterations", "hourglass_control", "rest_volumes", "gradient_correction",
+                       "mls_order"});
     auto choice = [&](const char* key, const std::vector<std::string>& names) -> std::size_t {
       const Json& value = object[key];
       const std::string name = value.is_string() ? value.get<std::string>() : std::string();
@@ -331,6 +332,11 @@ void read_engine(const Reader& reader, const Json& root, Scene& scene) {
     if (object.contains("rest_volumes")) {
       const std::size_t k = choice("rest_volumes", {"kernel", "normalised", "sampled"});
       scene.engine.rest_volumes = k == 0 ? RestVolumes::Kernel : k == 1 ? RestVolumes::Normalised : RestVolumes::Sampled;
+    }
+    if (object.contains("mls_order")) {
+      const long long order = reader.integer(object["mls_order"], "engine.mls_order", 1);
+      if (order > 2) reader.fail("engine.mls_order", object["mls_order"], "must be 1 (linear, the thesis') or 2 (quadratic)");
+      scene.engine.mls_order = static_cast<int>(order);
     }
     if (object.contains("gradient_correction"))
       scene.engine.gradient_correction = reader.boolean(object["gradient_correction"], "engine.gradient_correction");
@@ -380,46 +386,51 @@ void read_spheroids(const Reader& reader, const Json& root, Scene& scene) {
 
 // "interactions", whose defaults scale with the smallest particle spacing.
 void read_interactions(const Reader& reader, const Json& root, Scene& scene) {
-  const double spacing = particle_spacing(scene);
-  if (root.contains("interactions")) {
-    const Json& object = root["interactions"];
-    reader.check_keys(object, "interactions", {"lennard_jones", "attraction", "adhesion", "elastic_collisions"});
-    Interactions& terms = scene.engine.interactions;
-    if (object.contains("lennard_jones"))
-      read_interaction<LennardJones>(
-          reader, object["lennard_jones"], "interactions.lennard_jones", terms.lennard_jones,
-          default_lennard_jones(spacing), {"epsilon", "sigma", "cutoff"},
-          [&](const std::string& key, const Json& value, const std::string& where, LennardJones& term) {
-            if (key == "epsilon") term.epsilon = reader.non_negative(value, where);
-            else if (key == "sigma") term.sigma = reader.positive(value, where);
-            else term.cutoff = reader.positive(value, where);
-          });
-    if (object.contains("attraction"))
-      read_interaction<Attraction>(
-          reader, object["attraction"], "interactions.attraction", terms.attraction, default_attraction(spacing),
-          {"strength", "range"}, [&](const std::string& key, const Json& value, const std::string& where, Attraction& term) {
-            if (key == "strength") term.strength = reader.non_negative(value, where);
-            else term.range = reader.non_negative(value, where);
-          });
-    if (object.contains("adhesion"))
-      read_interaction<Adhesion>(
-          reader, object["adhesion"], "interactions.adhesion", terms.adhesion, default_adhesion(spacing),
-          {"stiffness", "contact_distance", "break_strain", "yield_strain"},
-          [&](const std::string& key, const Json& value, const std::string& where, Adhesion& term) {
-            if (key == "stiffness") term.stiffness = reader.non_negative(value, where);
-            else if (key == "contact_distance") term.contact_distance = reader.positive(value, where);
-            else if (key == "break_strain") term.break_strain = reader.positive(value, where);
-            else term.yield_strain = reader.non_negative(value, where);
-          });
-    if (object.contains("elastic_collisions"))
-      read_interaction<ElasticCollisions>(
-          reader, object["elastic_collisions"], "interactions.elastic_collisions", terms.elastic_collisions,
-          default_elastic_collisions(spacing), {"restitution", "contact_distance"},
-          [&](const std::string& key, const Json& value, const std::string& where, ElasticCollisions& term) {
-            if (key == "restitution") term.restitution = reader.in_closed(value, where, 0.0, 1.0);
-            else term.contact_distance = reader.positive(value, where);
-          });
-  }
+  const double radius = mean_radius(scene);
+  Interactions& terms = scene.engine.interactions;
+  // A solid scene of several spheroids has contact unless it says otherwise.
+  if (scene.engine.model == Model::Solid && scene.spheroids.size() > 1) terms.contact = default_contact();
+  if (!root.contains("interactions")) return;
+  const Json& object = root["interactions"];
+  reader.check_keys(object, "interactions", {"contact", "lennard_jones", "attraction", "adhesion", "elastic_collisions"});
+  if (object.contains("contact"))
+    read_interaction<Contact>(reader, object["contact"], "interactions.contact", terms.contact, default_contact(),
+                              {"modulus_scale"},
+                              [&](const std::string&, const Json& value, const std::string& where, Contact& term) {
+                                term.modulus_scale = reader.positive(value, where);
+                              });
+  if (object.contains("lennard_jones"))
+    read_interaction<LennardJones>(
+        reader, object["lennard_jones"], "interactions.lennard_jones", terms.lennard_jones, default_lennard_jones(radius),
+        {"epsilon", "sigma", "cutoff"},
+        [&](const std::string& key, const Json& value, const std::string& where, LennardJones& term) {
+          if (key == "epsilon") term.epsilon = reader.non_negative(value, where);
+          else if (key == "sigma") term.sigma = reader.positive(value, where);
+          else term.cutoff = reader.positive(value, where);
+        });
+  if (object.contains("attraction"))
+    read_interaction<Attraction>(
+        reader, object["attraction"], "interactions.attraction", terms.attraction, default_attraction(radius),
+        {"strength", "range"}, [&](const std::string& key, const Json& value, const std::string& where, Attraction& term) {
+          if (key == "strength") term.strength = reader.non_negative(value, where);
+          else term.range = reader.non_negative(value, where);
+        });
+  if (object.contains("adhesion"))
+    read_interaction<Adhesion>(
+        reader, object["adhesion"], "interactions.adhesion", terms.adhesion, default_adhesion(),
+        {"modulus", "break_strain", "yield_strain"},
+        [&](const std::string& key, const Json& value, const std::string& where, Adhesion& term) {
+          if (key == "modulus") term.modulus = reader.non_negative(value, where);
+          else if (key == "break_strain") term.break_strain = reader.positive(value, where);
+          else term.yield_strain = reader.non_negative(value, where);
+        });
+  if (object.contains("elastic_collisions"))
+    read_interaction<ElasticCollisions>(
+        reader, object["elastic_collisions"], "interactions.elastic_collisions", terms.elastic_collisions,
+        default_elastic_collisions(), {"restitution"},
+        [&](const std::string&, const Json& value, const std::string& where, ElasticCollisions& term) {
+          term.restitution = reader.in_closed(value, where, 0.0, 1.0);
+        });
 }
 
 // "medium".
@@ -529,6 +540,12 @@ double particle_spacing(const Scene& scene) {
   double spacing = std::numeric_limits<double>::infinity();
   for (const SpheroidSpec& s : scene.spheroids) spacing = std::min(spacing, particle_spacing(s.radius, s.particles));
   return spacing;
+}
+
+double mean_radius(const Scene& scene) {
+  double sum = 0.0;
+  for (const SpheroidSpec& s : scene.spheroids) sum += s.radius;
+  return scene.spheroids.empty() ? 0.0 : sum / static_cast<double>(scene.spheroids.size());
 }
 
 std::size_t total_particles(const Scene& scene) {

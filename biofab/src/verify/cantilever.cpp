@@ -43,7 +43,7 @@ VerifyLevel cantilever_level(int level, int threads) {
   ParticleSystem particles;
   particles.add_spheroid(points, material, (free_layers + clamped_layers) * spacing);
   const std::vector<double> masses = particles.masses;
-  Simulation simulation(std::move(particles), solid_settings(threads));
+  Simulation simulation(std::move(particles), quiet_settings(threads));
   const std::size_t count = points.size();
   std::vector<char> fixed(3 * count, 0);
   Vectors weight(count, Eigen::Vector3d::Zero());

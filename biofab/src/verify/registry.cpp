@@ -18,8 +18,7 @@ using detail::Problem;
 const std::vector<Problem>& registry() {
   static const std::vector<Problem> problems = {
       detail::patch_problem(),       detail::tension_problem(),     detail::torsion_problem(),
-      detail::cantilever_problem(),  detail::hydrostatic_problem(), detail::coalescence_problem(),
-      detail::modes_problem()};
+      detail::cantilever_problem(),  detail::hydrostatic_problem(), detail::coalescence_problem()};
   return problems;
 }
 

@@ -43,16 +43,13 @@ EngineSettings fluid_settings(int threads, double damping) {
   return settings;
 }
 
-EngineSettings solid_settings(int threads, RestVolumes volumes) {
-  EngineSettings settings = quiet_settings(threads);
-  settings.rest_volumes = volumes;
-  return settings;
-}
-
-EngineSettings disordered(EngineSettings settings, bool apply) {
-  if (!apply) return settings;
-  settings.neighbours = disorder_neighbours;
-  settings.hourglass_control = disorder_hourglass;
+EngineSettings with_engine(EngineSettings settings, Engine engine) {
+  if (engine == Engine::Thesis) {
+    settings.neighbours = 15;
+    settings.hourglass_control = 0.0;
+    settings.mls_order = 1;
+    settings.rest_volumes = RestVolumes::Kernel;
+  }
   return settings;
 }
 

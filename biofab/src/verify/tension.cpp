@@ -32,13 +32,12 @@ constexpr double tension_poisson = 0.45;
 constexpr double tension_volume_constant = 1.4;
 
 // One block: across particles across, the volume term, the interior jitter (a fraction of
-// the spacing), the rest volumes and whether the disorder settings apply.
+// the spacing; 0.25 is the scene sampling's) and the engine's numerical choices.
 struct TensionBlock {
   int across = 4;
   double volume_constant = 0.0;
   double jitter = 0.0;
-  RestVolumes volumes = RestVolumes::Sampled;
-  bool disorder_settings = false;
+  Engine engine = Engine::Defaults;
 };
 
 TensionMeasure tension_measure(const TensionBlock& block, int threads) {
@@ -60,7 +59,7 @@ TensionMeasure tension_measure(const TensionBlock& block, int threads) {
   const double volume = along * spacing * 1.0;
   ParticleSystem particles;
   particles.add_spheroid(points, elastic_material(tension_young, tension_poisson, block.volume_constant), volume);
-  Simulation simulation(std::move(particles), disordered(solid_settings(threads, block.volumes), block.disorder_settings));
+  Simulation simulation(std::move(particles), with_engine(quiet_settings(threads), block.engine));
 
   const std::size_t n = points.size();
   std::vector<char> fixed(3 * n, 0);
@@ -100,34 +99,34 @@ TensionMeasure tension_measure(const TensionBlock& block, int threads) {
 VerifyLevel tension_level(int level, int threads) {
   static const int across[] = {4, 6, 8, 12, 16};
   const Clock::time_point start = Clock::now();
-  TensionBlock plain;
-  plain.across = across[level];
-  const TensionMeasure off = tension_measure(plain, threads);
+  TensionBlock regular;
+  regular.across = across[level];
+  const TensionMeasure off = tension_measure(regular, threads);
   const double seconds = seconds_since(start);
-  TensionBlock with_volume = plain;
+  TensionBlock with_volume = regular;
   with_volume.volume_constant = tension_volume_constant;
   const TensionMeasure on = tension_measure(with_volume, threads);
-  TensionBlock jittered_block = plain;
-  jittered_block.jitter = 0.25;
-  const TensionMeasure jittered = tension_measure(jittered_block, threads);
-  TensionBlock kernel_block = plain;
-  kernel_block.volumes = RestVolumes::Kernel;
-  const TensionMeasure kernel = tension_measure(kernel_block, threads);
-  TensionBlock remedied_block = jittered_block;
-  remedied_block.disorder_settings = true;
-  const TensionMeasure remedied = tension_measure(remedied_block, threads);
+  TensionBlock scene = regular;
+  scene.jitter = 0.25;
+  const TensionMeasure sampled = tension_measure(scene, threads);
+  TensionBlock thesis = scene;
+  thesis.engine = Engine::Thesis;
+  const TensionMeasure thesis_jittered = tension_measure(thesis, threads);
+  TensionBlock thesis_regular = regular;
+  thesis_regular.engine = Engine::Thesis;
+  const TensionMeasure thesis_lattice = tension_measure(thesis_regular, threads);
   VerifyLevel result =
       level_result(level, static_cast<std::size_t>(2 * across[level] * across[level] * across[level]),
                    1.0 / across[level], 0.0, off.evaluations, seconds, tension_young, off.young_modulus);
   result.second_error = std::abs(off.poisson_ratio - tension_poisson) / tension_poisson;
+  result.quantities = {{"scene_sampling_E", sampled.young_modulus}, {"scene_sampling_nu", sampled.poisson_ratio}};
   result.details = "nu " + format("%.4f", off.poisson_ratio) + " (error " + format("%.2f", 100.0 * result.second_error) +
-                   " %); with volume term: E " + format("%.4f", on.young_modulus) + ", nu " +
-                   format("%.4f", on.poisson_ratio) + "; jitter 0.25 (volume term off): E " +
-                   format("%.4f", jittered.young_modulus) + ", nu " + format("%.4f", jittered.poisson_ratio) +
-                   "; jitter 0.25 with 30 neighbours and hourglass control 1: E " +
-                   format("%.4f", remedied.young_modulus) + ", nu " + format("%.4f", remedied.poisson_ratio) +
-                   "; kernel rest volumes: E " + format("%.4f", kernel.young_modulus) + ", nu " +
-                   format("%.4f", kernel.poisson_ratio);
+                   " %); scene sampling (jitter 0.25): E " + format("%.4f", sampled.young_modulus) + ", nu " +
+                   format("%.4f", sampled.poisson_ratio) + "; with volume term: E " + format("%.4f", on.young_modulus) +
+                   ", nu " + format("%.4f", on.poisson_ratio) + "; thesis engine on the scene sampling: E " +
+                   format("%.4f", thesis_jittered.young_modulus) + ", nu " + format("%.4f", thesis_jittered.poisson_ratio) +
+                   ", on the lattice: E " + format("%.4f", thesis_lattice.young_modulus) + ", nu " +
+                   format("%.4f", thesis_lattice.poisson_ratio);
   return result;
 }
 
@@ -141,22 +140,29 @@ Problem tension_problem() {
   Problem problem;
   problem.name = "tension";
   problem.help = {"uniaxial tension of a block at strain 1e-3: E and nu against the",
-                  "material's (E = 3, nu = 0.45), volume term off and on"};
+                  "material's (E = 3, nu = 0.45) on a lattice and on the scene sampling"};
   problem.quantity = "Young's modulus E (volume term off)";
   problem.findings = {
-      "rest volumes Sampled (v_i = m_i / density, the lattice cell), hourglass control off; the engine default "
-      "kernel volumes inflate the surface particles and stiffen the block",
-      "a jittered block relaxes non-affinely through the soft modes of the nodal MLS integration with the engine's "
-      "15 neighbours; 30 neighbours with hourglass control 1 stiffen it back",
+      "engine defaults (30 neighbours, hourglass control 4, rest volumes Sampled: v_i = m_i / density, the lattice "
+      "cell); error and order on the regular lattice, the scene sampling (the lattice jittered by a quarter spacing) "
+      "as its second target",
+      "the thesis engine (15 neighbours, no hourglass control, kernel rest volumes) relaxes a jittered block "
+      "non-affinely through the soft modes of the nodal MLS integration, about 40 % soft",
       "volume term k_v = 1.4 adds k_v to lambda at small strain: expected effective E " +
           format("%.4f", mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu)) + ", nu " +
           format("%.4f", lambda / (2.0 * (lambda + mu)))};
   problem.target = Target{
-      "E within 3 %, nu within 5 %",
+      "E within 3 %, nu within 5 % on the lattice; E within 5 %, nu within 0.02 on the scene sampling",
       [](const VerifyLevel& finest) {
-        return "E error " + percent(finest.error) + ", nu error " + percent(finest.second_error);
+        return "E error " + percent(finest.error) + ", nu error " + percent(finest.second_error) +
+               "; scene sampling: E error " + percent(std::abs(finest.quantity("scene_sampling_E") / tension_young - 1.0)) +
+               ", nu " + format("%.4f", finest.quantity("scene_sampling_nu"));
       },
-      [](const VerifyLevel& finest) { return finest.error < 0.03 && finest.second_error < 0.05; }};
+      [](const VerifyLevel& finest) {
+        return finest.error < 0.03 && finest.second_error < 0.05 &&
+               std::abs(finest.quantity("scene_sampling_E") / tension_young - 1.0) < 0.05 &&
+               std::abs(finest.quantity("scene_sampling_nu") - tension_poisson) < 0.02;
+      }};
   problem.run_level = tension_level;
   return problem;
 }

@@ -51,89 +51,32 @@ double torsion_shear_speed() {
 
 double torsion_period() { return 2.0 * pi * 1.0 / (torsion_root() * torsion_shear_speed()); }
 
-namespace {
-
-// Fraction of the relative velocities of each particle's `neighbours` nearest rest
-// neighbours that no local affine velocity field explains, sqrt(sum |residual|^2 / sum
-// |v_j - v_i|^2) over all particles: small for a smooth field (the residual is of order
-// (h k)^2), of order one for particle-scale zig-zag (zero-energy) motion.
-class NonAffineMeter {
-public:
-  NonAffineMeter(const Vectors& rest, std::size_t neighbours) : rest_(rest) {
-    const fabcore::KdTree tree(rest);
-    std::vector<fabcore::Neighbour> found;
-    offsets_.push_back(0);
-    for (const Eigen::Vector3d& point : rest) {
-      tree.knn(point, neighbours + 1, found);
-      for (const fabcore::Neighbour& neighbour : found)
-        if (rest[neighbour.index] != point) indices_.push_back(neighbour.index);
-      offsets_.push_back(indices_.size());
-    }
-  }
-
-  double operator()(const Vectors& velocities) const {
-    double residual = 0.0, total = 0.0;
-    for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
-      Eigen::Matrix3d moment = Eigen::Matrix3d::Zero(), cross = Eigen::Matrix3d::Zero();
-      for (std::size_t slot = offsets_[i]; slot < offsets_[i + 1]; ++slot) {
-        const Eigen::Vector3d offset = rest_[indices_[slot]] - rest_[i];
-        moment += offset * offset.transpose();
-        cross += (velocities[indices_[slot]] - velocities[i]) * offset.transpose();
-      }
-      const Eigen::Matrix3d gradient = cross * moment.inverse();
-      for (std::size_t slot = offsets_[i]; slot < offsets_[i + 1]; ++slot) {
-        const Eigen::Vector3d relative = velocities[indices_[slot]] - velocities[i];
-        residual += (relative - gradient * (rest_[indices_[slot]] - rest_[i])).squaredNorm();
-        total += relative.squaredNorm();
-      }
-    }
-    return total > 0.0 ? std::sqrt(residual / total) : 0.0;
-  }
-
-private:
-  const Vectors& rest_;
-  std::vector<std::size_t> offsets_;
-  std::vector<fabcore::Index> indices_;
-};
-
-}  // namespace
-
 // The sphere of `count` particles started with the mode's velocity and run for `periods`
-// analytic periods without damping; with `track_modes` the amplitude and non-affine
-// fraction of the first and last period are recorded as well.
+// analytic periods without damping.
 TorsionMeasure torsion_measure(const TorsionRun& run, int threads) {
-  const std::size_t count = run.count;
-  const double periods = run.periods;
-  const bool track_modes = run.track_modes;
-  const double reference_period = torsion_period();
   const double radius = 1.0;
   const Material material = elastic_material(torsion_young, torsion_poisson, 0.0);
   SphereSampling sampling;
   sampling.jitter = run.jitter;
-  const Vectors points = sample_sphere(Eigen::Vector3d::Zero(), radius, count, 21, sampling);
+  const Vectors points = sample_sphere(Eigen::Vector3d::Zero(), radius, run.count, 21, sampling);
   ParticleSystem particles;
   particles.add_spheroid(points, material, 4.0 / 3.0 * pi * radius * radius * radius);
   const double shear_speed = std::sqrt(lame_mu(material) / material.density);
   const double wave_number = torsion_root() / radius;
   // Velocity amplitude for a strain of about 1e-3: small strain, linear response.
   const double amplitude = 1e-3 * shear_speed / 0.2;
-  Vectors velocities(count);
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = 0; i < run.count; ++i) {
     const Eigen::Vector3d& p = points[i];
     const double r = p.norm();
-    velocities[i] = r > 0.0 ? Eigen::Vector3d(amplitude * spherical_j2(wave_number * r) * p.z() / (r * r) *
-                                              Eigen::Vector3d(-p.y(), p.x(), 0.0))
-                            : Eigen::Vector3d::Zero();
+    particles.velocities[i] = r > 0.0 ? Eigen::Vector3d(amplitude * spherical_j2(wave_number * r) * p.z() / (r * r) *
+                                                        Eigen::Vector3d(-p.y(), p.x(), 0.0))
+                                      : Eigen::Vector3d::Zero();
   }
-  particles.velocities = velocities;
-  EngineSettings settings = solid_settings(threads, run.volumes);
-  settings.hourglass_control = run.hourglass;
-  Simulation simulation(std::move(particles), disordered(settings, run.disorder_settings));
+  Simulation simulation(std::move(particles), with_engine(quiet_settings(threads), run.engine));
   TorsionMeasure result;
   result.dt = simulation.stable_time_step();
-  // Three analytic periods: at least four zero crossings for a period up to 1.4 times longer.
-  result.steps = static_cast<std::size_t>(std::ceil(periods * reference_period / result.dt));
-
+  // At least four zero crossings for a period up to 1.4 times longer than the analytic one.
+  result.steps = static_cast<std::size_t>(std::ceil(run.periods * torsion_period() / result.dt));
   auto angular_velocity = [&]() {
     const ParticleSystem& state = simulation.particles();
     double momentum = 0.0, inertia = 0.0;
@@ -148,39 +91,13 @@ TorsionMeasure torsion_measure(const TorsionRun& run, int threads) {
   };
   std::vector<double> crossings;
   double previous = angular_velocity();
-  const double end_time = static_cast<double>(result.steps) * result.dt;
-  std::unique_ptr<NonAffineMeter> meter;
-  if (track_modes) {
-    meter = std::make_unique<NonAffineMeter>(points, 15);
-    result.initial_non_affine = (*meter)(velocities);
-  }
-  // 32 samples of the non-affine fraction per period.
-  const auto sample_every = std::max<std::size_t>(1, static_cast<std::size_t>(reference_period / (32.0 * result.dt)));
-  std::size_t first_samples = 0, last_samples = 0;
   for (std::size_t s = 1; s <= result.steps; ++s) {
     simulation.step(result.dt);
     const double current = angular_velocity();
     if ((previous > 0.0) != (current > 0.0))
       crossings.push_back(simulation.time() - result.dt * current / (current - previous));
     previous = current;
-    if (!track_modes) continue;
-    const double t = simulation.time();
-    const bool first = t <= reference_period, last = t >= end_time - reference_period;
-    if (first) result.first_amplitude = std::max(result.first_amplitude, std::abs(current));
-    if (last) result.last_amplitude = std::max(result.last_amplitude, std::abs(current));
-    if ((first || last) && s % sample_every == 0) {
-      const double fraction = (*meter)(simulation.particles().velocities);
-      if (first) {
-        result.first_non_affine += fraction;
-        ++first_samples;
-      } else {
-        result.last_non_affine += fraction;
-        ++last_samples;
-      }
-    }
   }
-  if (first_samples > 0) result.first_non_affine /= static_cast<double>(first_samples);
-  if (last_samples > 0) result.last_non_affine /= static_cast<double>(last_samples);
   result.crossings = crossings.size();
   if (crossings.size() >= 2)
     result.period = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
@@ -198,27 +115,23 @@ VerifyLevel torsion_level(int level, int threads) {
   const Clock::time_point start = Clock::now();
   TorsionRun regular;
   regular.count = count;
-  regular.volumes = RestVolumes::Sampled;
-  const TorsionMeasure sampled = torsion_measure(regular, threads);
+  const TorsionMeasure lattice = torsion_measure(regular, threads);
   const double seconds = seconds_since(start);
-  TorsionRun kernel_run = regular;
-  kernel_run.volumes = RestVolumes::Kernel;
-  const TorsionMeasure kernel = torsion_measure(kernel_run, threads);
-  TorsionRun jittered_run = kernel_run;
-  jittered_run.jitter = 0.25;
-  const TorsionMeasure jittered = torsion_measure(jittered_run, threads);
-  TorsionRun remedied_run = jittered_run;
-  remedied_run.disorder_settings = true;
-  const TorsionMeasure remedied = torsion_measure(remedied_run, threads);
-  VerifyLevel result = level_result(level, count, particle_spacing(radius, count), sampled.dt, sampled.steps, seconds,
-                                    period, sampled.period);
-  auto relative = [&](double value) { return format("%.2f", 100.0 * std::abs(value - period) / period) + " %"; };
-  result.details = std::to_string(sampled.crossings) + " zero crossings, omega a / c_s " +
-                   format("%.4f", 2.0 * pi * radius / (sampled.period * shear_speed)) +
-                   "; kernel rest volumes: period " + format("%.4f", kernel.period) + " (error " +
-                   relative(kernel.period) + "); jitter 0.25, kernel volumes: " + format("%.4f", jittered.period) +
-                   " (error " + relative(jittered.period) + "), with 30 neighbours and hourglass control 1: " +
-                   format("%.4f", remedied.period) + " (error " + relative(remedied.period) + ")";
+  TorsionRun scene = regular;
+  scene.jitter = 0.25;
+  const TorsionMeasure sampled = torsion_measure(scene, threads);
+  TorsionRun thesis = scene;
+  thesis.engine = Engine::Thesis;
+  const TorsionMeasure thesis_sampled = torsion_measure(thesis, threads);
+  VerifyLevel result = level_result(level, count, particle_spacing(radius, count), lattice.dt, lattice.steps, seconds,
+                                    period, lattice.period);
+  result.quantities = {{"scene_sampling_period", sampled.period}};
+  auto relative = [&](double value) { return percent(std::abs(value - period) / period); };
+  result.details = std::to_string(lattice.crossings) + " zero crossings, omega a / c_s " +
+                   format("%.4f", 2.0 * pi * radius / (lattice.period * shear_speed)) +
+                   "; scene sampling (jitter 0.25): period " + format("%.4f", sampled.period) + " (error " +
+                   relative(sampled.period) + "); thesis engine on the scene sampling: " +
+                   format("%.4f", thesis_sampled.period) + " (error " + relative(thesis_sampled.period) + ")";
   return result;
 }
 
@@ -227,20 +140,24 @@ VerifyLevel torsion_level(int level, int threads) {
 Problem torsion_problem() {
   Problem problem;
   problem.name = "torsion";
-  problem.help = {"period of the l = 2 torsional mode of a free elastic sphere", "against 2 pi a / (2.5011 c_s)"};
+  problem.help = {"period of the l = 2 torsional mode of a free elastic sphere against",
+                  "2 pi a / (2.5011 c_s), on a lattice and on the scene sampling"};
   problem.quantity = "period of the l = 2 torsional mode";
   problem.findings = {
       "omega a / c_s analytic " + format("%.4f", torsion_root()) +
-          " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off); error and order: regular lattice sphere (jitter 0) "
-          "with rest volumes Sampled (the lattice cell, as tension and cantilever); the engine default kernel "
-          "volumes and the scene default jitter 0.25 in the details",
-      "kernel rest volumes v_i = m_i / rho_i (the engine default) inflate the surface particles; their period "
-      "stays about 2 % short from 1 200 to 32 400 particles instead of converging",
-      "on the jittered sphere the engine's 15 neighbours leave soft non-affine modes (the period slows with "
-      "resolution); 30 neighbours with hourglass control 1 remove them"};
-  problem.target = Target{"period within 5 %",
-                          [](const VerifyLevel& finest) { return "error " + percent(finest.error); },
-                          [](const VerifyLevel& finest) { return finest.error < 0.05; }};
+          " (E = 3, nu = 0.3, rho = 1, a = 1, volume term off), engine defaults; error and order on the regular "
+          "lattice sphere (jitter 0), the scene sampling (jitter 0.25) as the second target",
+      "the thesis engine (15 neighbours, no hourglass control, kernel rest volumes) leaves the jittered sphere soft "
+      "non-affine modes: its period comes out 30 % to 40 % long"};
+  problem.target = Target{
+      "period within 5 % on the lattice and on the scene sampling",
+      [](const VerifyLevel& finest) {
+        return "error " + percent(finest.error) + "; scene sampling: error " +
+               percent(std::abs(finest.quantity("scene_sampling_period") / finest.reference - 1.0));
+      },
+      [](const VerifyLevel& finest) {
+        return finest.error < 0.05 && std::abs(finest.quantity("scene_sampling_period") / finest.reference - 1.0) < 0.05;
+      }};
   problem.run_level = torsion_level;
   return problem;
 }

@@ -1,7 +1,7 @@
 // The registry of `biofab verify`: each verification problem is one file that defines one
 // Problem (its name, help text, measured quantity, findings, target and how one level runs),
 // listed once in registry.cpp; and the helpers the problems share (materials and settings,
-// the quasi-static solver, the torsion sphere of torsion and modes).
+// the quasi-static solver, the torsion sphere).
 #pragma once
 
 #include "biofab/particles.h"
@@ -45,7 +45,6 @@ Problem torsion_problem();
 Problem cantilever_problem();
 Problem hydrostatic_problem();
 Problem coalescence_problem();
-Problem modes_problem();
 
 // ---------------------------------------------------------------------------------------
 // Shared by the problems.
@@ -58,19 +57,11 @@ EngineSettings quiet_settings(int threads);
 // k_v = 0) with the equation of state p = k (rho - rho0) and viscosity mu.
 Material fluid_material(double stiffness, double rest_density, double viscosity);
 EngineSettings fluid_settings(int threads, double damping);
-// The static solid problems weight each particle's strain energy by its share of the
-// sampled volume (RestVolumes::Sampled): the exact quadrature weight of a regular lattice,
-// so that an affine deformation has exactly the continuum energy. The kernel volumes of the
-// engine default inflate the surface particles and stiffen small blocks and beams.
-EngineSettings solid_settings(int threads, RestVolumes volumes = RestVolumes::Sampled);
-
-// Settings for disordered particles (the scene sampling's jitter): more neighbours per
-// support and a firm hourglass control. With the thesis' 15 neighbours the nodal MLS
-// integration of a jittered set relaxes non-affinely through its soft modes, and the
-// block and the sphere come out 40 % to 50 % soft.
-inline constexpr int disorder_neighbours = 30;
-inline constexpr double disorder_hourglass = 1.0;
-EngineSettings disordered(EngineSettings settings, bool apply);
+// The engine's numerical choices a solid problem runs with: the defaults (30 neighbours, the
+// quadratic fit, hourglass control 16, sampled rest volumes), or the thesis' (15 neighbours,
+// the linear fit, no hourglass control, kernel rest volumes), printed beside them.
+enum class Engine { Defaults, Thesis };
+EngineSettings with_engine(EngineSettings settings, Engine engine);
 
 // A level's row of convergence.csv, with the relative error |measured - reference| / |reference|.
 VerifyLevel level_result(int level, std::size_t particles, double spacing, double dt, std::size_t steps,
@@ -107,7 +98,7 @@ private:
   std::size_t evaluations_ = 0;
 };
 
-// The free elastic sphere of torsion and modes (E = 3, nu = 0.3, a = 1, volume term off)
+// The free elastic sphere of torsion (E = 3, nu = 0.3, a = 1, volume term off)
 // and its first torsional mode l = 2 (Lamb 1882).
 inline constexpr double torsion_young = 3.0;
 inline constexpr double torsion_poisson = 0.3;
@@ -123,21 +114,13 @@ struct TorsionMeasure {
   double dt = 0.0;
   std::size_t steps = 0;
   std::size_t crossings = 0;
-  // Largest |angular velocity| of the upper hemisphere over the first and the last period.
-  double first_amplitude = 0.0, last_amplitude = 0.0;
-  // Mean non-affine fraction of the velocity field over the first and the last period.
-  double first_non_affine = 0.0, last_non_affine = 0.0;
-  double initial_non_affine = 0.0;  // of the analytic mode's velocity at the start
 };
 
 struct TorsionRun {
   std::size_t count = 0;    // particles
   double jitter = 0.0;      // of the sampling
-  double hourglass = 0.0;   // EngineSettings::hourglass_control
   double periods = 3.0;     // analytic periods run
-  bool track_modes = false;  // record amplitudes and non-affine fractions
-  RestVolumes volumes = RestVolumes::Kernel;
-  bool disorder_settings = false;  // disordered()
+  Engine engine = Engine::Defaults;
 };
 
 // The sphere started with the mode's velocity and run without damping; the period from the

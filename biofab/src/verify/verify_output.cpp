@@ -64,13 +64,26 @@ std::string power_label(int exponent) {
 
 }  // namespace
 
+double VerifyLevel::quantity(const std::string& name) const {
+  for (const auto& [key, value] : quantities)
+    if (key == name) return value;
+  return std::nan("");
+}
+
 std::string convergence_csv(const VerifyResult& result) {
   std::ostringstream text;
-  text << "level,particles,dt,steps,seconds,error,reference,measured\n";
+  // The problem's own quantities (the same names at every level) follow the common columns.
+  const std::vector<std::pair<std::string, double>> extra =
+      result.levels.empty() ? std::vector<std::pair<std::string, double>>() : result.levels.front().quantities;
+  text << "level,particles,dt,steps,seconds,error,reference,measured";
+  for (const auto& quantity : extra) text << "," << quantity.first;
+  text << "\n";
   for (const VerifyLevel& level : result.levels) {
     text << level.level << "," << level.particles << "," << number(level.dt) << "," << level.steps << ","
          << number(level.seconds) << "," << number(level.error) << "," << number(level.reference) << ","
-         << number(level.measured) << "\n";
+         << number(level.measured);
+    for (const auto& quantity : extra) text << "," << number(level.quantity(quantity.first));
+    text << "\n";
   }
   return text.str();
 }

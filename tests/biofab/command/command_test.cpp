@@ -66,8 +66,8 @@ std::vector<std::string> lines(const std::string& text) {
 // Two small spheroids pulled together: 2 x 20 particles, a handful of frames.
 std::string tiny_scene(int frames, const std::string& output = R"({"particles": true, "metrics": true})") {
   return R"({"description": "tiny", "model": "solid",
-    "spheroids": [{"center": [-1, 0, 0], "radius": 1, "particles": 20},
-                  {"center": [1, 0, 0], "radius": 1, "particles": 20}],
+    "spheroids": [{"center": [-1, 0, 0], "radius": 1, "particles": 40},
+                  {"center": [1, 0, 0], "radius": 1, "particles": 40}],
     "interactions": {"lennard_jones": true, "attraction": {"strength": 0.5}, "adhesion": true},
     "time": {"dt": 0.01, "frames": )" + std::to_string(frames) + R"(}, "output": )" + output + "}";
 }
@@ -82,7 +82,7 @@ TEST_F(AppCommand, RunWritesFramesMetricsAndReport) {
     const std::string file = out + "/particles/" + biofab::frame_file_name(frame);
     ASSERT_TRUE(fs::exists(file)) << file;
     const fabcore::MeshData cloud = fabcore::read_mesh(file);
-    ASSERT_EQ(cloud.num_vertices(), 40u);
+    ASSERT_EQ(cloud.num_vertices(), 80u);
     EXPECT_EQ(cloud.num_faces(), 0u);
     for (const char* name : {"vx", "vy", "vz", "spheroid"}) ASSERT_NE(cloud.find_property(name), nullptr) << name;
     const auto* spheroid = cloud.find_property("spheroid");
@@ -105,7 +105,7 @@ TEST_F(AppCommand, RunWritesFramesMetricsAndReport) {
 
   const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
   EXPECT_EQ(report["status"], "completed");
-  EXPECT_EQ(report["particles"], 40);
+  EXPECT_EQ(report["particles"], 80);
   EXPECT_EQ(report["steps"], 4);
   EXPECT_EQ(report["dt"], 0.01);
   EXPECT_GE(report["wall_seconds"].get<double>(), 0.0);
@@ -119,8 +119,8 @@ TEST_F(AppCommand, RunWritesFramesMetricsAndReport) {
 
 TEST_F(AppCommand, BadSceneWritesNothing) {
   const std::string out = path("never");
-  const std::string scene = write_scene("bad.json", R"({"spheroids": [{"center": [-1, 0, 0], "radius": -2, "particles": 20},
-                  {"center": [1, 0, 0], "radius": 1, "particles": 20}], "time": {"frames": 3}})");
+  const std::string scene = write_scene("bad.json", R"({"spheroids": [{"center": [-1, 0, 0], "radius": -2, "particles": 40},
+                  {"center": [1, 0, 0], "radius": 1, "particles": 40}], "time": {"frames": 3}})");
   const Result result = run({"run", scene, "--out", out});
   EXPECT_EQ(result.status, 2);
   EXPECT_EQ(lines(result.err).size(), 1u) << result.err;
@@ -140,7 +140,7 @@ TEST_F(AppCommand, BadSceneWritesNothing) {
 TEST_F(AppCommand, NumericalFailureKeepsTheFramesSoFar) {
   // Two overlapping stiff spheroids stepped far beyond their stable time step diverge.
   const std::string scene = write_scene("wild.json", R"({"material": {"young_modulus": 50, "poisson_ratio": 0.49},
-    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 30}, {"center": [0.8, 0, 0], "radius": 1, "particles": 30}],
+    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 40}, {"center": [0.8, 0, 0], "radius": 1, "particles": 40}],
     "interactions": {"lennard_jones": true}, "time": {"dt": 1, "frames": 50}})");
   const std::string out = path("out");
   // A fixed step above the stable limit is refused, naming the limit, and writes nothing;
@@ -196,8 +196,8 @@ TEST_F(AppCommand, SameOutputWithOneAndTwoThreads) {
 
 TEST_F(AppCommand, ThreeSpheroidsGetPairsCsv) {
   const std::string scene = write_scene("three.json", R"({
-    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 20}, {"center": [2.05, 0, 0], "radius": 1, "particles": 20},
-                  {"center": [5, 0, 0], "radius": 1, "particles": 20}], "time": {"frames": 2}})");
+    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 40}, {"center": [2.05, 0, 0], "radius": 1, "particles": 40},
+                  {"center": [5, 0, 0], "radius": 1, "particles": 40}], "time": {"frames": 2}})");
   ASSERT_EQ(run({"run", scene, "--out", path("out"), "--quiet"}).status, 0);
   const auto pairs = lines(read(path("out") + "/pairs.csv"));
   ASSERT_EQ(pairs.size(), 1u + 3u * 2u);  // frames 0..2, two pairs each
@@ -208,7 +208,7 @@ TEST_F(AppCommand, ThreeSpheroidsGetPairsCsv) {
 
 TEST_F(AppCommand, SurfaceTensionOfASolidSceneIsNamedAsLeftOut) {
   const std::string body = R"("material": {"surface_tension": 0.5},
-    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 20}], "time": {"frames": 1}})";
+    "spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 40}], "time": {"frames": 1}})";
   const std::string solid = write_scene("solid.json", "{" + body);
   const Result check = run({"check", solid});
   EXPECT_EQ(check.status, 0) << check.err;
@@ -234,7 +234,7 @@ TEST_F(AppCommand, CheckHelpVersionAndArguments) {
   const std::string scene = write_scene("tiny.json", tiny_scene(3));
   const Result check = run({"check", scene});
   EXPECT_EQ(check.status, 0) << check.err;
-  EXPECT_NE(check.out.find("40 particles (20, 20)"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("80 particles (40, 40)"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("stable time step: "), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("dt: 0.01"), std::string::npos) << check.out;
   EXPECT_FALSE(fs::exists(path("biofab-output")));

@@ -2,6 +2,8 @@
 // terms and the integrator's guards.
 #include "biofab/forces.h"
 #include "biofab/simulation.h"
+#include "fabcore/constants.h"
+#include "forces/interactions_internal.h"
 #include "biofab_test_support.h"
 #include "fabcore/error.h"
 
@@ -37,24 +39,27 @@ EngineSettings all_interactions(Model model) {
   EngineSettings settings;
   settings.model = model;
   settings.medium.damping = 0.0;
-  settings.interactions.lennard_jones = default_lennard_jones(1.0);
-  settings.interactions.attraction = default_attraction(1.0);
-  settings.interactions.adhesion = default_adhesion(1.0);
-  settings.interactions.elastic_collisions = default_elastic_collisions(1.0);
+  settings.interactions.contact = default_contact();
+  settings.interactions.lennard_jones = default_lennard_jones(2.0);
+  settings.interactions.attraction = default_attraction(2.0);
+  settings.interactions.adhesion = default_adhesion();
+  settings.interactions.elastic_collisions = default_elastic_collisions();
   settings.hourglass_control = 0.1;
   return settings;
 }
 
-TEST(EngineInteractions, LennardJonesAndAdhesionForcesAreTheExactGradient) {
+TEST(EngineInteractions, ContactLennardJonesAndAdhesionForcesAreTheExactGradient) {
   Material material;
   material.volume_constant = 0.0;
   ParticleSystem particles;
   particles.add_spheroid(jittered_block(4, 4, 3, 1.0, 0.2, 21), material, 48.0);
-  // A second block close enough that some pairs sit inside the cap (r < 0.8 sigma).
-  particles.add_spheroid(jittered_block(4, 4, 3, 1.0, 0.2, 22, Eigen::Vector3d(0.2, 0.3, 2.55)), material, 48.0);
+  // A second block close enough that the bodies overlap (contact), some pairs sit inside the
+  // Lennard-Jones core (flat) and some in its well, and particles touch (adhesion).
+  particles.add_spheroid(jittered_block(4, 4, 3, 1.0, 0.2, 22, Eigen::Vector3d(0.2, 0.3, 2.35)), material, 48.0);
   EngineSettings settings;
-  settings.interactions.lennard_jones = LennardJones{0.3, 1.0, 2.5};
-  settings.interactions.adhesion = Adhesion{0.7, 1.0, 1.0, 0.1};
+  settings.interactions.contact = default_contact();
+  settings.interactions.lennard_jones = LennardJones{0.3, 0.8, 2.5};
+  settings.interactions.adhesion = Adhesion{0.7, 1.0, 0.1};
   Simulation simulation(particles, settings);
   simulation.step(1e-6);  // makes the adhesion links
   EXPECT_GT(simulation.adhesion_links(), 0u);
@@ -79,23 +84,22 @@ TEST(EngineInteractions, LennardJonesAndAdhesionForcesAreTheExactGradient) {
   EXPECT_LT(worst, 1e-5);
 }
 
-TEST(EngineInteractions, LennardJonesIsCappedAndCutOff) {
+TEST(EngineInteractions, LennardJonesIsFlatInsideItsMinimumAndCutOff) {
+  // Per unit volume squared: 4 epsilon ((sigma / r)^12 - (sigma / r)^6) shifted to zero at
+  // the cutoff, constant (no force) inside the minimum 2^(1/6) sigma, zero beyond the cutoff.
   const LennardJones lj{1.0, 1.0, 2.5};
-  const double cap = lennard_jones_cap_ratio;
-  const double ratio6 = std::pow(1.0 / cap, 6);
-  const double bound = 24.0 / cap * (2 * ratio6 * ratio6 - ratio6);
-  // Overlapping particles: a bounded repulsion, not an infinite one.
-  ParticleSystem particles;
-  particles.add_spheroid(jittered_block(3, 3, 2, 1.0, 0.1, 1), Material{}, 18.0);
-  particles.add_spheroid(jittered_block(3, 3, 2, 1.0, 0.1, 2, Eigen::Vector3d(0, 0, 0.001)), Material{}, 18.0);
-  EngineSettings settings;
-  settings.neighbours = 6;
-  settings.interactions.lennard_jones = lj;
-  Simulation simulation(particles, settings);
-  const auto forces = simulation.conservative_forces();
-  for (const auto& f : forces) EXPECT_TRUE(f.allFinite());
-  // Each particle sees at most a handful of pairs, each bounded by the cap.
-  EXPECT_LT(testing::largest_norm(forces), 20 * bound);
+  const double minimum = std::pow(2.0, 1.0 / 6.0);
+  auto raw = [](double r) { return 4.0 * (std::pow(r, -12) - std::pow(r, -6)); };
+  EXPECT_DOUBLE_EQ(detail::lennard_jones_derivative(lj, 0.5), 0.0);
+  EXPECT_DOUBLE_EQ(detail::lennard_jones_derivative(lj, 0.99 * minimum), 0.0);
+  EXPECT_DOUBLE_EQ(detail::lennard_jones_potential(lj, 0.5), raw(minimum) - raw(2.5));
+  EXPECT_NEAR(detail::lennard_jones_potential(lj, 1.5), raw(1.5) - raw(2.5), 1e-15);
+  const double h = 1e-6;
+  EXPECT_NEAR(detail::lennard_jones_derivative(lj, 1.5),
+              (detail::lennard_jones_potential(lj, 1.5 + h) - detail::lennard_jones_potential(lj, 1.5 - h)) / (2 * h), 1e-8);
+  EXPECT_GT(detail::lennard_jones_derivative(lj, 1.5), 0.0);  // attractive in the well
+  EXPECT_EQ(detail::lennard_jones_potential(lj, 2.5), 0.0);
+  EXPECT_EQ(detail::lennard_jones_derivative(lj, 3.0), 0.0);
   // Two far-apart spheroids do not interact at all.
   ParticleSystem far = two_spheroids(2.0, 3.0, Material{});
   EngineSettings only_lj;
@@ -144,7 +148,7 @@ TEST(EngineInteractions, FluidConservesLinearMomentum) {
 TEST(EngineInteractions, NearbySpheroidsWithAttractionApproach) {
   ParticleSystem particles = two_spheroids(2.0, 0.8, Material{});
   EngineSettings settings;
-  settings.interactions.attraction = default_attraction(1.0);
+  settings.interactions.attraction = default_attraction(2.0);  // range 1.4 for spheroids of radius 2
   Simulation simulation(particles, settings);
   const double before = testing::centre_distance(simulation.particles());
   for (int k = 0; k < 100; ++k) simulation.step(0.01);
@@ -198,7 +202,7 @@ TEST(EngineInteractions, CollisionsReverseApproachingParticles) {
   EngineSettings settings;
   settings.medium.damping = 0.0;
   settings.neighbours = 8;
-  settings.interactions.elastic_collisions = ElasticCollisions{1.0, 0.5};
+  settings.interactions.elastic_collisions = ElasticCollisions{1.0};  // closer than a particle radius, 0.62
   Simulation simulation(particles, settings);
   const double energy = simulation.kinetic_energy();
   simulation.step(0.01);
@@ -225,20 +229,23 @@ TEST(EngineInteractions, AdhesionLinksFormOnContactAndBreakWhenOverstretched) {
   particles.add_spheroid(jittered_block(2, 2, 2, 1.0, 0.0, 2, Eigen::Vector3d(1.9, 0, 0)), material, 8.0);
   EngineSettings settings;
   settings.neighbours = 4;
-  settings.interactions.adhesion = Adhesion{1.0, 1.0, 0.5, 0.1};
+  settings.interactions.adhesion = Adhesion{1.0, 0.5, 0.1};
   Simulation simulation(particles, settings);
   EXPECT_EQ(simulation.adhesion_links(), 0u);
   simulation.step(1e-3);
-  // The four facing pairs are 0.9 apart; the diagonal ones sqrt(1.81) > 1.
+  // Particles of volume 1 have the radius r = (3 / (4 pi))^(1/3) = 0.6204 and touch within
+  // 2 r = 1.2407: the four facing pairs are 0.9 apart, the diagonal ones sqrt(1.81) = 1.345.
   EXPECT_EQ(simulation.adhesion_links(), 4u);
   // A link stretched from 0.9 to 1.2 (strain 1/3 > yield 0.1) pulls back and creeps.
   auto x = simulation.particles().positions;
   for (std::size_t i = 8; i < 16; ++i) x[i].x() += 0.3;
   simulation.set_positions(x);
   const auto forces = simulation.conservative_forces();
-  // Spheroid 1 moved rigidly, so only its link (stiffness 1, stretch 0.3) pulls it back.
-  EXPECT_NEAR(forces[8].x(), -0.3, 1e-9);
-  EXPECT_NEAR(forces[4].x(), 0.3, 1e-9);
+  // Spheroid 1 moved rigidly, so only its link (stiffness modulus r = 0.6204, stretch 0.3)
+  // pulls it back.
+  const double stiffness = std::cbrt(3.0 / (4.0 * fabcore::pi));
+  EXPECT_NEAR(forces[8].x(), -0.3 * stiffness, 1e-9);
+  EXPECT_NEAR(forces[4].x(), 0.3 * stiffness, 1e-9);
   simulation.step(1e-3);
   EXPECT_EQ(simulation.adhesion_links(), 4u);
   // Far beyond break strain: the links go.
@@ -309,6 +316,7 @@ TEST(EngineIntegration, StableStepFollowsTheAcousticAndViscousLimits) {
   for (Model model : {Model::Solid, Model::Fluid}) {
     EngineSettings settings;
     settings.model = model;
+    settings.hourglass_control = 0.0;  // its own limit is tested with the hourglass penalty
     Simulation simulation(particles, settings);
     const auto& h = simulation.support_radii();
     const double smallest = *std::min_element(h.begin(), h.end());

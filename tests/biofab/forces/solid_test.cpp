@@ -181,8 +181,8 @@ TEST(EngineSolid, SpheroidAtRestStaysAtRest) {
   particles.add_spheroid(points, Material{}, testing::sphere_volume(3.0));
   EngineSettings settings;
   settings.interactions.lennard_jones = default_lennard_jones(1.0);
-  settings.interactions.elastic_collisions = default_elastic_collisions(1.0);
-  settings.interactions.adhesion = default_adhesion(1.0);
+  settings.interactions.elastic_collisions = default_elastic_collisions();
+  settings.interactions.adhesion = default_adhesion();
   Simulation simulation(particles, settings);
   for (int k = 0; k < 50; ++k) simulation.step(0.01);
   double moved = 0.0;
@@ -226,8 +226,9 @@ TEST(EngineSolid, HourglassControlPenalisesOnlyNonAffineMotion) {
   material.volume_constant = 0.0;
   ParticleSystem particles = block_system(5, 5, 5, material, 10);
   EngineSettings plain = quiet_settings();
+  plain.hourglass_control = 0.0;
   EngineSettings controlled = quiet_settings();
-  controlled.hourglass_control = 0.1;
+  controlled.hourglass_control = 1.0;
   Simulation without(particles, plain);
   Simulation with(particles, controlled);
   // Affine: the same energy with and without the control.

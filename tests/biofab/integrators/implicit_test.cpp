@@ -205,24 +205,22 @@ TEST(ImplicitIntegrator, StableTimeStepIgnoresTheSolid) {
   explicit_run.set_velocities(velocities);
   EXPECT_LT(explicit_run.stable_time_step(), 0.01 * implicit.stable_time_step());
 
-  // The explicit pair springs remain: unit particle masses, Lennard-Jones of spacing 1
-  // (curvature 36 2^(2/3) 0.05 2^(1/3) = 3.6 at its minimum) and adhesion of stiffness 2:
-  // 0.5 / sqrt(2 k / m) for the stiffer.
+  // The explicit pair springs remain: unit particle masses and volumes, Lennard-Jones with
+  // epsilon 0.05 and sigma 1 (curvature 36 2^(2/3) 0.05 = 2.857 per volume squared at its
+  // steepest): 0.5 / sqrt(2 k / m).
   EngineSettings settings = settings_for(Integrator::Implicit);
-  settings.interactions.lennard_jones = default_lennard_jones(1.0);
-  settings.interactions.adhesion = default_adhesion(1.0);
-  settings.interactions.adhesion->stiffness = 2.0;
+  settings.interactions.lennard_jones = LennardJones{0.05, 1.0, 2.5};
   Simulation springs(particles, settings);
-  EXPECT_NEAR(springs.stable_time_step(), 0.5 / std::sqrt(2.0 * 3.6), 1e-12);
-  settings.interactions.adhesion->stiffness = 5.0;
-  EXPECT_NEAR(Simulation(particles, settings).stable_time_step(), 0.5 / std::sqrt(10.0), 1e-12);
+  EXPECT_NEAR(springs.stable_time_step(), 0.5 / std::sqrt(2.0 * 36.0 * std::pow(2.0, 2.0 / 3.0) * 0.05), 1e-12);
 }
 
 // A soft block compressed by 3 % along x relaxing for one time unit, against symplectic
 // Euler at dt = 5e-4. Backward Euler's error is first order: a mode of frequency w decays
-// by exp(-t w^2 dt / 2) (about 4 % at t = 1 for the block's lowest mode, w ~ 3, with
-// dt = 0.01; more for the higher modes the compression excites), so the difference stays
-// below a tenth of the initial displacement and halves with dt.
+// by exp(-t w^2 dt / 2) (about 2 % at t = 1 for the block's lowest mode, w ~ 3, with
+// dt = 0.005; more for the higher modes the compression excites), so the difference stays
+// below a tenth of the initial displacement and halves with dt once w dt < 1 for the modes
+// that carry it (at dt = 0.01 the stiff particle-scale modes of the hourglass penalty are
+// not yet there).
 TEST(ImplicitIntegrator, AgreesWithExplicitOnASoftBlock) {
   const ParticleSystem particles = block(5, Material{}, 8);
   Vectors compressed = particles.rest_positions;
@@ -239,7 +237,7 @@ TEST(ImplicitIntegrator, AgreesWithExplicitOnASoftBlock) {
     motion = std::max(motion, (reference.particles().positions[i] - compressed[i]).norm());
   }
   double errors[2] = {0.0, 0.0};
-  const double steps[2] = {0.01, 0.005};
+  const double steps[2] = {0.005, 0.0025};
   for (int k = 0; k < 2; ++k) {
     Simulation implicit(particles, settings_for(Integrator::Implicit));
     implicit.set_positions(compressed);
@@ -247,8 +245,8 @@ TEST(ImplicitIntegrator, AgreesWithExplicitOnASoftBlock) {
     for (int step = 0; step < count; ++step) implicit.step(steps[k]);
     errors[k] = largest_difference(implicit.particles().positions, reference.particles().positions);
   }
-  std::printf("soft block: initial displacement %.4g, motion %.4g, implicit - explicit %.4g (dt 0.01), "
-              "%.4g (dt 0.005)\n",
+  std::printf("soft block: initial displacement %.4g, motion %.4g, implicit - explicit %.4g (dt 0.005), "
+              "%.4g (dt 0.0025)\n",
               amplitude, motion, errors[0], errors[1]);
   ASSERT_GT(motion, 0.3 * amplitude);  // the block did move: the comparison means something
   EXPECT_LT(errors[0], 0.1 * amplitude);
@@ -356,11 +354,10 @@ TEST(ImplicitIntegrator, StiffSpheroidsFuseStablyWithExplicitInteractions) {
     particles.add_spheroid(points, stiff_material(), testing::sphere_volume(1.0));
   }
   EngineSettings settings = settings_for(Integrator::Implicit);
-  settings.interactions.lennard_jones = default_lennard_jones(spacing);
-  settings.interactions.attraction = Attraction{0.3, 2.0 * spacing};
-  settings.interactions.adhesion = default_adhesion(spacing);
-  // Links within 1.2 spacings: the Lennard-Jones minimum keeps contacts near one spacing.
-  settings.interactions.adhesion->contact_distance = 1.2 * spacing;
+  settings.interactions.contact = default_contact();
+  settings.interactions.lennard_jones = default_lennard_jones(1.0);
+  settings.interactions.attraction = Attraction{0.3, 0.7};
+  settings.interactions.adhesion = default_adhesion();
   Simulation simulation(particles, settings);
   ASSERT_GE(simulation.stable_time_step(), 0.01);
   double mass = 0.0;

@@ -217,8 +217,8 @@ TEST(StabilityCoincident, TwoParticlesAtOnePointInTwoSpheroids) {
     settings.model = model;
     settings.medium.damping = 0.0;
     settings.interactions.lennard_jones = default_lennard_jones(1.0);
-    settings.interactions.adhesion = default_adhesion(1.0);
-    settings.interactions.elastic_collisions = default_elastic_collisions(1.0);
+    settings.interactions.adhesion = default_adhesion();
+    settings.interactions.elastic_collisions = default_elastic_collisions();
     settings.interactions.attraction = default_attraction(1.0);
     Simulation simulation(particles, settings);
     const Eigen::Vector3d momentum = simulation.linear_momentum();
@@ -294,8 +294,8 @@ EngineSettings every_interaction() {
   settings.medium.damping = 0.0;
   settings.interactions.lennard_jones = default_lennard_jones(1.0);
   settings.interactions.attraction = default_attraction(1.0);
-  settings.interactions.adhesion = default_adhesion(1.0);
-  settings.interactions.elastic_collisions = default_elastic_collisions(1.0);
+  settings.interactions.adhesion = default_adhesion();
+  settings.interactions.elastic_collisions = default_elastic_collisions();
   return settings;
 }
 

@@ -54,6 +54,9 @@ void expect_error(const std::string& text, const std::string& path, const std::s
   }
 }
 
+// The thesis' time stepping and damping; the numerical choices that make the simulated
+// material the one asked for (30 neighbours, the quadratic fit, hourglass control 16, sampled
+// rest volumes) where the thesis' own (15, linear, none, kernel volumes) leave it 40 % soft.
 TEST(AppScene, DefaultsMatchTheThesis) {
   const biofab::Scene scene = biofab::parse_scene(minimal, "scene.json");
   ASSERT_EQ(scene.spheroids.size(), 2u);
@@ -63,7 +66,7 @@ TEST(AppScene, DefaultsMatchTheThesis) {
   EXPECT_EQ(scene.time.frames, 500);
   EXPECT_EQ(scene.time.steps_per_frame, 1);
   EXPECT_EQ(scene.engine.medium.damping, 0.01);
-  EXPECT_EQ(scene.engine.neighbours, 15);
+  EXPECT_EQ(scene.engine.neighbours, 30);
   EXPECT_EQ(scene.seed, 1u);
   EXPECT_EQ(scene.length_unit, "simulation");
   EXPECT_TRUE(scene.output.particles);
@@ -105,14 +108,23 @@ TEST(AppScene, MaterialOverridesAndInteractions) {
   EXPECT_EQ(scene.spheroids[1].material.surface_tension, 0.25);
   EXPECT_EQ(biofab::Material().surface_tension, 0.0);  // off unless a scene asks for it
   EXPECT_EQ(scene.spheroids[1].velocity, Eigen::Vector3d(-1, 0, 0));
-  // Defaults of `true` come from the smallest particle spacing.
-  const double spacing = biofab::particle_spacing(1.0, 64);
-  EXPECT_DOUBLE_EQ(biofab::particle_spacing(scene), spacing);
+  // Defaults of `true` are fractions of the mean spheroid radius (1 and 2 here): sigma 0.2 R,
+  // the attraction's range 0.7 R. This scene is fluid: no contact, its pressure acts between
+  // the spheroids.
+  EXPECT_DOUBLE_EQ(biofab::mean_radius(scene), 1.5);
   ASSERT_TRUE(scene.engine.interactions.lennard_jones.has_value());
-  EXPECT_DOUBLE_EQ(scene.engine.interactions.lennard_jones->sigma, biofab::default_lennard_jones(spacing).sigma);
+  EXPECT_DOUBLE_EQ(scene.engine.interactions.lennard_jones->sigma, 0.3);
+  EXPECT_DOUBLE_EQ(scene.engine.interactions.lennard_jones->cutoff, 0.75);
   ASSERT_TRUE(scene.engine.interactions.attraction.has_value());
   EXPECT_EQ(scene.engine.interactions.attraction->strength, 0.7);
-  EXPECT_DOUBLE_EQ(scene.engine.interactions.attraction->range, biofab::default_attraction(spacing).range);
+  EXPECT_DOUBLE_EQ(scene.engine.interactions.attraction->range, 1.05);
+  EXPECT_FALSE(scene.engine.interactions.contact.has_value());
+  // A solid scene of several spheroids has contact unless it says "contact": false.
+  const biofab::Scene solid = biofab::parse_scene(minimal, "scene.json");
+  ASSERT_TRUE(solid.engine.interactions.contact.has_value());
+  EXPECT_EQ(solid.engine.interactions.contact->modulus_scale, 1.0);
+  EXPECT_FALSE(biofab::parse_scene(with(R"("interactions": {"contact": false})"), "scene.json")
+                   .engine.interactions.contact.has_value());
   EXPECT_FALSE(scene.engine.interactions.adhesion.has_value());
   ASSERT_TRUE(scene.engine.interactions.elastic_collisions.has_value());
   EXPECT_EQ(scene.engine.interactions.elastic_collisions->restitution, 0.5);
@@ -175,18 +187,21 @@ TEST(AppScene, RejectsBadTimeStep) {
 TEST(AppScene, EngineChoices) {
   const biofab::Scene defaults = biofab::parse_scene(with(R"("seed": 1)"), "scene.json");
   EXPECT_EQ(defaults.engine.integrator, biofab::Integrator::Explicit);  // the thesis' scheme
-  EXPECT_EQ(defaults.engine.rest_volumes, biofab::RestVolumes::Kernel);
-  EXPECT_EQ(defaults.engine.hourglass_control, 0.0);
+  EXPECT_EQ(defaults.engine.rest_volumes, biofab::RestVolumes::Sampled);
+  EXPECT_EQ(defaults.engine.hourglass_control, 16.0);
+  EXPECT_EQ(defaults.engine.mls_order, 2);
   EXPECT_FALSE(defaults.engine.gradient_correction);
   const biofab::Scene scene = biofab::parse_scene(
       with(R"("engine": {"integrator": "implicit", "newton_iterations": 3, "hourglass_control": 0.1,
-                         "rest_volumes": "sampled", "gradient_correction": true})"),
+                         "rest_volumes": "kernel", "gradient_correction": true, "mls_order": 1})"),
       "scene.json");
   EXPECT_EQ(scene.engine.integrator, biofab::Integrator::Implicit);
   EXPECT_EQ(scene.engine.newton_iterations, 3);
   EXPECT_EQ(scene.engine.hourglass_control, 0.1);
-  EXPECT_EQ(scene.engine.rest_volumes, biofab::RestVolumes::Sampled);
+  EXPECT_EQ(scene.engine.rest_volumes, biofab::RestVolumes::Kernel);
+  EXPECT_EQ(scene.engine.mls_order, 1);
   EXPECT_TRUE(scene.engine.gradient_correction);
+  expect_error(with(R"("engine": {"mls_order": 3})"), "engine.mls_order", "quadratic");
   expect_error(with(R"("engine": {"gradient_correction": 1})"), "engine.gradient_correction", "true or false");
   expect_error(with(R"("engine": {"integrator": "rk4"})"), "engine.integrator", "\"implicit\"");
   expect_error(with(R"("engine": {"newton_iterations": 0})"), "engine.newton_iterations", ">= 1");

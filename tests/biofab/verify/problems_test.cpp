@@ -1,5 +1,6 @@
-// biofab verify: each problem at its two coarsest levels against its analytic reference,
-// the convergence outputs, the observed order, and the command's files and exit statuses.
+// biofab verify: each problem at its coarsest levels against its analytic reference and its
+// target (the finest default levels are the `long` tests of tests/biofab-long/), the
+// convergence outputs, the observed order, and the command's files and exit statuses.
 #include "fabcore/constants.h"
 #include "biofab/command.h"
 #include "biofab/verify.h"
@@ -34,14 +35,17 @@ double detail(const biofab::VerifyLevel& level, const std::string& label) {
   return std::stod(level.details.substr(at + label.size() + 1));
 }
 
-void expect_csv(const biofab::VerifyResult& result) {
+// The common columns, then the problem's own quantities.
+void expect_csv(const biofab::VerifyResult& result, const std::vector<std::string>& quantities = {}) {
   const std::vector<std::string> rows = lines(biofab::convergence_csv(result));
   ASSERT_EQ(rows.size(), result.levels.size() + 1);
-  EXPECT_EQ(rows[0], "level,particles,dt,steps,seconds,error,reference,measured");
+  std::string header = "level,particles,dt,steps,seconds,error,reference,measured";
+  for (const std::string& name : quantities) header += "," + name;
+  EXPECT_EQ(rows[0], header);
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::size_t commas = 0;
     for (char c : rows[i]) commas += c == ',' ? 1 : 0;
-    EXPECT_EQ(commas, 7u) << rows[i];
+    EXPECT_EQ(commas, 7u + quantities.size()) << rows[i];
     EXPECT_EQ(rows[i].substr(0, rows[i].find(',')), std::to_string(i - 1));
   }
 }
@@ -58,56 +62,49 @@ TEST(VerifyPatch, LinearFieldIsExactOnRegularJitteredAndSurfaceParticles) {
   EXPECT_LT(result.levels[0].particles, result.levels[1].particles);
 }
 
-TEST(VerifyTension, YoungModulusApproachesTheMaterialsWithResolution) {
+TEST(VerifyTension, TheMaterialAskedForIsTheMaterialSimulated) {
   const biofab::VerifyResult result = biofab::run_verification("tension", 2, 1);
   ASSERT_EQ(result.levels.size(), 2u);
-  expect_csv(result);
+  expect_csv(result, {"scene_sampling_E", "scene_sampling_nu"});
   for (const biofab::VerifyLevel& level : result.levels) {
     EXPECT_DOUBLE_EQ(level.reference, 3.0);
     EXPECT_GT(level.steps, 0u);
   }
-  // Sampled rest volumes: 4 and 6 particles across are 6.5 % and 1.9 % stiff on this build;
-  // the error must fall with resolution, and the second level must meet the 3 % target.
+  // The target, at 6 particles across: E within 3 % and nu within 5 % on the lattice, E
+  // within 5 % and nu within 0.02 on the scene sampling (jitter 0.25), with the engine's
+  // default settings.
+  const biofab::VerifyLevel& finer = result.levels[1];
+  EXPECT_LT(finer.error, 0.03) << finer.details;
+  EXPECT_LT(finer.second_error, 0.05) << finer.details;
+  EXPECT_NEAR(finer.quantity("scene_sampling_E"), 3.0, 0.05 * 3.0) << finer.details;
+  EXPECT_NEAR(finer.quantity("scene_sampling_nu"), 0.45, 0.02) << finer.details;
+  ASSERT_TRUE(result.target_met.has_value());
+  EXPECT_TRUE(*result.target_met) << result.notes.back();
   EXPECT_LT(result.levels[1].error, result.levels[0].error);
-  EXPECT_LT(result.levels[1].error, 0.03) << result.levels[1].details;
-  EXPECT_GT(biofab::observed_order(result.levels), 0.8);
-  // nu within 5 % of 0.45 at 6 across (1.6 % on this build).
-  EXPECT_NEAR(detail(result.levels[1], "nu"), 0.45, 0.05 * 0.45) << result.levels[1].details;
-  // The kernel volumes of the engine default make the same block stiffer.
-  EXPECT_GT(detail(result.levels[1], "kernel rest volumes: E"), result.levels[1].measured) << result.levels[1].details;
-  // A jittered block is 41 % soft with the engine's 15 neighbours (E 1.77 at 6 across), 4.5 %
-  // with 30 neighbours and hourglass control 1 (E 2.87).
-  EXPECT_LT(detail(result.levels[1], "jitter 0.25 (volume term off): E"), 0.7 * 3.0) << result.levels[1].details;
-  EXPECT_NEAR(detail(result.levels[1], "jitter 0.25 with 30 neighbours and hourglass control 1: E"), 3.0, 0.08 * 3.0)
-      << result.levels[1].details;
+  // The thesis engine leaves the jittered block soft (the defect the defaults remove).
+  EXPECT_LT(detail(finer, "thesis engine on the scene sampling: E"), 0.8 * 3.0) << finer.details;
 }
 
-TEST(VerifyTorsion, PeriodOfTheTorsionalModeIsMeasured) {
+TEST(VerifyTorsion, PeriodOnTheLatticeAndOnTheSceneSampling) {
   const biofab::VerifyResult result = biofab::run_verification("torsion", 2, 1);
   ASSERT_EQ(result.levels.size(), 2u);
-  expect_csv(result);
+  expect_csv(result, {"scene_sampling_period"});
   // Analytic period 2 pi a / (2.5011 c_s) with c_s = sqrt(mu / rho), E = 3, nu = 0.3, rho = 1.
   const double shear_speed = std::sqrt(3.0 / (2.0 * 1.3));
   for (const biofab::VerifyLevel& level : result.levels) {
     EXPECT_NEAR(level.reference, 2.0 * fabcore::pi / (2.5011 * shear_speed), 1e-3);
     EXPECT_GT(level.dt, 0.0);
     EXPECT_GT(level.steps, 0u);
-    EXPECT_LT(level.error, 0.1) << level.details;
   }
-  // The regular-lattice sphere with Sampled rest volumes: 4.8 % and 3.2 % on this build.
-  EXPECT_LT(result.levels[1].error, result.levels[0].error);
-  EXPECT_LT(result.levels[1].error, 0.04) << result.levels[1].details;
-  // The kernel rest volumes (the engine default) give a shorter period: 1.8 % and 1.7 % short.
-  for (const biofab::VerifyLevel& level : result.levels) {
-    EXPECT_LT(detail(level, "kernel rest volumes: period"), level.reference) << level.details;
-    EXPECT_GT(detail(level, "kernel rest volumes: period"), 0.95 * level.reference) << level.details;
-  }
-  // The jittered sphere: 33 % slow with the engine's 15 neighbours at 3 600 particles, 3.0 %
-  // with 30 neighbours and hourglass control 1.
+  // The target, at 3 600 particles: within 5 % on the lattice and on the scene sampling.
   const biofab::VerifyLevel& finer = result.levels[1];
-  EXPECT_GT(detail(finer, "jitter 0.25, kernel volumes:"), 1.2 * finer.reference) << finer.details;
-  EXPECT_NEAR(detail(finer, "with 30 neighbours and hourglass control 1:"), finer.reference, 0.05 * finer.reference)
-      << finer.details;
+  EXPECT_LT(finer.error, 0.05) << finer.details;
+  EXPECT_NEAR(finer.quantity("scene_sampling_period"), finer.reference, 0.05 * finer.reference) << finer.details;
+  ASSERT_TRUE(result.target_met.has_value());
+  EXPECT_TRUE(*result.target_met) << result.notes.back();
+  EXPECT_LT(result.levels[1].error, result.levels[0].error);
+  // The thesis engine's jittered sphere: soft non-affine modes lengthen the period.
+  EXPECT_GT(detail(finer, "thesis engine on the scene sampling:"), 1.2 * finer.reference) << finer.details;
 }
 
 TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
@@ -121,12 +118,8 @@ TEST(VerifyCantilever, TipDeflectionApproachesEulerBernoulli) {
     EXPECT_LT(level.reference, 0.1);
     EXPECT_GT(level.steps, 0u);
   }
-  // Sampled rest volumes: beams 4 and 6 particles thick bend 32 % and 13 % too far on this
-  // build (the lattice's second moment I (1 - 1/n^2) and one-sided surface gradients); the
-  // error falls with resolution from the soft side.
-  for (const biofab::VerifyLevel& level : result.levels) EXPECT_GT(level.measured, level.reference) << level.details;
+  // The error falls with resolution; the 5 % target is the finest default level's (long tests).
   EXPECT_LT(result.levels[1].error, result.levels[0].error);
-  EXPECT_LT(result.levels[1].error, 0.2) << result.levels[1].details;
   EXPECT_GT(biofab::observed_order(result.levels), 0.8);
 }
 
@@ -165,23 +158,6 @@ TEST(VerifyCoalescence, SurfaceTensionMergesTwoDropsIntoOneRoundDrop) {
   // The Laplace pressure 2 sigma / R over k = 100 compresses the centre (1.4 % on this build).
   EXPECT_GT(detail(level, "centre density / rho0"), 1.0) << level.details;
   EXPECT_LT(detail(level, "centre density / rho0"), 1.05) << level.details;
-}
-
-TEST(VerifyModes, CoarsestSphereLosesTheTorsionAmplitudeLessWithHourglassControl) {
-  const biofab::VerifyResult result = biofab::run_verification("modes", 1, 1);
-  ASSERT_EQ(result.levels.size(), 1u);
-  expect_csv(result);
-  const biofab::VerifyLevel& level = result.levels[0];
-  EXPECT_DOUBLE_EQ(level.reference, 1.0);
-  // An undamped linear mode keeps its amplitude; on the jittered 250-particle sphere it
-  // loses most of it to other modes in 30 periods (0.12 on this build), less with
-  // hourglass control (0.36).
-  EXPECT_GT(level.measured, 0.05) << level.details;
-  EXPECT_LT(level.measured, 0.9) << level.details;
-  EXPECT_GT(detail(level, "with hourglass control 0.1: amplitude ratio"), level.measured) << level.details;
-  const double mode = detail(level, "non-affine fraction of the mode");
-  EXPECT_GT(mode, 0.0);
-  EXPECT_LT(mode, detail(level, "first period")) << level.details;
 }
 
 TEST(VerifyOutput, ObservedOrderIsTheLeastSquaresSlope) {
@@ -254,6 +230,21 @@ TEST_F(VerifyCommand, WritesCsvAndSvgAndPrintsTheOrder) {
   std::getline(csv, header);
   EXPECT_EQ(header, "level,particles,dt,steps,seconds,error,reference,measured");
   EXPECT_NE(out.str().find("observed order"), std::string::npos);
+}
+
+// A missed target is a result: the table and the files are written and the status is 1.
+// The coarsest tension level (4 particles across) misses the 3 % target on the lattice.
+TEST_F(VerifyCommand, AMissedTargetExitsOneAndSaysSo) {
+  std::ostringstream out, err;
+  const int status =
+      biofab::biofab_main({"verify", "tension", "--out", folder_.string(), "--levels", "1", "--threads", "1"}, out, err);
+  EXPECT_EQ(status, 1) << out.str() << err.str();
+  EXPECT_NE(out.str().find("MISSED"), std::string::npos) << out.str();
+  EXPECT_TRUE(fs::exists(folder_ / "convergence.csv"));
+  const biofab::VerifyResult result = biofab::run_verification("tension", 1, 1);
+  ASSERT_TRUE(result.target_met.has_value());
+  EXPECT_FALSE(*result.target_met);
+  EXPECT_GT(result.levels[0].error, 0.03);
 }
 
 TEST_F(VerifyCommand, BadProblemOrArgumentsExitTwoWithOneLineNamingTheProblems) {
