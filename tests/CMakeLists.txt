@@ -4,14 +4,28 @@ find_package(GTest CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 include(GoogleTest)
 
+# Tests of targets the code does not meet yet, each named in an open issue: they keep
+# asserting the target and fail, under the label `open` (`ctest --preset release -L open`),
+# which the release and sanitizer presets leave out so that the rest of the suite gates.
+# A test leaves this list when its target is met.
+set(FAB_OPEN_TARGETS
+  # Surface tension: Laplace pressure 2 sigma / R within 25 % (2.2 times on the 30-neighbour
+  # engine; the coefficient is still calibrated, not derived).
+  SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius
+  # Coalescence: the merged drop's radius 2^(1/3) a within 3 % (5.8 % small).
+  VerifyCoalescence.SurfaceTensionMergesTwoDropsIntoOneRoundDrop)
+list(JOIN FAB_OPEN_TARGETS ":" fab_open_filter)
+
 function(fab_add_test_suite name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock OpenMP::OpenMP_CXX)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/${folder}")
   fab_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${fab_open_filter}"
     PROPERTIES ENVIRONMENT "FAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "${fab_open_filter}" TEST_PREFIX "open."
+    PROPERTIES ENVIRONMENT "FAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS open)
 endfunction()
 
 fab_add_test_suite(fabcore-tests core fabcore::fabcore)

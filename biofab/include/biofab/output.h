@@ -122,6 +122,21 @@ inline constexpr const char* pairs_header = "frame,time,first,second,length,widt
 std::string metrics_csv(const std::vector<MetricsRow>& rows);
 std::string pairs_csv(const std::vector<MetricsRow>& rows);
 
+// How far a run is from converged in its resolution: the same scene run beside it with half
+// the particles per spheroid, the morphology of the first pair compared frame by frame. The
+// difference D of the two runs estimates the error of the coarser; with first-order
+// convergence the run's own error is about D / (r - 1), r the ratio of the spacings
+// (2^(1/3)), an estimate on the safe side (`biofab verify fusion` observes a higher order).
+struct ResolutionCheck {
+  bool done = false;
+  std::string skipped;  // why not, when not done
+  std::vector<std::size_t> companion_particles;  // per spheroid
+  double length_difference = 0.0;   // largest |L - L_companion| over the frames, over the mean radius
+  double contact_difference = 0.0;  // the same for the contact length
+  double spacing_ratio = 0.0;       // companion spacing / run spacing
+  double estimated_error = 0.0;     // max(differences) / (spacing_ratio - 1), over the mean radius
+};
+
 struct RunReport {
   std::string scene;        // the scene file (or the built-in scene's name)
   std::string description;  // the scene's description
@@ -146,6 +161,7 @@ struct RunReport {
   bool fluid = false;
   bool has_indicators = false;       // the indicators were measured (output.metrics on)
   RunIndicators indicators;
+  ResolutionCheck resolution;        // with output.accuracy and a doublet to measure
 };
 
 std::string report_json(const RunReport& report);

@@ -29,7 +29,7 @@ struct Material {
   // largest plastic strain (thesis 7.1: "the elastic limit will tell us when the spheroids
   // will switch to plastic deformation; a larger plastic limit allows more plastic
   // deformation").
-  double elastic_limit = 0.05;   // gamma1 >= 0, yield: norm of the deviatoric elastic log strain
+  double elastic_limit = 0.01;   // gamma1 >= 0, yield: norm of the deviatoric elastic log strain
   double plastic_limit = 0.5;    // [PL] gamma2 >= 0, largest norm of the plastic log strain; 0 = elastic
   double plastic_creep = 1.0;    // 0..1, fraction of the excess strain that flows per step
                                  // (O'Brien et al. 2002 creep); 0 disables plasticity

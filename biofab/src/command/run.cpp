@@ -151,6 +151,10 @@ public:
     if (scene.output.particles) detail::make_folder(particle_folder_);
   }
 
+  const std::vector<MetricsRow>& rows() const { return rows_; }
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
+  const MorphologyOptions& morphology() const { return morphology_; }
+
   // Whether the fixed steps are to be measured against the stable one (for the indicators).
   bool wants_step_ratio() const { return indicators_.has_value(); }
 
@@ -236,6 +240,64 @@ private:
   std::vector<MetricsRow> rows_;
 };
 
+// The run's distance from convergence (output.h, ResolutionCheck): the scene again with half
+// the particles per spheroid, its first pair's morphology against the run's frame by frame.
+ResolutionCheck check_resolution(const Scene& scene, const FrameRecorder& recorder, int threads, int frames) {
+  ResolutionCheck check;
+  if (!(scene.output.metrics && scene.output.accuracy)) return check;
+  if (recorder.pairs().empty()) {
+    check.skipped = "a single spheroid: no doublet to compare";
+    return check;
+  }
+  Scene companion = scene;
+  for (SpheroidSpec& spheroid : companion.spheroids) {
+    spheroid.particles /= 2;
+    if (spheroid.particles < static_cast<std::size_t>(scene.engine.neighbours)) {
+      check.skipped = "the spheroids have too few particles for a companion run with half of them (each needs at "
+                      "least \"neighbours\" = " + std::to_string(scene.engine.neighbours) + ")";
+      return check;
+    }
+    check.companion_particles.push_back(spheroid.particles);
+  }
+  try {
+    ParticleSystem particles = build_particles(companion);
+    std::vector<double> volumes(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      volumes[i] = particles.masses[i] / particles.materials[particles.spheroid[i]].density;
+    EngineSettings settings = companion.engine;
+    settings.threads = threads;
+    Simulation simulation(std::move(particles), settings);
+    RunReport unused;
+    unused.dt_min = std::numeric_limits<double>::infinity();
+    const std::vector<MetricsRow>& rows = recorder.rows();
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>> first = {recorder.pairs().front()};
+    auto compare = [&](std::size_t frame) {
+      if (frame >= rows.size() || rows[frame].pairs.empty()) return;
+      const ParticleSystem& p = simulation.particles();
+      const DoubletMorphology coarse = measure_pairs(p.positions, p.spheroid, volumes, first, recorder.morphology()).front();
+      const DoubletMorphology& fine = rows[frame].pairs.front();
+      check.length_difference = std::max(check.length_difference, std::abs(fine.length - coarse.length));
+      check.contact_difference = std::max(check.contact_difference, std::abs(fine.contact_length - coarse.contact_length));
+    };
+    compare(0);
+    for (int frame = 1; frame <= frames; ++frame) {
+      advance_frame(simulation, companion, false, unused);
+      compare(static_cast<std::size_t>(frame));
+    }
+  } catch (const fabcore::Error& error) {
+    check = ResolutionCheck{};
+    check.skipped = std::string("the companion run with half the particles failed: ") + error.what();
+    return check;
+  }
+  const double radius = mean_radius(scene);
+  check.length_difference /= radius;
+  check.contact_difference /= radius;
+  check.spacing_ratio = std::cbrt(2.0);
+  check.estimated_error = std::max(check.length_difference, check.contact_difference) / (check.spacing_ratio - 1.0);
+  check.done = true;
+  return check;
+}
+
 }  // namespace
 
 RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress_stream) {
@@ -268,6 +330,10 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     throw fabcore::NumericalError(std::string(error.what()) + " (in frame " + std::to_string(frame) + "; frames 0-" +
                                   std::to_string(frame - 1) + ", metrics.csv and report.json are in " +
                                   options.out_dir + ")");
+  }
+  {
+    StageTimer timer(stages.slot("resolution_check"));
+    report.resolution = check_resolution(scene, recorder, options.threads, frames);
   }
   recorder.finish(run_start);
   return report;

@@ -132,6 +132,21 @@ std::string report_json(const RunReport& report) {
     accuracy["smallest_stable_dt"] = a.smallest_stable_dt;
     json["accuracy"] = accuracy;
   }
+  if (report.resolution.done) {
+    const ResolutionCheck& r = report.resolution;
+    nlohmann::ordered_json resolution;
+    resolution["companion_particles"] = r.companion_particles;
+    resolution["spacing_ratio"] = r.spacing_ratio;
+    resolution["length_difference"] = r.length_difference;
+    resolution["contact_length_difference"] = r.contact_difference;
+    resolution["estimated_error"] = r.estimated_error;
+    resolution["meaning"] =
+        "largest differences of the doublet length and contact length from a run with half the particles, over the "
+        "mean radius; estimated_error assumes first-order convergence";
+    json["resolution"] = resolution;
+  } else if (!report.resolution.skipped.empty()) {
+    json["resolution"] = {{"skipped", report.resolution.skipped}};
+  }
   json["wall_seconds"] = report.wall_seconds;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, seconds] : report.stages) stages[name] = seconds;

@@ -18,7 +18,8 @@ using detail::Problem;
 const std::vector<Problem>& registry() {
   static const std::vector<Problem> problems = {
       detail::patch_problem(),       detail::tension_problem(),     detail::torsion_problem(),
-      detail::cantilever_problem(),  detail::hydrostatic_problem(), detail::coalescence_problem()};
+      detail::cantilever_problem(),  detail::hydrostatic_problem(), detail::coalescence_problem(),
+      detail::fusion_problem()};
   return problems;
 }
 
@@ -69,7 +70,11 @@ VerifyResult run_verification(const std::string& name, int levels, int threads) 
   VerifyResult result;
   result.problem = problem.name;
   result.quantity = problem.quantity;
-  for (int level = 0; level < levels; ++level) result.levels.push_back(problem.run_level(level, threads));
+  if (problem.run_levels) {
+    result.levels = problem.run_levels(levels, threads);
+  } else {
+    for (int level = 0; level < levels; ++level) result.levels.push_back(problem.run_level(level, threads));
+  }
   result.notes = problem.findings;
   if (problem.target) {
     const VerifyLevel& finest = result.levels.back();

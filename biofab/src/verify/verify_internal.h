@@ -36,6 +36,9 @@ struct Problem {
   std::vector<std::string> findings;  // printed after the table, before the target
   std::optional<Target> target;       // none: the problem measures, it does not judge
   std::function<VerifyLevel(int level, int threads)> run_level;  // level 0 the coarsest of five
+  // For a problem whose levels are judged against each other (no analytic reference): all
+  // the levels at once; when set it runs instead of run_level.
+  std::function<std::vector<VerifyLevel>(int levels, int threads)> run_levels;
 };
 
 // The problems, one per file.
@@ -45,6 +48,7 @@ Problem torsion_problem();
 Problem cantilever_problem();
 Problem hydrostatic_problem();
 Problem coalescence_problem();
+Problem fusion_problem();
 
 // ---------------------------------------------------------------------------------------
 // Shared by the problems.

@@ -386,6 +386,37 @@ TEST_F(AppCommand, AutomaticTimeStepSubStepsEachFrame) {
   EXPECT_FALSE(report["accuracy"].contains("largest_volume_drift"));
 }
 
+// Every run with metrics and accuracy reports its distance from convergence: the same scene
+// with half the particles beside it (output.h, ResolutionCheck).
+TEST_F(AppCommand, ReportsTheDifferenceFromARunWithHalfTheParticles) {
+  const std::string scene = write_scene("doublet.json", R"({
+    "spheroids": [{"center": [-1.05, 0, 0], "radius": 1, "particles": 80},
+                  {"center": [1.05, 0, 0], "radius": 1, "particles": 80}],
+    "interactions": {"attraction": true}, "time": {"dt": 0.01, "frames": 20}, "output": {"particles": false}})");
+  const Result result = run({"run", scene, "--out", path("doublet"), "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  const nlohmann::json report = nlohmann::json::parse(read(path("doublet") + "/report.json"));
+  ASSERT_TRUE(report.contains("resolution")) << report.dump(2);
+  const nlohmann::json& resolution = report["resolution"];
+  EXPECT_EQ(resolution["companion_particles"], nlohmann::json::array({40, 40}));
+  EXPECT_DOUBLE_EQ(resolution["spacing_ratio"].get<double>(), std::cbrt(2.0));
+  const double length = resolution["length_difference"], contact = resolution["contact_length_difference"];
+  EXPECT_GE(length, 0.0);
+  EXPECT_GE(contact, 0.0);
+  // The two runs sample the same spheres: their silhouettes differ by a fraction of a spacing.
+  EXPECT_LT(length, 0.35);
+  EXPECT_NEAR(resolution["estimated_error"].get<double>(), std::max(length, contact) / (std::cbrt(2.0) - 1.0), 1e-12);
+  EXPECT_TRUE(report["stages"].contains("resolution_check"));
+  // Too few particles for half of them to carry the neighbourhoods: said, not run.
+  const std::string small = write_scene("small.json", R"({
+    "spheroids": [{"center": [-1.05, 0, 0], "radius": 1, "particles": 40},
+                  {"center": [1.05, 0, 0], "radius": 1, "particles": 40}],
+    "time": {"frames": 2}, "output": {"particles": false}})");
+  ASSERT_EQ(run({"run", small, "--out", path("small"), "--quiet"}).status, 0);
+  const nlohmann::json skipped = nlohmann::json::parse(read(path("small") + "/report.json"));
+  EXPECT_NE(skipped["resolution"]["skipped"].get<std::string>().find("neighbours"), std::string::npos);
+}
+
 TEST_F(AppCommand, ShippedFusionPairFuses) {
   // The README's example on a reduced frame count: the contact grows from nothing, the
   // doublet shortens, and the total volume stays within 5 %.

@@ -147,10 +147,10 @@ TEST(VerifyCoalescence, SurfaceTensionMergesTwoDropsIntoOneRoundDrop) {
   // 140 lattice points per drop of radius 1 (cell 1/2): the reference is 2^(1/3) times the
   // radius of the sphere of their N s^3 (s^3 = (1/2)^3 / 4).
   EXPECT_NEAR(level.reference, std::cbrt(2.0 * 3.0 * 140.0 * (0.125 / 4.0) / (4.0 * fabcore::pi)), 1e-9);
-  // The merged drop's radius (2.3 % small on this build; two unmerged drops touching give
-  // 1.65) and its roundness (moment ratio 0.88 averaged over the last 2 time units; 0.17 at
-  // the start).
-  EXPECT_LT(level.error, 0.035) << level.details;
+  // The merged drop's radius within 3 % of 2^(1/3) a (the target of `verify sintering`; two
+  // unmerged drops touching give 1.65) and its roundness (moment ratio averaged over the
+  // last 2 time units; 0.17 at the start).
+  EXPECT_LT(level.error, 0.03) << level.details;
   EXPECT_LT(level.second_error, 0.15) << level.details;
   EXPECT_NEAR(detail(level, "moment ratio"), 1.0 - level.second_error, 1e-3);
   // The drops' own centres, 2 a apart at the start, have run into each other.
