@@ -60,6 +60,7 @@ file(GLOB fabcore_app_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/app
 if(fabcore_app_sources)
   add_executable(fabcore-info ${fabcore_app_sources})
   target_link_libraries(fabcore-info PRIVATE fabcore)
+  target_compile_definitions(fabcore-info PRIVATE FABCORE_VERSION="${PROJECT_VERSION}")
   fab_set_warnings(fabcore-info)
   fab_install_command(fabcore-info COMPONENT fabcore-tools
     SUMMARY "print the validation report and measures of meshes")

@@ -11,9 +11,7 @@ include(GoogleTest)
 set(FAB_OPEN_TARGETS
   # Surface tension: Laplace pressure 2 sigma / R within 25 % (2.2 times on the 30-neighbour
   # engine; the coefficient is still calibrated, not derived).
-  SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius
-  # Coalescence: the merged drop's radius 2^(1/3) a within 3 % (5.8 % small).
-  VerifyCoalescence.SurfaceTensionMergesTwoDropsIntoOneRoundDrop)
+  SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius)
 list(JOIN FAB_OPEN_TARGETS ":" fab_open_filter)
 
 function(fab_add_test_suite name folder)

@@ -42,8 +42,13 @@ int describe(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::printf("fabcore-info %s\n", FABCORE_VERSION);
+    return 0;
+  }
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     std::printf("usage: fabcore-info MESH [MESH...]\n"
+                "       fabcore-info --help | --version\n"
                 "Reads OBJ, OFF or PLY meshes and prints their validation report and measures.\n");
     return argc < 2 ? 2 : 0;
   }

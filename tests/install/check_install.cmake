@@ -73,6 +73,17 @@ function(check_commands prefix)
       message(FATAL_ERROR "the installed ${command} does not start (exit status ${status}): "
                           "${exe} --help\n${out}${err}")
     endif()
+    # --version names the command and its version (what help2man reads for the manual page);
+    # the Google Benchmark programs have their own flags.
+    if(command MATCHES "-bench$")
+      continue()
+    endif()
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH ${arg_ENV} "${exe}" --version
+                    RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT status EQUAL 0 OR NOT out MATCHES "${command} [0-9]+\\.[0-9]+\\.[0-9]+")
+      message(FATAL_ERROR "the installed ${command} does not print its version (exit status ${status}): "
+                          "${exe} --version\n${out}${err}")
+    endif()
   endforeach()
   set(mesh "${WORK_DIR}/tetrahedron.off")
   file(WRITE "${mesh}" "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")

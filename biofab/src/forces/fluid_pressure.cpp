@@ -6,12 +6,23 @@
 // force uses L_i grad W_ij, L_i = (sum_j V_j grad W_ij (x_j - x_i)^T)^-1 (V_j = m_j / rho_j),
 // which makes the SPH gradient of a linear pressure field exact; the pair term
 // -m_i m_j (p_i / rho_i^2 L_i + p_j / rho_j^2 L_j) grad W_ij stays antisymmetric.
+//
+// The pressure is clamped at zero, p = k max(rho - rho0, 0) (Becker & Teschner 2007): the
+// summation density of a particle near the free surface misses the neighbours beyond it,
+// so the plain equation of state reads the surface as under tension and pulls it in (a lone
+// spheroid of the thesis fluid at 100 particles shrank by 2.3 % of its radius in 500
+// frames, at 400 by 1.1 %, and kept shrinking); what holds the fluid model together is its
+// elasticity, not a negative pressure. A material with surface tension keeps the plain
+// equation of state: the terms of Akinci et al. 2013 hold a drop only together with that
+// pull (with the clamp their curvature term disperses it), so their coefficient is an open
+// calibration (src/forces/surface_tension.cpp).
 #include "forces/fluid_internal.h"
 
 #include "biofab/forces.h"
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace biofab::detail {
@@ -79,7 +90,8 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
   std::vector<double> pressure_over_density2(count);
   for (std::size_t i = 0; i < count; ++i) {
     const Material& material = particles.materials[particles.spheroid[i]];
-    const double pressure = material.stiffness * (densities[i] - material.rest_density);
+    const double excess = densities[i] - material.rest_density;
+    const double pressure = material.stiffness * (material.surface_tension > 0.0 ? excess : std::max(excess, 0.0));
     pressure_over_density2[i] = pressure / (densities[i] * densities[i]);
   }
   std::vector<Eigen::Matrix3d> corrections;

@@ -143,9 +143,9 @@ Problem tension_problem() {
                   "material's (E = 3, nu = 0.45) on a lattice and on the scene sampling"};
   problem.quantity = "Young's modulus E (volume term off)";
   problem.findings = {
-      "engine defaults (30 neighbours, hourglass control 4, rest volumes Sampled: v_i = m_i / density, the lattice "
-      "cell); error and order on the regular lattice, the scene sampling (the lattice jittered by a quarter spacing) "
-      "as its second target",
+      "engine defaults (30 neighbours, quadratic MLS gradient, hourglass control 16, rest volumes Sampled: "
+      "v_i = m_i / density, the lattice cell); error and order on the regular lattice, the scene sampling (the "
+      "lattice jittered by a quarter spacing) as its second target",
       "the thesis engine (15 neighbours, no hourglass control, kernel rest volumes) relaxes a jittered block "
       "non-affinely through the soft modes of the nodal MLS integration, about 40 % soft",
       "volume term k_v = 1.4 adds k_v to lambda at small strain: expected effective E " +

@@ -120,7 +120,9 @@ TEST(SurfaceTension, LaplacePressureFollowsTwiceSigmaOverTheRadius) {
   // in sigma.
   const Vectors points = sample_sphere(Eigen::Vector3d::Zero(), 1.0, 300, spheroid_seed(1, 0));
   const double volume = testing::sphere_volume(1.0);
-  Simulation plain = drop(points, drop_material(0.0), volume);
+  // The plain drop has the equation of state of the drops with surface tension (which keep
+  // the unclamped one, forces/fluid_pressure.cpp) and a negligible tension.
+  Simulation plain = drop(points, drop_material(1e-9), volume);
   run(plain, 2.0);
   const double stiffness = drop_material(0.0).stiffness;
   const double base = central_mean(plain.particles(), plain.particle_densities(), 0.5);

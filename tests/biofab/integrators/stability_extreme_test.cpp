@@ -3,6 +3,7 @@
 // packed spheroids, huge time steps): each run either stays finite with bounded energy and
 // conserved momentum, or stops with a NumericalError naming the quantity, the particle and
 // the step while the state before the failed step stays finite.
+#include "biofab/scene.h"
 #include "biofab/simulation.h"
 #include "biofab_test_support.h"
 
@@ -316,25 +317,11 @@ TEST(StabilityInteractions, FarApartSpheroidsDoNotMove) {
     settings.model = model;
     Simulation simulation(particles, settings);
     for (int k = 0; k < 200; ++k) simulation.step(0.01);
-    if (model == Model::Solid) {
-      EXPECT_LT(largest_displacement(simulation, particles.positions), 1e-12);
-      EXPECT_LT(simulation.linear_momentum().norm(), 1e-12);
-    } else {
-      // A fluid drop relaxes to its own pressure equilibrium, but neither drop's centre of
-      // mass drifts.
-      for (std::uint32_t drop = 0; drop < 2; ++drop) {
-        Eigen::Vector3d before = Eigen::Vector3d::Zero(), after = Eigen::Vector3d::Zero();
-        double mass = 0.0;
-        for (std::size_t i = 0; i < particles.size(); ++i) {
-          if (particles.spheroid[i] != drop) continue;
-          before += particles.masses[i] * particles.positions[i];
-          after += particles.masses[i] * simulation.particles().positions[i];
-          mass += particles.masses[i];
-        }
-        EXPECT_LT((after - before).norm() / mass, 1e-12) << drop;
-      }
-      EXPECT_GT(largest_displacement(simulation, particles.positions), 1e-6);  // the drops do relax
-    }
+    // Neither model moves a particle: the solid is at rest, and the fluid's sampled density
+    // is below its rest density everywhere, where the clamped equation of state exerts no
+    // pressure (forces/fluid_pressure.cpp).
+    EXPECT_LT(largest_displacement(simulation, particles.positions), 1e-12) << model_name(model);
+    EXPECT_LT(simulation.linear_momentum().norm(), 1e-12) << model_name(model);
     EXPECT_EQ(simulation.adhesion_links(), 0u);
     EXPECT_TRUE(state_is_finite(simulation));
   }

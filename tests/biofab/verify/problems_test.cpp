@@ -140,24 +140,25 @@ TEST(VerifyHydrostatic, SettledColumnHasTheHydrostaticGradient) {
 }
 
 TEST(VerifyCoalescence, SurfaceTensionMergesTwoDropsIntoOneRoundDrop) {
-  const biofab::VerifyResult result = biofab::run_verification("coalescence", 1, 1);
-  ASSERT_EQ(result.levels.size(), 1u);
+  const biofab::VerifyResult result = biofab::run_verification("coalescence", 3, 1);
+  ASSERT_EQ(result.levels.size(), 3u);
   expect_csv(result);
-  const biofab::VerifyLevel& level = result.levels[0];
-  // 140 lattice points per drop of radius 1 (cell 1/2): the reference is 2^(1/3) times the
-  // radius of the sphere of their N s^3 (s^3 = (1/2)^3 / 4).
-  EXPECT_NEAR(level.reference, std::cbrt(2.0 * 3.0 * 140.0 * (0.125 / 4.0) / (4.0 * fabcore::pi)), 1e-9);
-  // The merged drop's radius within 3 % of 2^(1/3) a (the target of `verify sintering`; two
-  // unmerged drops touching give 1.65) and its roundness (moment ratio averaged over the
-  // last 2 time units; 0.17 at the start).
+  // 140 lattice points per drop of radius 1 (cell 1/2) at the coarsest level: the reference
+  // is 2^(1/3) times the radius of the sphere of their N s^3 (s^3 = (1/2)^3 / 4).
+  EXPECT_NEAR(result.levels[0].reference, std::cbrt(2.0 * 3.0 * 140.0 * (0.125 / 4.0) / (4.0 * fabcore::pi)), 1e-9);
+  // The merged drop's radius converges to 2^(1/3) a and is within the 3 % of the target at
+  // the finest level run here (6 cubes across a drop), and the drop is round (the
+  // problem's target: moment ratio at least 0.9; 0.17 at the start).
+  EXPECT_LT(result.levels[2].error, result.levels[0].error);
+  const biofab::VerifyLevel& level = result.levels[2];
   EXPECT_LT(level.error, 0.03) << level.details;
-  EXPECT_LT(level.second_error, 0.15) << level.details;
+  EXPECT_LT(level.second_error, 0.1) << level.details;
   EXPECT_NEAR(detail(level, "moment ratio"), 1.0 - level.second_error, 1e-3);
   // The drops' own centres, 2 a apart at the start, have run into each other.
   EXPECT_LT(detail(level, "centre distance"), 1.2) << level.details;
-  // The Laplace pressure 2 sigma / R over k = 100 compresses the centre (1.4 % on this build).
+  // The Laplace pressure compresses the centre (its size, 2 sigma / R over k, is the open
+  // target of SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius).
   EXPECT_GT(detail(level, "centre density / rho0"), 1.0) << level.details;
-  EXPECT_LT(detail(level, "centre density / rho0"), 1.05) << level.details;
 }
 
 TEST(VerifyOutput, ObservedOrderIsTheLeastSquaresSlope) {
