@@ -5,7 +5,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 include(GoogleTest)
 
 # Tests of targets the code does not meet yet, each named in an open issue: they keep
-# asserting the target and fail, under the label `open` (`ctest --preset release -L open`),
+# asserting the target and fail, under the label `open` (`ctest --test-dir build/release -L open`),
 # which the release and sanitizer presets leave out so that the rest of the suite gates.
 # A test leaves this list when its target is met.
 set(FAB_OPEN_TARGETS

@@ -93,6 +93,13 @@ void print_run_summary(const RunReport& report, const RunOptions& options, std::
         << ", neighbour change " << a.largest_neighbour_change << ", dt / stable step "
         << format("%.3g", a.largest_dt_over_stable) << " (report.json: accuracy)\n";
   }
+  if (report.resolution.done) {
+    const ResolutionCheck& r = report.resolution;
+    out << "resolution: against half the particles the doublet length differs by up to "
+        << format("%.3g", r.length_difference) << " R and the contact length by " << format("%.3g", r.contact_difference)
+        << " R; this run's own error is about " << format("%.3g", r.estimated_error)
+        << " R (report.json: resolution)\n";
+  }
   for (const std::string& warning : report.warnings) err << "biofab: warning: " << warning << "\n";
 }
 

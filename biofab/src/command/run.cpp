@@ -242,7 +242,9 @@ private:
 
 // The run's distance from convergence (output.h, ResolutionCheck): the scene again with half
 // the particles per spheroid, its first pair's morphology against the run's frame by frame.
-ResolutionCheck check_resolution(const Scene& scene, const FrameRecorder& recorder, int threads, int frames) {
+ResolutionCheck check_resolution(const Scene& scene, const FrameRecorder& recorder, const RunOptions& options,
+                                 int frames, std::ostream& progress_stream) {
+  const int threads = options.threads;
   ResolutionCheck check;
   if (!(scene.output.metrics && scene.output.accuracy)) return check;
   if (recorder.pairs().empty()) {
@@ -279,12 +281,19 @@ ResolutionCheck check_resolution(const Scene& scene, const FrameRecorder& record
       check.length_difference = std::max(check.length_difference, std::abs(fine.length - coarse.length));
       check.contact_difference = std::max(check.contact_difference, std::abs(fine.contact_length - coarse.contact_length));
     };
+    if (!options.quiet) {
+      progress_stream << "resolution check: the scene again with half the particles per spheroid "
+                         "(report.json \"resolution\")\n" << std::flush;
+    }
+    detail::Progress progress(progress_stream, options.quiet, options.terminal, frames);
     compare(0);
     for (int frame = 1; frame <= frames; ++frame) {
       advance_frame(simulation, companion, false, unused);
       compare(static_cast<std::size_t>(frame));
+      progress.update(frame, simulation.time());
     }
   } catch (const fabcore::Error& error) {
+    if (!options.quiet && options.terminal) progress_stream << "\n" << std::flush;  // ends the bar
     check = ResolutionCheck{};
     check.skipped = std::string("the companion run with half the particles failed: ") + error.what();
     return check;
@@ -333,7 +342,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   }
   {
     StageTimer timer(stages.slot("resolution_check"));
-    report.resolution = check_resolution(scene, recorder, options.threads, frames);
+    report.resolution = check_resolution(scene, recorder, options, frames, progress_stream);
   }
   recorder.finish(run_start);
   return report;
