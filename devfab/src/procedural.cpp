@@ -160,4 +160,139 @@ fabcore::MeshData make_ellipsoid(double a, double b, double c, int subdivisions)
   return mesh;
 }
 
+namespace {
+
+// A grid of (cells + 1)^2 vertices at point(i, j), cells split by alternating diagonals.
+template <class Point>
+fabcore::MeshData grid(int cells, Point point) {
+  fabcore::MeshData mesh;
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) mesh.positions.push_back(point(i, j));
+  auto id = [cells](int i, int j) { return static_cast<Index>(j * (cells + 1) + i); };
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
+      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2 == 0) {
+        mesh.add_face({a, b, c});
+        mesh.add_face({a, c, d});
+      } else {
+        mesh.add_face({a, b, d});
+        mesh.add_face({b, c, d});
+      }
+    }
+  return mesh;
+}
+
+// Joins ring `inner` (count_inner vertices from first_inner, the i-th at angle
+// (i + offset_inner) / count_inner turns) to the ring `outer` above it by walking both by
+// angle, as make_disk does; both rings run counter-clockwise seen from +z and the faces
+// face away from the axis.
+void join_rings(fabcore::MeshData& mesh, Index first_inner, int count_inner, double offset_inner, Index first_outer,
+                int count_outer, double offset_outer) {
+  auto inner = [&](int a) { return first_inner + static_cast<Index>(a % count_inner); };
+  auto outer = [&](int b) { return first_outer + static_cast<Index>(b % count_outer); };
+  int a = 0, b = 0;
+  while (a < count_inner || b < count_outer) {
+    const double next_inner = (a + 1 + offset_inner) / count_inner;
+    const double next_outer = (b + 1 + offset_outer) / count_outer;
+    if (b < count_outer && (a == count_inner || next_outer <= next_inner)) {
+      mesh.add_face({inner(a), outer(b + 1), outer(b)});
+      ++b;
+    } else {
+      mesh.add_face({inner(a), inner(a + 1), outer(b)});
+      ++a;
+    }
+  }
+}
+
+}  // namespace
+
+fabcore::MeshData make_square(double side, int cells) {
+  require(side > 0 && cells >= 1, "square: need a positive side and at least one cell");
+  return grid(cells, [&](int i, int j) { return Eigen::Vector3d(side * i / cells, side * j / cells, 0.0); });
+}
+
+fabcore::MeshData make_saddle(double side, double curvature, int cells) {
+  require(side > 0 && cells >= 1, "saddle: need a positive side and at least one cell");
+  return grid(cells, [&](int i, int j) {
+    const double x = side * (static_cast<double>(i) / cells - 0.5), y = side * (static_cast<double>(j) / cells - 0.5);
+    return Eigen::Vector3d(x, y, 0.5 * curvature * (x * x - y * y));
+  });
+}
+
+fabcore::MeshData make_helicoid_band(double inner, double outer, double pitch, double turns, int across, int along) {
+  require(outer > inner && inner >= 0 && turns > 0 && across >= 2 && along >= 2,
+          "helicoid band: need outer > inner >= 0, turns > 0 and at least 2 vertices each way");
+  fabcore::MeshData mesh;
+  const double rise = pitch / (2.0 * pi);
+  for (int j = 0; j < along; ++j) {
+    for (int i = 0; i < across; ++i) {
+      const double u = inner + (outer - inner) * i / (across - 1);
+      const double v = 2.0 * pi * turns * j / (along - 1);
+      mesh.positions.emplace_back(u * std::cos(v), u * std::sin(v), rise * v);
+    }
+  }
+  auto id = [across](int i, int j) { return static_cast<Index>(j * across + i); };
+  for (int j = 0; j + 1 < along; ++j)
+    for (int i = 0; i + 1 < across; ++i) {
+      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if ((i + j) % 2 == 0) {
+        mesh.add_face({a, b, c});
+        mesh.add_face({a, c, d});
+      } else {
+        mesh.add_face({a, b, d});
+        mesh.add_face({b, c, d});
+      }
+    }
+  return mesh;
+}
+
+fabcore::MeshData make_capsule(double radius, double length, double spacing) {
+  require(radius > 0 && length >= 0 && spacing > 0 && spacing < radius, "capsule: need radius > spacing > 0 and length >= 0");
+  // The profile from the bottom pole to the top one, by arc length s.
+  const double cap = 0.5 * pi * radius;
+  const double total = 2.0 * cap + length;
+  const int segments = std::max(4, static_cast<int>(std::lround(total / spacing)));
+  auto profile = [&](double s) {
+    if (s < cap) {
+      const double angle = s / radius;  // from the bottom pole
+      return Eigen::Vector2d(radius * std::sin(angle), -0.5 * length - radius * std::cos(angle));
+    }
+    if (s > cap + length) {
+      const double angle = (total - s) / radius;
+      return Eigen::Vector2d(radius * std::sin(angle), 0.5 * length + radius * std::cos(angle));
+    }
+    return Eigen::Vector2d(radius, s - cap - 0.5 * length);
+  };
+  fabcore::MeshData mesh;
+  mesh.positions.emplace_back(0.0, 0.0, -0.5 * length - radius);
+  Index previous_first = 0;
+  int previous_count = 1;
+  double previous_offset = 0.0;
+  for (int k = 1; k < segments; ++k) {
+    const Eigen::Vector2d p = profile(total * k / segments);
+    const int count = std::max(3, static_cast<int>(std::lround(2.0 * pi * p.x() / (total / segments))));
+    const double offset = 0.5 * (k % 2);
+    const Index first = static_cast<Index>(mesh.positions.size());
+    for (int i = 0; i < count; ++i) {
+      const double angle = 2.0 * pi * (i + offset) / count;
+      mesh.positions.emplace_back(p.x() * std::cos(angle), p.x() * std::sin(angle), p.y());
+    }
+    if (previous_count == 1) {
+      for (int i = 0; i < count; ++i)
+        mesh.add_face({0, first + static_cast<Index>((i + 1) % count), first + static_cast<Index>(i)});
+    } else {
+      join_rings(mesh, previous_first, previous_count, previous_offset, first, count, offset);
+    }
+    previous_first = first;
+    previous_count = count;
+    previous_offset = offset;
+  }
+  const Index top = static_cast<Index>(mesh.positions.size());
+  mesh.positions.emplace_back(0.0, 0.0, 0.5 * length + radius);
+  for (int i = 0; i < previous_count; ++i)
+    mesh.add_face({previous_first + static_cast<Index>(i), previous_first + static_cast<Index>((i + 1) % previous_count), top});
+  return mesh;
+}
+
 }  // namespace devfab

@@ -2,6 +2,7 @@
 // reference geometry (brute-force point-triangle distance).
 #pragma once
 
+#include "devfab/embedding.h"
 #include "devfab/field.h"
 #include "devfab/prepare.h"
 #include "devfab/procedural.h"
@@ -50,6 +51,31 @@ inline double distance_to_surface(const devfab::TriangleSurface& s, const Eigen:
   for (const auto& t : s.triangles)
     best = std::min(best, point_triangle_distance(p, s.positions[t[0]], s.positions[t[1]], s.positions[t[2]]));
   return best;
+}
+
+// The surface point closest to p, by brute force over all faces.
+inline devfab::SurfacePoint locate(const devfab::TriangleSurface& s, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  devfab::Index best_face = 0;
+  for (devfab::Index f = 0; f < s.num_faces(); ++f) {
+    const auto& t = s.triangles[f];
+    const double d = point_triangle_distance(p, s.positions[t[0]], s.positions[t[1]], s.positions[t[2]]);
+    if (d < best) {
+      best = d;
+      best_face = f;
+    }
+  }
+  return devfab::face_point(s, best_face, p);
+}
+
+// A curve through `count` points evenly spaced from a to b (straight in space), each put
+// on the surface by locate().
+inline devfab::SurfaceCurve straight_curve(const devfab::TriangleSurface& s, const Eigen::Vector3d& a,
+                                           const Eigen::Vector3d& b, int count, devfab::Index path) {
+  devfab::SurfaceCurve curve;
+  curve.path = path;
+  for (int i = 0; i < count; ++i) curve.points.push_back(locate(s, a + (b - a) * (static_cast<double>(i) / (count - 1))));
+  return curve;
 }
 
 }  // namespace devfab_test

@@ -101,6 +101,15 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
                                 const PrepareOptions& options = {},
                                 PrepareReport* report = nullptr);
 
+// The surface of the given triangles (counter-clockwise from outside), with the edges and
+// fans laid out as everywhere else: edges in the order faces first reach them, each running
+// the way its first face traverses it. For meshes the toolkit builds itself (the refined
+// layouts), whose triangles may be thin but must be manifold: throws fabcore::InputError
+// naming the first edge with more than two faces or traversed twice the same way, the first
+// vertex in no face or whose faces do not form one fan, or a corner index out of range.
+TriangleSurface assemble_triangle_surface(std::vector<Eigen::Vector3d> positions,
+                                          std::vector<std::array<Index, 3>> triangles);
+
 // Back to plain mesh data (for writing).
 fabcore::MeshData to_mesh_data(const TriangleSurface& surface);
 
