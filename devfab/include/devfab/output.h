@@ -1,14 +1,18 @@
 // The outputs of `devfab field`: the cross-field and singularities as CSV, traced paths
 // as OBJ polylines and an SVG picture (orthographic view, shaded faces, field crosses,
-// singularity dots, paths). Text is built here; the command writes it atomically.
+// singularity dots, paths); and of `devfab layout`: the refined surface by patch, the
+// morphed patches with their rulings, the rulings, the embedded paths and the report.
+// Text is built here; the command writes it atomically.
 #pragma once
 
 #include "devfab/field.h"
+#include "devfab/layout.h"
 #include "devfab/paths.h"
 #include "devfab/prepare.h"
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace devfab {
@@ -28,5 +32,30 @@ struct PictureOptions {
 };
 std::string field_svg(const TriangleSurface& surface, const CrossField& field, const std::vector<Polyline>& paths,
                       const PictureOptions& options = {});
+
+// The refined surface with one `g patch_<k>` group per patch.
+std::string layout_obj(const LayoutEvaluation& layout);
+// The morphed patches (one `g patch_<k>` each, every patch its own vertices) with their
+// rulings as `l` edges.
+std::string morphed_obj(const LayoutEvaluation& layout);
+// The morphed rulings as polylines, one `g patch_<k>` per patch.
+std::string rulings_obj(const LayoutEvaluation& layout);
+// The embedded arcs (the smoothed paths between their nodes) as polylines.
+std::string arcs_obj(const Embedding& embedding);
+
+struct LayoutSummary {
+  std::string mesh;
+  double emax = 0.0;
+  double prepare_distance = 0.0;  // fraction of the diagonal
+  double diagonal = 0.0;
+  std::size_t candidates = 0;
+  std::size_t threads = 1;
+  std::string symmetry;  // empty, "x", "y" or "z"
+  bool tjunctions = false;
+  std::size_t max_arcs = 6;
+  double seconds = 0.0;
+  std::vector<std::pair<std::string, double>> stages;
+};
+std::string layout_json(const LayoutSummary& summary, const Layout& layout);
 
 }  // namespace devfab

@@ -88,6 +88,9 @@ struct PrepareReport {
   std::size_t poor_triangles = 0;  // before remeshing
   bool remeshed = false;
   double target_edge_length = 0.0;  // when remeshed
+  // Largest distance between the prepared surface and the repaired input (both ways), 0
+  // when it was not remeshed.
+  double distance = 0.0;
   std::vector<std::string> repairs;  // one line per repair made
   std::string summary() const;
 };

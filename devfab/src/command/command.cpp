@@ -3,6 +3,7 @@
 #include "devfab/command.h"
 
 #include "devfab/field.h"
+#include "devfab/layout.h"
 #include "devfab/output.h"
 #include "devfab/paths.h"
 #include "devfab/prepare.h"
@@ -17,8 +18,10 @@
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
+#include <omp.h>
 #include <ostream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace devfab {
@@ -145,6 +148,173 @@ int run_field(const FieldArguments& arguments, std::ostream& out) {
   return 0;
 }
 
+
+struct LayoutArguments {
+  std::string mesh;
+  std::string out;
+  std::size_t paths = 200;
+  bool quiet = false;
+  int threads = 0;  // 0: OpenMP's default
+  std::string symmetry;
+  PrepareOptions prepare;
+  FieldOptions field;
+  LayoutOptions layout;
+};
+
+LayoutArguments parse_layout(const std::vector<std::string>& arguments) {
+  LayoutArguments parsed;
+  bool emax_given = false;
+  fabcore::CommandLine line(arguments, help, 1);
+  while (line.next()) {
+    if (line.is("--out")) {
+      parsed.out = line.value();
+    } else if (line.is("--emax")) {
+      parsed.layout.emax = line.number();
+      if (!(parsed.layout.emax > 0 && parsed.layout.emax < 1)) line.fail("--emax must be a fraction in (0, 1) of the bounding-box diagonal");
+      emax_given = true;
+    } else if (line.is("--max-arcs")) {
+      parsed.layout.max_arcs = static_cast<std::size_t>(line.integer(2, 1000));
+    } else if (line.is("--max-insertions")) {
+      parsed.layout.max_insertions = static_cast<std::size_t>(line.integer(1, 100000));
+    } else if (line.is("--tjunctions")) {
+      parsed.layout.tjunctions = true;
+    } else if (line.is("--symmetry")) {
+      parsed.symmetry = line.value();
+      if (parsed.symmetry != "x" && parsed.symmetry != "y" && parsed.symmetry != "z")
+        line.fail("--symmetry must be x, y or z (the normal of the mirror plane through the centre)");
+    } else if (line.is("--threads")) {
+      parsed.threads = static_cast<int>(line.integer(1, 1024));
+    } else if (line.is("--paths")) {
+      parsed.paths = static_cast<std::size_t>(line.integer(1, 1000000));
+    } else if (line.is("--alignment")) {
+      parsed.field.alignment_weight = line.number();
+      if (parsed.field.alignment_weight < 0) line.fail("--alignment must be >= 0");
+    } else if (line.is("--smoothing-length")) {
+      parsed.field.smoothing_length = line.number();
+      if (!(parsed.field.smoothing_length > 0)) line.fail("--smoothing-length must be > 0");
+    } else if (line.is("--target-edge")) {
+      parsed.prepare.target_edge_fraction = line.number();
+      if (!(parsed.prepare.target_edge_fraction > 0)) line.fail("--target-edge must be > 0");
+    } else if (line.is("--remesh")) {
+      parsed.prepare.force_remesh = true;
+    } else if (line.is("--no-remesh")) {
+      parsed.prepare.allow_remesh = false;
+    } else if (line.is("--quiet")) {
+      parsed.quiet = true;
+    } else if (line.is_option()) {
+      line.unknown_option("devfab layout");
+    } else if (parsed.mesh.empty()) {
+      parsed.mesh = line.current();
+    } else {
+      line.fail("more than one mesh given: " + line.current());
+    }
+  }
+  if (parsed.mesh.empty()) line.fail("devfab layout needs a MESH");
+  if (!emax_given) line.fail("devfab layout needs --emax E (a fraction of the bounding-box diagonal, e.g. 0.01)");
+  if (parsed.out.empty()) line.fail("devfab layout needs --out DIR");
+  return parsed;
+}
+
+int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
+  const fabcore::Clock::time_point start = fabcore::Clock::now();
+  if (arguments.threads > 0) omp_set_num_threads(arguments.threads);
+  const bool show_progress = !arguments.quiet && isatty(2) != 0;
+  fabcore::StageSeconds stages;
+  const fabcore::MeshData data = [&] {
+    const fabcore::StageTimer timer(stages.slot("read"));
+    return fabcore::read_mesh(arguments.mesh);
+  }();
+  PrepareReport report;
+  const TriangleSurface surface = [&] {
+    const fabcore::StageTimer timer(stages.slot("prepare"));
+    return prepare_surface(data, arguments.mesh, arguments.prepare, &report);
+  }();
+  const double diagonal = surface.bounding_box_diagonal();
+  const Curvature curvature = [&] {
+    const fabcore::StageTimer timer(stages.slot("curvature"));
+    return compute_curvature(surface);
+  }();
+  const CrossField field = [&] {
+    const fabcore::StageTimer timer(stages.slot("field"));
+    return compute_cross_field(surface, curvature, arguments.field);
+  }();
+  std::vector<TracedPath> candidates;
+  const FieldGraph graph = [&] {
+    const fabcore::StageTimer timer(stages.slot("graph"));
+    return FieldGraph(surface, field);
+  }();
+  {
+    const fabcore::StageTimer timer(stages.slot("trace"));
+    candidates = trace_candidates(graph, arguments.paths, 4.0 * diagonal);
+  }
+  LayoutOptions options = arguments.layout;
+  options.diagonal = diagonal;
+  if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
+  const Layout layout = [&] {
+    const fabcore::StageTimer timer(stages.slot("layout"));
+    return build_layout(surface, curvature, graph, candidates, options);
+  }();
+
+  LayoutSummary summary;
+  summary.mesh = arguments.mesh;
+  summary.emax = options.emax;
+  summary.diagonal = diagonal;
+  summary.prepare_distance = report.distance / diagonal;
+  summary.candidates = candidates.size();
+  summary.threads = static_cast<std::size_t>(omp_get_max_threads());
+  summary.symmetry = arguments.symmetry;
+  summary.tjunctions = options.tjunctions;
+  summary.max_arcs = options.max_arcs;
+  // Everything is built before the first file is written.
+  const std::string prepared_text = [&] {
+    const fabcore::MeshData prepared = to_mesh_data(surface);
+    std::string text = "# the prepared surface\n";
+    char buffer[40];
+    for (const auto& p : prepared.positions) {
+      text += "v";
+      for (int c = 0; c < 3; ++c) {
+        std::snprintf(buffer, sizeof buffer, " %.12g", p[c]);
+        text += buffer;
+      }
+      text += "\n";
+    }
+    for (const auto& t : surface.triangles)
+      text += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    return text;
+  }();
+  const std::string paths_text = arcs_obj(layout.result.embedding);
+  const std::string layout_text = layout_obj(layout.result);
+  const std::string morphed_text = morphed_obj(layout.result);
+  const std::string rulings_text = rulings_obj(layout.result);
+  summary.seconds = fabcore::seconds_since(start);
+  summary.stages = stages.list();
+  const std::string json = layout_json(summary, layout);
+
+  std::error_code error;
+  std::filesystem::create_directories(arguments.out, error);
+  if (error) throw fabcore::InputError(arguments.out + ": cannot create the output folder (" + error.message() + ")");
+  const std::filesystem::path folder(arguments.out);
+  fabcore::write_file_atomic((folder / "prepared.obj").string(), prepared_text);
+  fabcore::write_file_atomic((folder / "paths.obj").string(), paths_text);
+  fabcore::write_file_atomic((folder / "layout.obj").string(), layout_text);
+  fabcore::write_file_atomic((folder / "morphed.obj").string(), morphed_text);
+  fabcore::write_file_atomic((folder / "rulings.obj").string(), rulings_text);
+  fabcore::write_file_atomic((folder / "layout.json").string(), json);
+  if (!arguments.quiet) {
+    out << arguments.mesh << ": " << report.summary() << "\n";
+    out << "prepared " << surface.num_vertices() << " vertices, " << surface.num_faces() << " faces; "
+        << field.singularities.size() << " singularities; " << candidates.size() << " candidate paths\n";
+    out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths ("
+        << layout.insertions << " inserted, " << layout.removed.size() << " removed";
+    if (options.tjunctions) out << ", " << layout.removed_arcs << " arcs removed";
+    out << "), " << layout.evaluations << " evaluations; largest displacement "
+        << format("%.4g", layout.result.max_displacement) << " of the diagonal (emax " << format("%.4g", options.emax)
+        << "); " << format("%.2f", fabcore::seconds_since(start)) << " s\n";
+    out << "wrote " << arguments.out << "/{prepared.obj,paths.obj,layout.obj,morphed.obj,rulings.obj,layout.json}\n";
+  }
+  return 0;
+}
+
 // The result of `stage`, with the seconds it took added to `seconds`.
 template <class Stage>
 auto timed(double& seconds, Stage stage) {
@@ -194,7 +364,11 @@ int run_generate(const std::vector<std::string>& arguments) {
   else if (shape == "torus") mesh = make_torus(3.0, 1.0, 96, 32);
   else if (shape == "disk") mesh = make_disk(1.0, 20);
   else if (shape == "ellipsoid") mesh = make_ellipsoid(1.5, 1.0, 0.7, 4);
-  else line.fail("unknown shape '" + shape + "' (cylinder, cone, torus, disk, ellipsoid)");
+  else if (shape == "square") mesh = make_square(2.0, 40);
+  else if (shape == "saddle") mesh = make_saddle(2.0, 0.5, 40);
+  else if (shape == "helicoid") mesh = make_helicoid_band(1.0, 1.6, 2.0, 0.5, 9, 60);
+  else if (shape == "capsule") mesh = make_capsule(1.0, 2.0, 0.1);
+  else line.fail("unknown shape '" + shape + "' (cylinder, cone, torus, disk, ellipsoid, square, saddle, helicoid, capsule)");
   fabcore::write_mesh(operands[1], mesh);
   return 0;
 }
@@ -216,7 +390,19 @@ std::string usage() {
          "  devfab field --bench [--sizes N,N,...] [--paths N]\n"
          "      seconds of each stage on generated tori (default 10000,50000,200000 faces, 1000 paths),\n"
          "      and the sum of the field, graph, tracing and smoothing stages\n"
-         "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid\n"
+         "  devfab layout MESH --emax E --out DIR [options]   ruling patches of MESH: paths inserted until\n"
+         "      every patch is a disk with at most N sides that morphs into a ruled surface moving no vertex\n"
+         "      more than E (a fraction of the bounding-box diagonal), then removed where they can be; writes\n"
+         "      DIR/prepared.obj, paths.obj, layout.obj, morphed.obj, rulings.obj, layout.json\n"
+         "      --max-arcs N        most sides of a patch (default 6)\n"
+         "      --tjunctions        then remove single arcs where the layout stays viable (T-junctions)\n"
+         "      --symmetry x|y|z    lay out one half of a mirror-symmetric mesh and mirror it\n"
+         "      --max-insertions N  the iteration cap (default 80)\n"
+         "      --threads N         threads (default: all); the result does not depend on it\n"
+         "      and --paths (default 200), --alignment, --smoothing-length, --target-edge, --remesh,\n"
+         "      --no-remesh, --quiet as for devfab field\n"
+         "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid,\n"
+         "      square, saddle, helicoid, capsule\n"
          "  devfab --help | --version\n"
          "exit status: 0 success, 2 bad input or arguments, 3 numerical failure\n";
 }
@@ -240,6 +426,7 @@ int devfab_main(const std::vector<std::string>& arguments, std::ostream& out, st
       const FieldArguments parsed = parse_field(arguments);
       return parsed.bench ? run_bench(parsed, out) : run_field(parsed, out);
     }
+    if (command == "layout") return run_layout(parse_layout(arguments), out, err);
     if (command == "generate") return run_generate(arguments);
     fabcore::CommandLine(arguments, help).fail("unknown command '" + command + "'");
   } catch (const fabcore::Error& error) {

@@ -94,10 +94,13 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
       const Eigen::Vector2d& d = model->line_direction[model->ruling_line[r]];
       for (Index v : chain) on_ruling[v] = 1;
       const double length = std::abs(d.dot(model->uv[chain.back()] - model->uv[chain.front()]));
+      // Spacings below a quarter of the mean count as that much: two vertices snapped close
+      // together would otherwise scale their triplet beyond what the solver can resolve.
+      const double least = 0.25 * length / static_cast<double>(chain.size() - 1);
       for (std::size_t k = 1; k + 1 < chain.size(); ++k) {
         const double sa = d.dot(model->uv[chain[k - 1]]), sb = d.dot(model->uv[chain[k]]), sc = d.dot(model->uv[chain[k + 1]]);
-        const double before = std::abs(sb - sa), after = std::abs(sc - sb);
-        if (!(before > 0.0 && after > 0.0)) continue;
+        const double before = std::max(std::abs(sb - sa), least), after = std::max(std::abs(sc - sb), least);
+        if (!(std::abs(sc - sa) > 0.0)) continue;
         const double alpha = (sc - sb) / (sc - sa);
         // The second difference over spacings h1, h2 is the curvature times h1 h2 / 2; scaled
         // by L^2 / (4 h1 h2) it is the sagitta the whole ruling of length L would have at

@@ -1,0 +1,118 @@
+// The layout loop (thesis 4.2.4 and 3.2.2, figures 3.4, 4.12 and 4.13): candidate paths are
+// inserted one by one, each the candidate farthest from those inserted (graph distance
+// on the field graph from all their nodes at once, averaged over the candidate's nodes)
+// that splits a failing patch and crosses no inserted path tangentially, the layout being
+// evaluated after each insertion, until every patch is viable; then the paths are tested for
+// removal in reverse order of insertion, and removed while the layout stays viable. With
+// T-junctions (figure 3.2) single arcs are then tested for removal as well.
+//
+// An evaluation embeds the inserted paths (embedding.h), smooths the network with its nodes
+// fixed, embeds the smoothed arcs, cuts the patches (patches.h), models each disk patch with
+// at most max_arcs sides (its parametrisation and rulings, kept in a cache by the patch's
+// geometry, so a patch no insertion touched is not modelled again) and morphs the layout.
+// A patch is viable when it is a disk with at most max_arcs sides, flattens without
+// overlap, and the morph moves none of its vertices by more than emax.
+#pragma once
+
+#include "devfab/embedding.h"
+#include "devfab/field.h"
+#include "devfab/patches.h"
+#include "devfab/paths.h"
+#include "devfab/prepare.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace devfab {
+
+struct LayoutOptions {
+  // The largest displacement the morph may make, as a fraction of `diagonal` (the input's
+  // bounding-box diagonal; 0 takes the surface's).
+  double emax = 0.01;
+  double diagonal = 0.0;
+  std::size_t max_arcs = 6;
+  bool tjunctions = false;
+  // The iteration cap: insertions before the loop gives up.
+  std::size_t max_insertions = 80;
+  // Distance between rulings in mean edge lengths of the surface.
+  double ruling_spacing = 3.0;
+  EmbeddingOptions embedding;
+  NetworkSmoothingOptions smoothing;
+  PatchOptions patches;
+  RulingOptions rulings;
+  MorphWeights weights;
+  // Told a line of progress after each evaluation, when set.
+  std::function<void(const std::string&)> progress;
+};
+
+struct PatchReport {
+  std::size_t faces = 0;
+  std::size_t arcs = 0;
+  bool disk = false;
+  bool simple = false;
+  double max_displacement = 0.0;  // fraction of the diagonal
+  std::string ruling_family;
+  bool viable = false;
+  std::string failure;  // why not, empty when viable
+};
+
+struct LayoutEvaluation {
+  Embedding embedding;
+  PatchLayout patches;
+  std::vector<std::shared_ptr<const PatchModel>> models;  // null where a patch is not modelled
+  MorphResult morph;
+  std::vector<PatchReport> reports;
+  bool viable = false;
+  double max_displacement = 0.0;  // fraction of the diagonal
+};
+
+// Evaluates layouts of one surface, keeping the patch models it made.
+class LayoutEvaluator {
+public:
+  LayoutEvaluator(const TriangleSurface& surface, const Curvature& curvature, const LayoutOptions& options);
+
+  // The layout of the given paths (curves on the surface), all arcs kept.
+  LayoutEvaluation evaluate(const std::vector<SurfaceCurve>& paths);
+  // The layout of the arcs of `raw` (the paths embedded as traced) with active[a] != 0.
+  LayoutEvaluation evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active);
+
+  std::size_t evaluations() const { return evaluations_; }
+  std::size_t models_made() const { return models_made_; }
+  double diagonal() const { return diagonal_; }
+
+private:
+  const TriangleSurface* surface_;
+  LayoutOptions options_;
+  std::vector<double> isotropy_;
+  double diagonal_ = 0.0;
+  std::size_t evaluations_ = 0;
+  std::size_t models_made_ = 0;
+  struct CachedModel {
+    std::size_t vertices;
+    std::size_t triangles;
+    std::shared_ptr<const PatchModel> model;
+  };
+  std::unordered_map<std::uint64_t, CachedModel> cache_;
+};
+
+struct Layout {
+  std::vector<Index> inserted;  // candidate indices of the paths kept, in insertion order
+  std::vector<Index> removed;   // candidate indices removed, in the order of removal
+  std::size_t removed_arcs = 0;  // with T-junctions
+  std::size_t insertions = 0;
+  std::size_t evaluations = 0;
+  std::size_t models_made = 0;
+  LayoutEvaluation result;
+};
+
+// The loop over `candidates` (traced on `graph`, the field graph of `surface`). Throws
+// fabcore::NumericalError naming the failing patch and why when no viable layout is found
+// within options.max_insertions insertions, or when no candidate can split a failing patch.
+Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, const FieldGraph& graph,
+                    const std::vector<TracedPath>& candidates, const LayoutOptions& options);
+
+}  // namespace devfab

@@ -1,0 +1,150 @@
+// Text of the files `devfab layout` writes (see output.h).
+#include "devfab/output.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace devfab {
+namespace {
+
+std::string number(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.12g", value);
+  return buffer;
+}
+
+std::string vertex_line(const Eigen::Vector3d& p) {
+  return "v " + number(p.x()) + " " + number(p.y()) + " " + number(p.z()) + "\n";
+}
+
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned>(c));
+      out += escape;
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+template <class List, class Write>
+std::string json_list(const List& list, Write write) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < list.size(); ++k) out += (k > 0 ? ", " : "") + write(list[k]);
+  return out + "]";
+}
+
+}  // namespace
+
+std::string layout_obj(const LayoutEvaluation& layout) {
+  const TriangleSurface& s = layout.embedding.surface;
+  std::string out = "# the refined surface, one group per patch\n";
+  for (const auto& p : s.positions) out += vertex_line(p);
+  for (std::size_t k = 0; k < layout.patches.patches.size(); ++k) {
+    out += "g patch_" + std::to_string(k) + "\n";
+    for (Index f : layout.patches.patches[k].faces) {
+      const auto& t = s.triangles[f];
+      out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    }
+  }
+  return out;
+}
+
+std::string morphed_obj(const LayoutEvaluation& layout) {
+  std::string out = "# the morphed patches, each with its own vertices, and their rulings as edges\n";
+  std::size_t base = 1;
+  for (std::size_t k = 0; k < layout.models.size(); ++k) {
+    const PatchModel* model = layout.models[k].get();
+    if (model == nullptr || k >= layout.morph.positions.size() || layout.morph.positions[k].empty()) continue;
+    const auto& x = layout.morph.positions[k];
+    for (const auto& p : x) out += vertex_line(p);
+    out += "g patch_" + std::to_string(k) + "\n";
+    for (const auto& t : model->triangles)
+      out += "f " + std::to_string(base + t[0]) + " " + std::to_string(base + t[1]) + " " + std::to_string(base + t[2]) + "\n";
+    for (const auto& chain : model->rulings) {
+      out += "l";
+      for (Index v : chain) out += " " + std::to_string(base + v);
+      out += "\n";
+    }
+    base += x.size();
+  }
+  return out;
+}
+
+std::string rulings_obj(const LayoutEvaluation& layout) {
+  std::string out = "# the rulings of the morphed patches, one polyline each\n";
+  std::size_t base = 1;
+  for (std::size_t k = 0; k < layout.models.size(); ++k) {
+    const PatchModel* model = layout.models[k].get();
+    if (model == nullptr || k >= layout.morph.positions.size() || layout.morph.positions[k].empty()) continue;
+    out += "g patch_" + std::to_string(k) + "\n";
+    for (const auto& chain : model->rulings) {
+      for (Index v : chain) out += vertex_line(layout.morph.positions[k][v]);
+      out += "l";
+      for (std::size_t i = 0; i < chain.size(); ++i) out += " " + std::to_string(base + i);
+      out += "\n";
+      base += chain.size();
+    }
+  }
+  return out;
+}
+
+std::string arcs_obj(const Embedding& embedding) {
+  std::string out = "# the paths of the layout, smoothed, one polyline per arc between nodes\n";
+  std::size_t base = 1;
+  for (const auto& arc : embedding.arcs) {
+    for (Index v : arc.vertices) out += vertex_line(embedding.surface.positions[v]);
+    if (arc.vertices.size() >= 2) {
+      out += "l";
+      for (std::size_t i = 0; i < arc.vertices.size(); ++i) out += " " + std::to_string(base + i);
+      out += "\n";
+    }
+    base += arc.vertices.size();
+  }
+  return out;
+}
+
+std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
+  const LayoutEvaluation& result = layout.result;
+  auto index = [](Index id) { return std::to_string(id); };
+  std::string out = "{\n";
+  out += "  \"mesh\": " + quoted(summary.mesh) + ",\n";
+  out += "  \"patches\": " + std::to_string(result.reports.size()) + ",\n";
+  out += "  \"emax\": " + number(summary.emax) + ",\n";
+  out += "  \"max_displacement\": " + number(result.max_displacement) + ",\n";
+  out += "  \"prepare_distance\": " + number(summary.prepare_distance) + ",\n";
+  out += "  \"diagonal\": " + number(summary.diagonal) + ",\n";
+  out += "  \"max_arcs\": " + std::to_string(summary.max_arcs) + ",\n";
+  out += "  \"tjunctions\": " + std::string(summary.tjunctions ? "true" : "false") + ",\n";
+  out += "  \"symmetry\": " + (summary.symmetry.empty() ? std::string("null") : quoted(summary.symmetry)) + ",\n";
+  out += "  \"candidates\": " + std::to_string(summary.candidates) + ",\n";
+  out += "  \"evaluations\": " + std::to_string(layout.evaluations) + ",\n";
+  out += "  \"insertions\": " + std::to_string(layout.insertions) + ",\n";
+  out += "  \"inserted\": " + json_list(layout.inserted, index) + ",\n";
+  out += "  \"removed\": " + json_list(layout.removed, index) + ",\n";
+  out += "  \"removed_arcs\": " + std::to_string(layout.removed_arcs) + ",\n";
+  out += "  \"patch_models\": " + std::to_string(layout.models_made) + ",\n";
+  out += "  \"threads\": " + std::to_string(summary.threads) + ",\n";
+  out += "  \"seconds\": " + number(summary.seconds) + ",\n";
+  out += "  \"stages\": {";
+  for (std::size_t k = 0; k < summary.stages.size(); ++k)
+    out += (k > 0 ? ", " : "") + quoted(summary.stages[k].first) + ": " + number(summary.stages[k].second);
+  out += "},\n";
+  out += "  \"per_patch\": [\n";
+  for (std::size_t p = 0; p < result.reports.size(); ++p) {
+    const PatchReport& r = result.reports[p];
+    out += "    {\"id\": " + std::to_string(p) + ", \"faces\": " + std::to_string(r.faces) +
+           ", \"arcs\": " + std::to_string(r.arcs) + ", \"disk\": " + (r.disk ? "true" : "false") +
+           ", \"max_displacement\": " + number(r.max_displacement) + ", \"ruling_family\": " + quoted(r.ruling_family) +
+           "}" + (p + 1 < result.reports.size() ? ",\n" : "\n");
+  }
+  out += "  ]\n}\n";
+  return out;
+}
+
+}  // namespace devfab

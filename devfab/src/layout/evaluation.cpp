@@ -1,0 +1,123 @@
+// One evaluation of a layout (see layout.h): embed, smooth, embed again, cut the patches,
+// model the disks (from the cache where the patch is unchanged), morph, and judge.
+#include "devfab/layout.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+namespace devfab {
+namespace {
+
+std::string format_fraction(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+}  // namespace
+
+LayoutEvaluator::LayoutEvaluator(const TriangleSurface& surface, const Curvature& curvature,
+                                 const LayoutOptions& options)
+    : surface_(&surface), options_(options) {
+  diagonal_ = options.diagonal > 0.0 ? options.diagonal : surface.bounding_box_diagonal();
+  isotropy_.resize(surface.num_faces());
+  for (Index f = 0; f < surface.num_faces(); ++f)
+    isotropy_[f] = f < curvature.face_anisotropy.size() ? 1.0 - curvature.face_anisotropy[f] : 1.0;
+  if (!(options_.rulings.spacing > 0.0)) options_.rulings.spacing = options.ruling_spacing * surface.mean_edge_length();
+}
+
+LayoutEvaluation LayoutEvaluator::evaluate(const std::vector<SurfaceCurve>& paths) {
+  const Embedding raw = embed_curves(*surface_, paths, options_.embedding);
+  return evaluate(raw, {});
+}
+
+LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active) {
+  ++evaluations_;
+  LayoutEvaluation result;
+  const std::vector<SurfaceCurve> arcs = smooth_network(*surface_, raw, active, options_.smoothing);
+  result.embedding = embed_curves(*surface_, arcs, options_.embedding);
+  PatchOptions patch_options = options_.patches;
+  patch_options.max_arcs = options_.max_arcs;
+  result.patches = build_patches(result.embedding, patch_options);
+  const std::size_t count = result.patches.patches.size();
+  result.models.assign(count, nullptr);
+  result.reports.resize(count);
+
+  // Models: from the cache, or made (in parallel) for the disks the cache lacks.
+  std::vector<std::size_t> missing;
+  for (std::size_t p = 0; p < count; ++p) {
+    const Patch& patch = result.patches.patches[p];
+    PatchReport& report = result.reports[p];
+    report.faces = patch.faces.size();
+    report.arcs = patch.arcs;
+    report.disk = patch.disk;
+    if (!patch.disk) {
+      report.failure = "not a disk (" + std::to_string(patch.boundary_loops.size()) + " boundary loops, Euler characteristic " +
+                       std::to_string(patch.euler_characteristic) + ")";
+      continue;
+    }
+    if (patch.arcs > options_.max_arcs) {
+      report.failure = std::to_string(patch.arcs) + " sides, more than " + std::to_string(options_.max_arcs);
+      continue;
+    }
+    const auto found = cache_.find(patch.key);
+    if (found != cache_.end() && found->second.vertices == patch.vertex_origin.size() &&
+        found->second.triangles == patch.triangles.size()) {
+      result.models[p] = found->second.model;
+    } else {
+      missing.push_back(p);
+    }
+  }
+  std::vector<std::exception_ptr> failures(missing.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long k = 0; k < static_cast<long>(missing.size()); ++k) {
+    try {
+      const Patch& patch = result.patches.patches[missing[k]];
+      std::vector<Eigen::Vector3d> local;
+      local.reserve(patch.vertex_origin.size());
+      for (Index v : patch.vertex_origin) local.push_back(result.embedding.surface.positions[v]);
+      result.models[missing[k]] = std::make_shared<const PatchModel>(model_patch(patch, local, options_.rulings));
+    } catch (...) {
+      failures[k] = std::current_exception();
+    }
+  }
+  for (const auto& failure : failures)
+    if (failure) std::rethrow_exception(failure);
+  if (cache_.size() > 4096) cache_.clear();
+  for (std::size_t p : missing) {
+    const Patch& patch = result.patches.patches[p];
+    cache_[patch.key] = CachedModel{patch.vertex_origin.size(), patch.triangles.size(), result.models[p]};
+  }
+  models_made_ += missing.size();
+
+  std::vector<const PatchModel*> morphed(count, nullptr);
+  for (std::size_t p = 0; p < count; ++p) {
+    if (result.models[p] == nullptr) continue;
+    result.reports[p].simple = result.models[p]->simple;
+    result.reports[p].ruling_family = result.models[p]->family;
+    if (!result.models[p]->simple) {
+      result.reports[p].failure = "overlaps itself when flattened";
+      continue;
+    }
+    morphed[p] = result.models[p].get();
+  }
+  result.morph = morph_layout(result.embedding, result.patches, morphed, isotropy_, options_.weights);
+  const double limit = options_.emax * diagonal_;
+  result.viable = true;
+  for (std::size_t p = 0; p < count; ++p) {
+    PatchReport& report = result.reports[p];
+    if (morphed[p] != nullptr) {
+      report.max_displacement = result.morph.patch_displacement[p] / diagonal_;
+      result.max_displacement = std::max(result.max_displacement, report.max_displacement);
+      if (result.morph.patch_displacement[p] > limit)
+        report.failure = "the morph moves a vertex by " + format_fraction(report.max_displacement) +
+                         " of the diagonal, more than emax " + format_fraction(options_.emax);
+    }
+    report.viable = report.failure.empty();
+    result.viable = result.viable && report.viable;
+  }
+  return result;
+}
+
+}  // namespace devfab
