@@ -20,6 +20,8 @@
 #include "devfab/paths.h"
 #include "devfab/prepare.h"
 
+#include "fabcore/stage_timer.h"
+
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -83,6 +85,9 @@ public:
   std::size_t evaluations() const { return evaluations_; }
   std::size_t models_made() const { return models_made_; }
   double diagonal() const { return diagonal_; }
+  // Seconds spent in each part of the evaluations so far (embedding, smoothing, patches,
+  // models, morph).
+  const fabcore::StageSeconds& seconds() const { return seconds_; }
 
 private:
   const TriangleSurface* surface_;
@@ -91,6 +96,7 @@ private:
   double diagonal_ = 0.0;
   std::size_t evaluations_ = 0;
   std::size_t models_made_ = 0;
+  fabcore::StageSeconds seconds_;
   struct CachedModel {
     std::size_t vertices;
     std::size_t triangles;
@@ -104,14 +110,18 @@ struct Layout {
   std::vector<Index> removed;   // candidate indices removed, in the order of removal
   std::size_t removed_arcs = 0;  // with T-junctions
   std::size_t insertions = 0;
+  std::size_t candidates = 0;    // traced before the loop and during it
+  std::size_t traced_later = 0;  // traced from inside failing patches no candidate reached
   std::size_t evaluations = 0;
   std::size_t models_made = 0;
+  fabcore::StageSeconds seconds;  // of the evaluations' parts, and the choice of candidates
   LayoutEvaluation result;
 };
 
-// The loop over `candidates` (traced on `graph`, the field graph of `surface`). Throws
+// The loop over `candidates` (traced on `graph`, the field graph of `surface`; when none
+// of them passes through a failing patch, more are traced from inside it). Throws
 // fabcore::NumericalError naming the failing patch and why when no viable layout is found
-// within options.max_insertions insertions, or when no candidate can split a failing patch.
+// within options.max_insertions insertions, or when no path can split a failing patch.
 Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, const FieldGraph& graph,
                     const std::vector<TracedPath>& candidates, const LayoutOptions& options);
 

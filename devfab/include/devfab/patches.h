@@ -18,8 +18,9 @@
 // sweeps between each pair of non-adjacent sides, fans from a side to the opposite corner
 // for odd corner counts, the direction between the corners and its normal for two corners,
 // regular directions for fewer. The family kept is the one whose lines stay straightest
-// when mapped to 3D: the mean norm of the cross products of consecutive unit sub-segments.
-// The kept lines are embedded by splitting the edges they cross.
+// when mapped to 3D: the smallest largest distance of a line's image from its chord (see
+// rulings.cpp for why not the thesis's mean cross product). The kept lines are embedded by
+// splitting the edges they cross.
 //
 // Morph (4.2.3.4 with the errata of DESIGN.md section 7): the patches, each with its own
 // copy of its boundary, are morphed together by one sparse least-squares solve of
@@ -86,7 +87,7 @@ struct RulingOptions {
 struct PatchModel {
   bool simple = false;            // the parametrisation's boundary is simple
   std::string family;             // name of the ruling family kept
-  double straightness = 0.0;      // its mean cross-product norm
+  double sagitta = 0.0;           // the largest distance of one of its lines in 3D from its chord
   std::vector<Eigen::Vector3d> positions;  // on the surface
   std::vector<Eigen::Vector2d> uv;
   std::vector<std::array<Index, 3>> triangles;

@@ -20,6 +20,7 @@
 #include "devfab/prepare.h"
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -110,11 +111,14 @@ private:
 };
 
 // Shortest path from `source` back to itself. Empty nodes when there is none within
-// `maximum_cost` (0: no limit).
-TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost = 0.0);
+// `maximum_cost` (0: no limit). Nodes with blocked[node] != 0 are not entered (when
+// `blocked` is given): blocking the nodes of paths already laid out, in their directions,
+// traces a path that crosses them only orthogonally.
+TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost = 0.0,
+                      const std::vector<std::uint8_t>* blocked = nullptr);
 // Shortest path from an entering boundary node to any exiting boundary node of another vertex.
 TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace,
-                             double maximum_cost = 0.0);
+                             double maximum_cost = 0.0, const std::vector<std::uint8_t>* blocked = nullptr);
 
 // `count` candidate paths from sources spread evenly over the surface: loops from interior
 // nodes and border paths from entering boundary nodes (in proportion to their numbers).

@@ -69,6 +69,14 @@ struct PrepareOptions {
   double needle_angle_degrees = 2.0;
   // Target edge length of the isotropic remeshing, as a fraction of the bounding-box diagonal.
   double target_edge_fraction = 0.01;
+  // The error the later stages may make (emax, a fraction of the diagonal), 0 if none: the
+  // target edge is then at most this long, since a remeshing of edge L moves the surface by
+  // about L^2 / (8 r) at curvature radius r, which stays below L / 8 where the mesh resolves
+  // the curvature at all; and a surface whose mean edge is over three times the target is
+  // too coarse for the bound and remeshed.
+  double error_bound = 0.0;
+  // Edges whose faces meet at a dihedral angle above this are sharp: kept by the remeshing.
+  double sharp_angle_degrees = 60.0;
   // Surfaces with fewer faces are remeshed too: too coarse for curvature at any scale.
   std::size_t minimum_faces = 500;
   // Iterations of splits, collapses and flips without tangential relaxation; one more with
@@ -88,6 +96,7 @@ struct PrepareReport {
   std::size_t poor_triangles = 0;  // before remeshing
   bool remeshed = false;
   double target_edge_length = 0.0;  // when remeshed
+  std::size_t sharp_edges = 0;      // detected and kept by the remeshing
   // Largest distance between the prepared surface and the repaired input (both ways), 0
   // when it was not remeshed.
   double distance = 0.0;

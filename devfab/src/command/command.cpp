@@ -225,11 +225,24 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
     return fabcore::read_mesh(arguments.mesh);
   }();
   PrepareReport report;
+  PrepareOptions prepare = arguments.prepare;
+  prepare.error_bound = arguments.layout.emax;
   const TriangleSurface surface = [&] {
     const fabcore::StageTimer timer(stages.slot("prepare"));
-    return prepare_surface(data, arguments.mesh, arguments.prepare, &report);
+    return prepare_surface(data, arguments.mesh, prepare, &report);
   }();
   const double diagonal = surface.bounding_box_diagonal();
+  // emax is a fraction of the input's diagonal (the prepared surface's differs by the
+  // remeshing, which moved no vertex farther than report.distance).
+  double data_diagonal = 0.0;
+  {
+    Eigen::Vector3d low = data.positions.front(), high = low;
+    for (const auto& p : data.positions) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+    data_diagonal = (high - low).norm();
+  }
   const Curvature curvature = [&] {
     const fabcore::StageTimer timer(stages.slot("curvature"));
     return compute_curvature(surface);
@@ -248,7 +261,7 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
     candidates = trace_candidates(graph, arguments.paths, 4.0 * diagonal);
   }
   LayoutOptions options = arguments.layout;
-  options.diagonal = diagonal;
+  options.diagonal = data_diagonal;
   if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
   const Layout layout = [&] {
     const fabcore::StageTimer timer(stages.slot("layout"));
@@ -258,9 +271,9 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   LayoutSummary summary;
   summary.mesh = arguments.mesh;
   summary.emax = options.emax;
-  summary.diagonal = diagonal;
-  summary.prepare_distance = report.distance / diagonal;
-  summary.candidates = candidates.size();
+  summary.diagonal = data_diagonal;
+  summary.prepare_distance = report.distance / data_diagonal;
+  summary.candidates = layout.candidates;
   summary.threads = static_cast<std::size_t>(omp_get_max_threads());
   summary.symmetry = arguments.symmetry;
   summary.tjunctions = options.tjunctions;
@@ -288,6 +301,7 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   const std::string rulings_text = rulings_obj(layout.result);
   summary.seconds = fabcore::seconds_since(start);
   summary.stages = stages.list();
+  for (const auto& [name, seconds] : layout.seconds.list()) summary.stages.emplace_back("layout." + name, seconds);
   const std::string json = layout_json(summary, layout);
 
   std::error_code error;

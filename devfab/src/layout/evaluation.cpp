@@ -28,18 +28,27 @@ LayoutEvaluator::LayoutEvaluator(const TriangleSurface& surface, const Curvature
 }
 
 LayoutEvaluation LayoutEvaluator::evaluate(const std::vector<SurfaceCurve>& paths) {
+  fabcore::StageTimer timer(seconds_.slot("embedding"));
   const Embedding raw = embed_curves(*surface_, paths, options_.embedding);
+  timer.stop();
   return evaluate(raw, {});
 }
 
 LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active) {
   ++evaluations_;
   LayoutEvaluation result;
+  fabcore::StageTimer smoothing(seconds_.slot("smoothing"));
   const std::vector<SurfaceCurve> arcs = smooth_network(*surface_, raw, active, options_.smoothing);
+  smoothing.stop();
+  fabcore::StageTimer embedding(seconds_.slot("embedding"));
   result.embedding = embed_curves(*surface_, arcs, options_.embedding);
+  embedding.stop();
   PatchOptions patch_options = options_.patches;
   patch_options.max_arcs = options_.max_arcs;
+  fabcore::StageTimer patches(seconds_.slot("patches"));
   result.patches = build_patches(result.embedding, patch_options);
+  patches.stop();
+  fabcore::StageTimer modelling(seconds_.slot("models"));
   const std::size_t count = result.patches.patches.size();
   result.models.assign(count, nullptr);
   result.reports.resize(count);
@@ -90,6 +99,7 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
     cache_[patch.key] = CachedModel{patch.vertex_origin.size(), patch.triangles.size(), result.models[p]};
   }
   models_made_ += missing.size();
+  modelling.stop();
 
   std::vector<const PatchModel*> morphed(count, nullptr);
   for (std::size_t p = 0; p < count; ++p) {
@@ -102,7 +112,9 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
     }
     morphed[p] = result.models[p].get();
   }
+  fabcore::StageTimer morph(seconds_.slot("morph"));
   result.morph = morph_layout(result.embedding, result.patches, morphed, isotropy_, options_.weights);
+  morph.stop();
   const double limit = options_.emax * diagonal_;
   result.viable = true;
   for (std::size_t p = 0; p < count; ++p) {

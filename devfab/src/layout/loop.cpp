@@ -123,17 +123,84 @@ std::string summary(const LayoutEvaluation& evaluation) {
 
 // The first failing patch and why, for the error of a loop that gives up.
 std::string first_failure(const LayoutEvaluation& evaluation) {
-  for (std::size_t p = 0; p < evaluation.reports.size(); ++p)
-    if (!evaluation.reports[p].viable) return "patch " + std::to_string(p) + ": " + evaluation.reports[p].failure;
+  for (std::size_t p = 0; p < evaluation.reports.size(); ++p) {
+    const PatchReport& report = evaluation.reports[p];
+    if (report.viable) continue;
+    std::string what = "patch " + std::to_string(p) + " (" + std::to_string(report.faces) + " faces, " +
+                       std::to_string(report.arcs) + " sides";
+    if (!report.ruling_family.empty()) what += ", rulings '" + report.ruling_family + "'";
+    return what + "): " + report.failure;
+  }
   return "no failing patch";
 }
 
 }  // namespace
 
+// New candidates from inside the failing patches that none of the traced ones passes
+// through: loops in both directions from a few vertices spread over each such patch, and
+// border paths from its boundary vertices, kept off the nodes of the inserted paths in
+// their directions (so that they cross them orthogonally, as QuadWild's tracing does).
+// Traced in parallel, kept in source order.
+std::vector<TracedPath> trace_into_failing(const TriangleSurface& surface, const FieldGraph& graph,
+                                           const LayoutEvaluation& current, std::size_t per_patch,
+                                           const std::vector<std::uint8_t>& blocked) {
+  const Embedding& embedding = current.embedding;
+  const TriangleSurface& refined = embedding.surface;
+  std::vector<std::vector<Index>> inside(current.reports.size());
+  for (Index v = 0; v < surface.num_vertices(); ++v) {
+    bool on_path = false;
+    Index face = invalid_index;
+    for (Index k = refined.ring_offsets[v]; k < refined.ring_offsets[v + 1]; ++k) {
+      on_path = on_path || embedding.edge_path[refined.ring_edges[k]] != invalid_index;
+      if (face == invalid_index) face = refined.ring_faces[k];
+    }
+    if (on_path || face == invalid_index) continue;
+    const Index patch = current.patches.face_patch[face];
+    if (!current.reports[patch].viable) inside[patch].push_back(v);
+  }
+  std::vector<Index> sources;
+  std::vector<std::uint8_t> loop;
+  for (const auto& vertices : inside) {
+    const std::size_t count = std::min(per_patch, vertices.size());
+    for (std::size_t k = 0; k < count; ++k) {
+      const Index v = vertices[(k * vertices.size()) / count];
+      if (surface.vertex_on_boundary[v]) {
+        for (Index d = 0; d < 4; ++d)
+          if (graph.enters(4 * v + d)) {
+            sources.push_back(4 * v + d);
+            loop.push_back(0);
+          }
+        continue;
+      }
+      for (Index d = 0; d < 2; ++d) {
+        sources.push_back(4 * v + d);
+        loop.push_back(1);
+      }
+    }
+  }
+  std::vector<TracedPath> traced(sources.size());
+  const double limit = 4.0 * surface.bounding_box_diagonal();
+#pragma omp parallel
+  {
+    TraceWorkspace workspace(graph.num_nodes());
+#pragma omp for schedule(dynamic, 1)
+    for (long i = 0; i < static_cast<long>(sources.size()); ++i) {
+      if (blocked[sources[i]]) continue;
+      traced[i] = loop[i] ? trace_loop(graph, sources[i], workspace, limit, &blocked)
+                          : trace_border_path(graph, sources[i], workspace, limit, &blocked);
+    }
+  }
+  std::vector<TracedPath> kept;
+  for (auto& path : traced)
+    if (!path.nodes.empty()) kept.push_back(std::move(path));
+  return kept;
+}
+
 Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, const FieldGraph& graph,
-                    const std::vector<TracedPath>& candidates, const LayoutOptions& options) {
+                    const std::vector<TracedPath>& traced, const LayoutOptions& options) {
   LayoutEvaluator evaluator(surface, curvature, options);
-  const std::vector<SurfaceCurve> all_curves = path_curves(surface, candidates);
+  std::vector<TracedPath> candidates = traced;
+  std::vector<SurfaceCurve> all_curves = path_curves(surface, candidates);
   auto curves_of = [&](const std::vector<Index>& ids) {
     std::vector<SurfaceCurve> curves;
     for (Index id : ids) curves.push_back(all_curves[id]);
@@ -147,6 +214,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
     if (surface.vertex_on_boundary[v]) boundary_vertices.push_back(v);
 
   Layout layout;
+  double choice_seconds = 0.0;
   LayoutEvaluation current = evaluator.evaluate({});
   tell("no path: " + summary(current));
   std::vector<std::uint8_t> inserted_flag(candidates.size(), 0);
@@ -155,67 +223,94 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       throw fabcore::NumericalError("layout: no viable layout within the cap of " +
                                     std::to_string(options.max_insertions) + " path insertions; " +
                                     first_failure(current) + " (raise emax or max-arcs)");
-    const Embedding& embedding = current.embedding;
-    const PatchSampler sampler(surface, current);
-    // Boundary loops of the failing patches that are not disks, marked on the corners of
-    // the input faces they pass: a candidate that reaches two loops of one patch joins
-    // them (an annulus cut across becomes a disk), which distance alone does not prefer.
-    std::vector<std::vector<std::uint32_t>> loops_near(surface.num_vertices());
-    std::uint32_t loop_id = 0;
-    std::vector<Index> loop_patch;
-    for (std::size_t p = 0; p < current.patches.patches.size(); ++p) {
-      const Patch& patch = current.patches.patches[p];
-      if (current.reports[p].viable || patch.disk) continue;
-      for (const auto& loop : patch.boundary_loops) {
-        for (Index local : loop) {
-          const Index face = embedding.vertex_origin[patch.vertex_origin[local]].face;
-          for (Index corner : surface.triangles[face]) {
-            auto& marks = loops_near[corner];
-            if (marks.empty() || marks.back() != loop_id) marks.push_back(loop_id);
+    auto choose = [&]() -> Index {
+      const Embedding& embedding = current.embedding;
+      const PatchSampler sampler(surface, current);
+      // Boundary loops of the failing patches that are not disks, marked on the corners of
+      // the input faces they pass: a candidate that reaches two loops of one patch joins
+      // them (an annulus cut across becomes a disk), which distance alone does not prefer.
+      std::vector<std::vector<std::uint32_t>> loops_near(surface.num_vertices());
+      std::uint32_t loop_id = 0;
+      std::vector<Index> loop_patch;
+      for (std::size_t p = 0; p < current.patches.patches.size(); ++p) {
+        const Patch& patch = current.patches.patches[p];
+        if (current.reports[p].viable || patch.disk) continue;
+        for (const auto& loop : patch.boundary_loops) {
+          for (Index local : loop) {
+            const Index face = embedding.vertex_origin[patch.vertex_origin[local]].face;
+            for (Index corner : surface.triangles[face]) {
+              auto& marks = loops_near[corner];
+              if (marks.empty() || marks.back() != loop_id) marks.push_back(loop_id);
+            }
           }
+          loop_patch.push_back(static_cast<Index>(p));
+          ++loop_id;
         }
-        loop_patch.push_back(static_cast<Index>(p));
-        ++loop_id;
       }
-    }
-    std::vector<Index> sources = boundary_vertices;
-    for (Index id : layout.inserted)
-      for (std::size_t i = 0; i < candidates[id].nodes.size(); ++i) sources.push_back(candidates[id].vertex(i));
-    const std::vector<double> distance = distances_from(graph, sources);
-    const double far = 10.0 * surface.bounding_box_diagonal() + 1.0;
-    Index best = invalid_index;
-    double best_score = -1.0;
-    int best_joins = 0;
-    std::vector<std::uint32_t> reached;
-    for (Index c = 0; c < candidates.size(); ++c) {
-      if (inserted_flag[c]) continue;
-      const TracedPath& path = candidates[c];
-      const bool splits = sampler.crosses_failing(all_curves[c]);
-      double total = 0.0;
-      reached.clear();
-      for (std::size_t i = 0; i < path.nodes.size(); ++i) {
-        total += std::min(distance[path.nodes[i]], far);
-        for (std::uint32_t l : loops_near[path.vertex(i)]) reached.push_back(l);
-      }
-      if (!splits) continue;
-      std::sort(reached.begin(), reached.end());
-      reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
-      int joins = 0;
-      for (std::size_t k = 1; k < reached.size(); ++k)
-        if (loop_patch[reached[k]] == loop_patch[reached[k - 1]]) joins = 1;
-      const double score = total / static_cast<double>(path.nodes.size());
-      if (joins < best_joins || (joins == best_joins && !(score > best_score))) continue;
-      bool tangential = false;
+      std::vector<Index> sources = boundary_vertices;
       for (Index id : layout.inserted)
-        if (cross_tangentially(path, candidates[id])) {
-          tangential = true;
-          break;
+        for (std::size_t i = 0; i < candidates[id].nodes.size(); ++i) sources.push_back(candidates[id].vertex(i));
+      const std::vector<double> distance = distances_from(graph, sources);
+      const double far = 10.0 * surface.bounding_box_diagonal() + 1.0;
+      Index best = invalid_index;
+      double best_score = -1.0;
+      int best_joins = 0;
+      std::vector<std::uint32_t> reached;
+      for (Index c = 0; c < candidates.size(); ++c) {
+        if (inserted_flag[c]) continue;
+        const TracedPath& path = candidates[c];
+        const bool splits = sampler.crosses_failing(all_curves[c]);
+        double total = 0.0;
+        reached.clear();
+        for (std::size_t i = 0; i < path.nodes.size(); ++i) {
+          total += std::min(distance[path.nodes[i]], far);
+          for (std::uint32_t l : loops_near[path.vertex(i)]) reached.push_back(l);
         }
-      if (tangential) continue;
-      best = c;
-      best_score = score;
-      best_joins = joins;
+        if (!splits) continue;
+        std::sort(reached.begin(), reached.end());
+        reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+        int joins = 0;
+        for (std::size_t k = 1; k < reached.size(); ++k)
+          if (loop_patch[reached[k]] == loop_patch[reached[k - 1]]) joins = 1;
+        const double score = total / static_cast<double>(path.nodes.size());
+        if (joins < best_joins || (joins == best_joins && !(score > best_score))) continue;
+        bool tangential = false;
+        for (Index id : layout.inserted)
+          if (cross_tangentially(path, candidates[id])) {
+            tangential = true;
+            break;
+          }
+        if (tangential) continue;
+        best = c;
+        best_score = score;
+        best_joins = joins;
+      }
+      return best;
+    };
+    fabcore::StageTimer choosing(choice_seconds);
+    Index best = choose();
+    if (best == invalid_index) {
+      // None of the candidates reaches into a failing patch: trace some from inside them.
+      // Where an inserted path passes a vertex, the node in its direction and the opposite
+      // one are closed to the new paths.
+      std::vector<std::uint8_t> blocked(graph.num_nodes(), 0);
+      for (Index id : layout.inserted)
+        for (Index node : candidates[id].nodes) {
+          blocked[node] = 1;
+          blocked[node ^ 2u] = 1;
+        }
+      std::vector<TracedPath> more = trace_into_failing(surface, graph, current, 6, blocked);
+      std::vector<SurfaceCurve> more_curves = path_curves(surface, more);
+      for (std::size_t k = 0; k < more.size(); ++k) {
+        more_curves[k].path = static_cast<Index>(candidates.size());
+        candidates.push_back(std::move(more[k]));
+        all_curves.push_back(std::move(more_curves[k]));
+        inserted_flag.push_back(0);
+      }
+      layout.traced_later += more.size();
+      best = choose();
     }
+    choosing.stop();
     if (best == invalid_index)
       throw fabcore::NumericalError("layout: no candidate path splits the failing patches; " + first_failure(current) +
                                     " (trace more candidates with --paths, or raise emax)");
@@ -272,6 +367,9 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       }
     }
   }
+  layout.candidates = candidates.size();
+  layout.seconds = evaluator.seconds();
+  layout.seconds.add("choice", choice_seconds);
   layout.evaluations = evaluator.evaluations();
   layout.models_made = evaluator.models_made();
   layout.result = std::move(current);

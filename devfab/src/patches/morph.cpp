@@ -4,11 +4,13 @@
 // fabcore::LeastSquares for the three coordinates at once.
 //
 //   E_approx   every vertex near where it was (the errata: all vertices, all measured);
-//   E_laplace  every vertex off the rulings (B and I) in the plane of its neighbours: its
-//              cotangent-weighted average (weights of the flattened patch) may keep the
-//              tangential offset it has on the input, not the normal one. Eq. 4.12 taken
-//              literally would also pull each boundary vertex towards the inside of its patch
-//              (a half ring's average lies inside), a displacement no ruled surface needs;
+//   E_laplace  every vertex off the rulings (B and I) where its neighbours' cotangent-
+//              weighted average (weights of the flattened patch) puts it, up to the offset it
+//              has from that average on the input: the morph's displacement stays smooth.
+//              Eq. 4.12 read literally (no offset) would pull each boundary vertex into its
+//              patch (a half ring's average lies inside), flatten every crease and bend a
+//              cylinder towards its axis, displacements no ruled surface needs: the
+//              straightness of the rulings is what makes the patch ruled;
 //   E_straight consecutive ruling vertices on a straight line, at the parameters of the plane,
 //              each triplet's residual scaled to the sagitta its curvature would give the
 //              whole ruling: a plain second difference weakens as h^2, and its sum over a
@@ -104,8 +106,12 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
         const double alpha = (sc - sb) / (sc - sa);
         // The second difference over spacings h1, h2 is the curvature times h1 h2 / 2; scaled
         // by L^2 / (4 h1 h2) it is the sagitta the whole ruling of length L would have at
-        // that curvature, a length whatever the number of vertices on the ruling.
-        const double scale = length * length / (4.0 * before * after);
+        // that curvature, a length whatever the number of vertices on the ruling. The scale
+        // is capped at 1000 (a ruling of 60 evenly spaced vertices): with 1e5 on top the
+        // normal equations stay within what double precision resolves, and a ruling of N
+        // vertices still outweighs its vertices' E_approx by 1.6e13 / N^4 (over 100 for
+        // N = 600).
+        const double scale = std::min(length * length / (4.0 * before * after), 1000.0);
         add({{id(chain[k - 1]), scale * alpha}, {id(chain[k + 1]), scale * (1.0 - alpha)}, {id(chain[k]), -scale}},
             Eigen::Vector3d::Zero(), weights.straight);
       }
@@ -113,11 +119,7 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
 
     // E_laplace over B and I, cotangent weights of the flattened patch.
     std::vector<std::map<Index, double>> neighbours(count);
-    std::vector<Eigen::Vector3d> normal(count, Eigen::Vector3d::Zero());
     for (const auto& t : model->triangles) {
-      normal[t[0]] += (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
-      normal[t[1]] += (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
-      normal[t[2]] += (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
       for (int i = 0; i < 3; ++i) {
         const Index a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
         const double w = 0.5 * bounded_cotangent(model->uv[a] - model->uv[c], model->uv[b] - model->uv[c]);
@@ -135,8 +137,7 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
         row.emplace_back(id(u), -w / total);
         laplacian -= (w / total) * x[u];
       }
-      const Eigen::Vector3d n = normal[v].norm() > 0.0 ? Eigen::Vector3d(normal[v].normalized()) : Eigen::Vector3d::Zero();
-      add(row, laplacian - n.dot(laplacian) * n, weights.laplace);
+      add(row, laplacian, weights.laplace);
     }
 
     // E_smooth along each side.

@@ -230,22 +230,30 @@ private:
   std::vector<Index> offsets_, entries_;
 };
 
-// Thesis 4.2.3.2: each line sampled in the plane, the samples mapped to 3D, and the
-// cross products of consecutive unit sub-segments averaged (0 for lines that stay
-// straight). Unit sub-segments make the measure independent of the sampling step.
-double straightness(const Family& family, const PlanarLocator& locator, const std::vector<Vector2>& polygon,
-                    const std::vector<Eigen::Vector3d>& positions, const std::vector<std::array<Index, 3>>& triangles,
-                    double step) {
-  double total = 0.0;
-  std::size_t count = 0;
+// How far the family's lines are from straight in 3D (thesis 4.2.3.2): each line sampled
+// in the plane, the samples mapped to 3D, and for each run of samples inside the patch the
+// largest distance from the chord between its ends (its sagitta), the most the morph has to
+// move a ruling. The family's score is its largest sagitta. The thesis averages the cross
+// products of consecutive sub-segments instead: with unit sub-segments that is the turning
+// per length, blind to how long a line is, and it prefers long rulings around a large radius
+// (a torus's outer equator) to short ones across a small one, which the morph cannot
+// straighten within any useful bound.
+double largest_sagitta(const Family& family, const PlanarLocator& locator, const std::vector<Vector2>& polygon,
+                       const std::vector<Eigen::Vector3d>& positions,
+                       const std::vector<std::array<Index, 3>>& triangles, double step) {
+  double largest = -1.0;
   std::vector<Eigen::Vector3d> run;
   auto close_run = [&]() {
-    for (std::size_t k = 0; k + 2 < run.size(); ++k) {
-      const Eigen::Vector3d d1 = run[k + 1] - run[k], d2 = run[k + 2] - run[k + 1];
-      const double l1 = d1.norm(), l2 = d2.norm();
-      if (!(l1 > 0.0 && l2 > 0.0)) continue;
-      total += (d1 / l1).cross(d2 / l2).norm();
-      ++count;
+    if (run.size() >= 3) {
+      const Eigen::Vector3d a = run.front(), chord = run.back() - run.front();
+      const double length = chord.norm();
+      for (const Eigen::Vector3d& p : run) {
+        const Eigen::Vector3d offset = p - a;
+        const double along = length > 0.0 ? offset.dot(chord) / length : 0.0;
+        largest = std::max(largest, std::sqrt(std::max(0.0, offset.squaredNorm() - along * along)));
+      }
+    } else if (!run.empty()) {
+      largest = std::max(largest, 0.0);
     }
     run.clear();
   };
@@ -263,7 +271,7 @@ double straightness(const Family& family, const PlanarLocator& locator, const st
     }
     close_run();
   }
-  return count > 0 ? total / static_cast<double>(count) : std::numeric_limits<double>::infinity();
+  return largest >= 0.0 ? largest : std::numeric_limits<double>::infinity();
 }
 
 std::uint64_t undirected(Index a, Index b) {
@@ -529,7 +537,7 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
   std::size_t best = 0;
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t f = 0; f < families.size(); ++f) {
-    const double score = straightness(families[f], locator, polygon, local_positions, patch.triangles, step);
+    const double score = largest_sagitta(families[f], locator, polygon, local_positions, patch.triangles, step);
     if (score < best_score) {
       best_score = score;
       best = f;
@@ -541,7 +549,7 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
     return model;
   }
   model.family = families[best].name;
-  model.straightness = best_score;
+  model.sagitta = best_score;
   Refiner refiner(model, patch, 0.05 * edge);
   for (std::size_t l = 0; l < families[best].lines.size(); ++l) {
     refiner.cut(families[best].lines[l], static_cast<Index>(l));

@@ -82,7 +82,8 @@ struct SearchHeap {
 // lower priority (the bound of a node is fixed, so a lower priority is a lower distance).
 template <class IsTarget, class Remaining>
 TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost,
-                      IsTarget is_target, Remaining remaining, PathShape shape) {
+                      IsTarget is_target, Remaining remaining, PathShape shape,
+                      const std::vector<std::uint8_t>* blocked) {
   TracedPath path;
   path.loop = shape == PathShape::loop;
   if (source >= graph.num_nodes()) return path;
@@ -92,7 +93,9 @@ TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& wor
   const Index* targets = graph.arc_targets().data();
   const double* costs = graph.arc_costs().data();
   SearchHeap heap{TraceAccess::heap(workspace)};
+  const std::uint8_t* closed = blocked != nullptr && blocked->size() == graph.num_nodes() ? blocked->data() : nullptr;
   auto relax = [&](Index t, double candidate, Index parent) {
+    if (closed != nullptr && closed[t] != 0) return;
     if (candidate < TraceAccess::distance(workspace, t)) {
       const double priority = candidate + remaining(t);
       // A node that cannot reach a target (an infinite bound) is left out.
@@ -181,7 +184,8 @@ private:
 
 }  // namespace
 
-TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {
+TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost,
+                      const std::vector<std::uint8_t>* blocked) {
   // The search stays in the region a loop of the current length can reach and return from.
   if (source >= graph.num_nodes()) {  // no such node: no path (as run_search answers)
     TracedPath none;
@@ -191,15 +195,16 @@ TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& wor
   const LoopBound bound(graph, source);
   return run_search(
       graph, source, workspace, maximum_cost, [source](Index node) { return node == source; },
-      [&bound](Index node) { return bound(node); }, PathShape::loop);
+      [&bound](Index node) { return bound(node); }, PathShape::loop, blocked);
 }
 
-TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost) {
+TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace, double maximum_cost,
+                             const std::vector<std::uint8_t>* blocked) {
   const Index source_vertex = source / 4;
   return run_search(
       graph, source, workspace, maximum_cost,
       [&graph, source_vertex](Index node) { return graph.exits(node) && node / 4 != source_vertex; },
-      [&graph](Index node) { return graph.boundary_distance(node / 4); }, PathShape::border);
+      [&graph](Index node) { return graph.boundary_distance(node / 4); }, PathShape::border, blocked);
 }
 
 }  // namespace devfab

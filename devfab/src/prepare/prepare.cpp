@@ -8,8 +8,10 @@
 #include "fabcore/error.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
+#include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -257,10 +259,13 @@ std::size_t count_components(Mesh& mesh) {
   return count;
 }
 
-// Triangle quality decides whether to remesh: isotropically to the target edge length,
-// boundaries kept; needles that may not be remeshed are refused.
+// Triangle quality, and the coarseness against the error bound, decide whether to remesh:
+// isotropically to the target edge length, boundaries and sharp edges kept; needles that may
+// not be remeshed are refused. The distance between the remeshed surface and the mesh it
+// came from is measured (both ways).
 void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions& options, PrepareReport& report) {
   std::size_t needles = 0;
+  double edge_total = 0.0;
   for (FaceHandle f : mesh.faces()) {
     HalfedgeHandle h = mesh.halfedge(f);
     const double angle = smallest_angle(to_eigen(mesh.point(mesh.source(h))), to_eigen(mesh.point(mesh.target(h))),
@@ -268,25 +273,40 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     if (angle < options.poor_angle_degrees * fabcore::pi / 180.0) ++report.poor_triangles;
     if (angle < options.needle_angle_degrees * fabcore::pi / 180.0) ++needles;
   }
+  for (EdgeHandle e : mesh.edges()) edge_total += std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  const double mean_edge = mesh.number_of_edges() > 0 ? edge_total / static_cast<double>(mesh.number_of_edges()) : 0.0;
+  const CGAL::Bbox_3 box = PMP::bbox(mesh);
+  const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                    CGAL::square(box.zmax() - box.zmin()));
+  double fraction = options.target_edge_fraction;
+  if (options.error_bound > 0.0) fraction = std::min(fraction, options.error_bound);
+  const double target = fraction * diagonal;
   const bool coarse = mesh.number_of_faces() < options.minimum_faces;
+  const bool coarse_for_bound = options.error_bound > 0.0 && mean_edge > 3.0 * target;
   if (coarse && options.allow_remesh)
     report.repairs.push_back("only " + std::to_string(mesh.number_of_faces()) + " faces: remeshed finer");
-  const bool poor = coarse || needles > 0 ||
+  else if (coarse_for_bound && options.allow_remesh)
+    report.repairs.push_back("mean edge " + std::to_string(mean_edge / diagonal) +
+                             " of the diagonal, coarse for the error bound: remeshed finer");
+  const bool poor = coarse || coarse_for_bound || needles > 0 ||
                     static_cast<double>(report.poor_triangles) > options.poor_fraction * mesh.number_of_faces();
   if (options.force_remesh || (poor && options.allow_remesh)) {
-    const CGAL::Bbox_3 box = PMP::bbox(mesh);
-    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                      CGAL::square(box.zmax() - box.zmin()));
-    report.target_edge_length = options.target_edge_fraction * diagonal;
+    report.target_edge_length = target;
     if (!(report.target_edge_length > 0.0)) refuse(source, "the mesh has a zero-size bounding box");
-    // Boundaries are protected: split to the target first, then never moved or collapsed.
-    std::vector<HalfedgeHandle> border_halfedges;
-    PMP::border_halfedges(faces(mesh), mesh, std::back_inserter(border_halfedges));
-    std::vector<EdgeHandle> border;
-    for (HalfedgeHandle h : border_halfedges) border.push_back(mesh.edge(h));
-    PMP::split_long_edges(border, report.target_edge_length, mesh);
+    const Mesh original = mesh;
+    // Boundaries and sharp edges are protected: split to the target first, then never
+    // moved or collapsed.
+    auto sharp = mesh.add_property_map<EdgeHandle, bool>("e:devfab_sharp", false).first;
+    PMP::detect_sharp_edges(mesh, options.sharp_angle_degrees, sharp);
+    std::vector<EdgeHandle> kept;
+    for (EdgeHandle e : mesh.edges())
+      if (mesh.is_border(e) || sharp[e]) kept.push_back(e);
+    for (EdgeHandle e : mesh.edges())
+      if (sharp[e] && !mesh.is_border(e)) ++report.sharp_edges;
+    PMP::split_long_edges(kept, report.target_edge_length, mesh, CGAL::parameters::edge_is_constrained_map(sharp));
     auto constrained = mesh.add_property_map<EdgeHandle, bool>("e:devfab_constrained", false).first;
-    for (EdgeHandle e : mesh.edges()) constrained[e] = mesh.is_border(e);
+    for (EdgeHandle e : mesh.edges()) constrained[e] = mesh.is_border(e) || sharp[e];
+    mesh.remove_property_map(sharp);
     // Splits, collapses and flips first, without relaxation: CGAL 5.5's tangential
     // relaxation can crash on the needles and caps of a raw mesh (seen on CGAL's
     // b9_mesh.off); once they are gone, one iteration with relaxation evens the triangles.
@@ -303,6 +323,8 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     mesh.remove_property_map(constrained);
     mesh.collect_garbage();
     report.remeshed = true;
+    report.distance = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+        mesh, original, 1e-2 * report.target_edge_length);
   } else if (needles > 0) {
     refuse(source, std::to_string(needles) + " needle triangle(s) with an angle under " +
                        std::to_string(options.needle_angle_degrees) +
@@ -317,7 +339,11 @@ std::string PrepareReport::summary() const {
   out << "input " << input_vertices << " vertices, " << input_faces << " faces; " << components
       << (components == 1 ? " component" : " components") << "; " << poor_triangles
       << " poor triangles";
-  if (remeshed) out << "; remeshed with target edge length " << target_edge_length;
+  if (remeshed) {
+    out << "; remeshed with target edge length " << target_edge_length;
+    if (sharp_edges > 0) out << " keeping " << sharp_edges << " sharp edges";
+    out << ", at most " << distance << " from the input";
+  }
   for (const std::string& repair : repairs) out << "; " << repair;
   return out.str();
 }

@@ -96,8 +96,9 @@ TEST(DevfabRulings, FlatSquareFlattensIsometrically) {
                               m.embedding.surface.positions[patch.vertex_origin[b]]).norm();
       EXPECT_NEAR(planar, spatial, 1e-9);
     }
-  // Lines of a flat patch are straight in space whatever the family.
-  EXPECT_LT(model.straightness, 1e-9);
+  // Lines of a flat patch are straight in space whatever the family (to the flattening's
+  // accuracy, 1e-9 per edge, over the eight edges across).
+  EXPECT_LT(model.sagitta, 1e-7);
   EXPECT_FALSE(model.rulings.empty());
 }
 

@@ -1,0 +1,69 @@
+// Preparation serves the error bound of the layout: the remeshing edge follows emax, a mesh
+// too coarse for it is remeshed, sharp edges survive the remeshing, and the distance to
+// the input is measured.
+#include "devfab/prepare.h"
+#include "devfab/procedural.h"
+#include "devfab_test_support.h"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+TEST(DevfabPrepareBound, TargetEdgeFollowsEmaxAndTheDistanceIsMeasured) {
+  // 16 x 8 vertices: edges of about 0.4, over a tenth of the diagonal (sqrt(2^2 + 2^2 + 3^2)).
+  const fabcore::MeshData mesh = devfab::make_cylinder(1.0, 3.0, 16, 8);
+  devfab::PrepareOptions options;
+  options.target_edge_fraction = 0.05;
+  options.error_bound = 0.03;  // the smaller of the two decides, and 0.1 > 3 * 0.03 is coarse
+  devfab::PrepareReport report;
+  const devfab::TriangleSurface s = devfab::prepare_surface(mesh, "cylinder", options, &report);
+  const double diagonal = std::sqrt(4.0 + 4.0 + 9.0);
+  ASSERT_TRUE(report.remeshed);
+  EXPECT_NEAR(report.target_edge_length, 0.03 * diagonal, 1e-12);
+  EXPECT_NEAR(s.mean_edge_length(), report.target_edge_length, 0.35 * report.target_edge_length);
+  // The remeshed vertices lie on the input and its edges (at most 4/3 of the target) cut its
+  // creases of 22.5 degrees: no point is farther from it than half such an edge times
+  // tan(11.25 degrees), 0.13 target lengths.
+  EXPECT_GT(report.distance, 0.0);
+  EXPECT_LE(report.distance, 0.13 * report.target_edge_length);
+  // Brute force from the vertices of the input to the prepared surface (one direction of
+  // the distance, at the input's vertices).
+  const devfab::TriangleSurface input = [&] {
+    devfab::PrepareOptions plain;
+    plain.allow_remesh = false;
+    return devfab::prepare_surface(mesh, "cylinder", plain);
+  }();
+  double farthest = 0.0;
+  for (const auto& p : input.positions) farthest = std::max(farthest, devfab_test::distance_to_surface(s, p));
+  EXPECT_LE(farthest, report.distance + 1e-9);
+}
+
+TEST(DevfabPrepareBound, SharpEdgesSurviveTheRemeshing) {
+  // A square plate folded by 90 degrees along x = 1: every remeshed face still lies in one
+  // of the two planes (a crease rounded off by the remeshing would leave faces in neither).
+  fabcore::MeshData mesh = devfab::make_square(2.0, 8);
+  for (auto& p : mesh.positions)
+    if (p.x() > 1.0) p = Eigen::Vector3d(1.0, p.y(), p.x() - 1.0);
+  devfab::PrepareOptions options;
+  options.force_remesh = true;
+  options.target_edge_fraction = 0.05;
+  devfab::PrepareReport report;
+  const devfab::TriangleSurface s = devfab::prepare_surface(mesh, "fold", options, &report);
+  ASSERT_TRUE(report.remeshed);
+  EXPECT_GE(report.sharp_edges, 4u);
+  std::size_t off_planes = 0;
+  for (devfab::Index f = 0; f < s.num_faces(); ++f) {
+    bool flat = true, upright = true;
+    for (devfab::Index v : s.triangles[f]) {
+      flat = flat && std::abs(s.positions[v].z()) < 1e-9;
+      upright = upright && std::abs(s.positions[v].x() - 1.0) < 1e-9;
+    }
+    if (!flat && !upright) ++off_planes;
+  }
+  EXPECT_EQ(off_planes, 0u);
+  // The same two planes: the measured distance is within the measure's error bound, a
+  // hundredth of the target edge.
+  EXPECT_LE(report.distance, 1e-2 * report.target_edge_length + 1e-12);
+}
+
+}  // namespace
