@@ -70,10 +70,9 @@ struct PrepareOptions {
   // Target edge length of the isotropic remeshing, as a fraction of the bounding-box diagonal.
   double target_edge_fraction = 0.01;
   // The error the later stages may make (emax, a fraction of the diagonal), 0 if none: the
-  // target edge is then at most this long, since a remeshing of edge L moves the surface by
-  // about L^2 / (8 r) at curvature radius r, which stays below L / 8 where the mesh resolves
-  // the curvature at all; and a surface whose mean edge is over three times the target is
-  // too coarse for the bound and remeshed.
+  // remeshing's target edge is then at most this long, since a remeshing of edge L moves
+  // the surface by about L^2 / (8 r) at curvature radius r, which stays below L / 8 where the
+  // mesh resolves the curvature at all.
   double error_bound = 0.0;
   // Edges whose faces meet at a dihedral angle above this are sharp: kept by the remeshing.
   double sharp_angle_degrees = 60.0;
@@ -97,6 +96,7 @@ struct PrepareReport {
   bool remeshed = false;
   double target_edge_length = 0.0;  // when remeshed
   std::size_t sharp_edges = 0;      // detected and kept by the remeshing
+  double mean_edge_fraction = 0.0;  // of the input, as a fraction of its diagonal
   // Largest distance between the prepared surface and the repaired input (both ways), 0
   // when it was not remeshed.
   double distance = 0.0;

@@ -312,8 +312,10 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
     }
     choosing.stop();
     if (best == invalid_index)
-      throw fabcore::NumericalError("layout: no candidate path splits the failing patches; " + first_failure(current) +
-                                    " (trace more candidates with --paths, or raise emax)");
+      throw fabcore::NumericalError(
+          "layout: no candidate path splits the failing patches; " + first_failure(current) +
+          " (raise emax, or remesh finer with --remesh --target-edge F: the mean edge is " +
+          fraction(surface.mean_edge_length() / evaluator.diagonal()) + " of the diagonal)");
     layout.inserted.push_back(best);
     inserted_flag[best] = 1;
     ++layout.insertions;

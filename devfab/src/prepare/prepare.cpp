@@ -259,7 +259,7 @@ std::size_t count_components(Mesh& mesh) {
   return count;
 }
 
-// Triangle quality, and the coarseness against the error bound, decide whether to remesh:
+// Triangle quality decides whether to remesh:
 // isotropically to the target edge length, boundaries and sharp edges kept; needles that may
 // not be remeshed are refused. The distance between the remeshed surface and the mesh it
 // came from is measured (both ways).
@@ -282,13 +282,10 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
   if (options.error_bound > 0.0) fraction = std::min(fraction, options.error_bound);
   const double target = fraction * diagonal;
   const bool coarse = mesh.number_of_faces() < options.minimum_faces;
-  const bool coarse_for_bound = options.error_bound > 0.0 && mean_edge > 3.0 * target;
   if (coarse && options.allow_remesh)
     report.repairs.push_back("only " + std::to_string(mesh.number_of_faces()) + " faces: remeshed finer");
-  else if (coarse_for_bound && options.allow_remesh)
-    report.repairs.push_back("mean edge " + std::to_string(mean_edge / diagonal) +
-                             " of the diagonal, coarse for the error bound: remeshed finer");
-  const bool poor = coarse || coarse_for_bound || needles > 0 ||
+  report.mean_edge_fraction = diagonal > 0.0 ? mean_edge / diagonal : 0.0;
+  const bool poor = coarse || needles > 0 ||
                     static_cast<double>(report.poor_triangles) > options.poor_fraction * mesh.number_of_faces();
   if (options.force_remesh || (poor && options.allow_remesh)) {
     report.target_edge_length = target;

@@ -1,6 +1,5 @@
-// Preparation serves the error bound of the layout: the remeshing edge follows emax, a mesh
-// too coarse for it is remeshed, sharp edges survive the remeshing, and the distance to
-// the input is measured.
+// Preparation serves the error bound of the layout: the remeshing edge follows emax, sharp
+// edges survive the remeshing, and the distance to the input is measured.
 #include "devfab/prepare.h"
 #include "devfab/procedural.h"
 #include "devfab_test_support.h"
@@ -13,8 +12,9 @@ TEST(DevfabPrepareBound, TargetEdgeFollowsEmaxAndTheDistanceIsMeasured) {
   // 16 x 8 vertices: edges of about 0.4, over a tenth of the diagonal (sqrt(2^2 + 2^2 + 3^2)).
   const fabcore::MeshData mesh = devfab::make_cylinder(1.0, 3.0, 16, 8);
   devfab::PrepareOptions options;
+  options.force_remesh = true;
   options.target_edge_fraction = 0.05;
-  options.error_bound = 0.03;  // the smaller of the two decides, and 0.1 > 3 * 0.03 is coarse
+  options.error_bound = 0.03;  // the smaller of the two decides
   devfab::PrepareReport report;
   const devfab::TriangleSurface s = devfab::prepare_surface(mesh, "cylinder", options, &report);
   const double diagonal = std::sqrt(4.0 + 4.0 + 9.0);
