@@ -125,4 +125,22 @@ struct Layout {
 Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, const FieldGraph& graph,
                     const std::vector<TracedPath>& candidates, const LayoutOptions& options);
 
+// Symmetry preservation (thesis 3.2, figure 3.3): the layout of one half of a mirror-
+// symmetric surface (clip_surface at coordinate `axis` = `value`), mirrored onto the other
+// half, the two glued along the plane, whose trace on the surface becomes a path of the
+// layout. Each arc of that path is then removed where the layout stays viable, merging the
+// patch on one side with its mirror image.
+struct MirroredLayout {
+  TriangleSurface surface;  // the half and its mirror image, glued along the plane
+  Layout layout;            // on `surface`; inserted and removed are the half's paths
+  std::size_t plane_arcs = 0;
+  std::size_t merged = 0;   // arcs of the plane removed
+};
+
+// Throws fabcore::NumericalError when the mirrored layout is not viable (the morph now
+// holds the two halves together along the plane), fabcore::InputError when the half and its
+// image do not glue into a manifold surface.
+MirroredLayout mirror_layout(const TriangleSurface& half, const Curvature& half_curvature, const Layout& half_layout,
+                             int axis, double value, const LayoutOptions& options);
+
 }  // namespace devfab

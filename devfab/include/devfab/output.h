@@ -51,6 +51,8 @@ struct LayoutSummary {
   std::size_t candidates = 0;
   std::size_t threads = 1;
   std::string symmetry;  // empty, "x", "y" or "z"
+  std::size_t plane_arcs = 0;  // with symmetry: arcs of the mirror plane's trace
+  std::size_t merged = 0;      // and how many of them were removed
   bool tjunctions = false;
   std::size_t max_arcs = 6;
   double seconds = 0.0;

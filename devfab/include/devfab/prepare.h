@@ -122,6 +122,12 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
 TriangleSurface assemble_triangle_surface(std::vector<Eigen::Vector3d> positions,
                                           std::vector<std::array<Index, 3>> triangles);
 
+// The part of the surface where coordinate `axis` (0 x, 1 y, 2 z) is at most `value`,
+// clipped by CGAL's PMP::clip at that plane; the vertices the clip makes on the plane get
+// exactly `value` for that coordinate (so the half mirrors onto itself there). Throws
+// fabcore::InputError naming `source` when nothing or everything lies on the kept side.
+TriangleSurface clip_surface(const TriangleSurface& surface, int axis, double value, const std::string& source);
+
 // Back to plain mesh data (for writing).
 fabcore::MeshData to_mesh_data(const TriangleSurface& surface);
 

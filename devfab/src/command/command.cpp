@@ -243,18 +243,33 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
     }
     data_diagonal = (high - low).norm();
   }
+  // With symmetry, everything up to the layout works on one half.
+  const int axis = arguments.symmetry.empty() ? -1 : arguments.symmetry[0] - 'x';
+  double centre = 0.0;
+  TriangleSurface half;
+  if (axis >= 0) {
+    const fabcore::StageTimer timer(stages.slot("clip"));
+    double low = surface.positions.front()[axis], high = low;
+    for (const auto& p : surface.positions) {
+      low = std::min(low, p[axis]);
+      high = std::max(high, p[axis]);
+    }
+    centre = 0.5 * (low + high);
+    half = clip_surface(surface, axis, centre, arguments.mesh);
+  }
+  const TriangleSurface& working = axis >= 0 ? half : surface;
   const Curvature curvature = [&] {
     const fabcore::StageTimer timer(stages.slot("curvature"));
-    return compute_curvature(surface);
+    return compute_curvature(working);
   }();
   const CrossField field = [&] {
     const fabcore::StageTimer timer(stages.slot("field"));
-    return compute_cross_field(surface, curvature, arguments.field);
+    return compute_cross_field(working, curvature, arguments.field);
   }();
   std::vector<TracedPath> candidates;
   const FieldGraph graph = [&] {
     const fabcore::StageTimer timer(stages.slot("graph"));
-    return FieldGraph(surface, field);
+    return FieldGraph(working, field);
   }();
   {
     const fabcore::StageTimer timer(stages.slot("trace"));
@@ -263,10 +278,16 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   LayoutOptions options = arguments.layout;
   options.diagonal = data_diagonal;
   if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
-  const Layout layout = [&] {
+  Layout layout = [&] {
     const fabcore::StageTimer timer(stages.slot("layout"));
-    return build_layout(surface, curvature, graph, candidates, options);
+    return build_layout(working, curvature, graph, candidates, options);
   }();
+  MirroredLayout mirrored;
+  if (axis >= 0) {
+    const fabcore::StageTimer timer(stages.slot("mirror"));
+    mirrored = mirror_layout(half, curvature, layout, axis, centre, options);
+    layout = std::move(mirrored.layout);
+  }
 
   LayoutSummary summary;
   summary.mesh = arguments.mesh;
@@ -276,6 +297,8 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   summary.candidates = layout.candidates;
   summary.threads = static_cast<std::size_t>(omp_get_max_threads());
   summary.symmetry = arguments.symmetry;
+  summary.plane_arcs = mirrored.plane_arcs;
+  summary.merged = mirrored.merged;
   summary.tjunctions = options.tjunctions;
   summary.max_arcs = options.max_arcs;
   // Everything is built before the first file is written.
@@ -321,6 +344,8 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
     out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths ("
         << layout.insertions << " inserted, " << layout.removed.size() << " removed";
     if (options.tjunctions) out << ", " << layout.removed_arcs << " arcs removed";
+    if (axis >= 0) out << "; mirrored at " << arguments.symmetry << " = " << format("%.6g", centre) << ", " << mirrored.merged
+                       << " of " << mirrored.plane_arcs << " arcs on the plane merged";
     out << "), " << layout.evaluations << " evaluations; largest displacement "
         << format("%.4g", layout.result.max_displacement) << " of the diagonal (emax " << format("%.4g", options.emax)
         << "); " << format("%.2f", fabcore::seconds_since(start)) << " s\n";

@@ -122,6 +122,8 @@ std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
   out += "  \"max_arcs\": " + std::to_string(summary.max_arcs) + ",\n";
   out += "  \"tjunctions\": " + std::string(summary.tjunctions ? "true" : "false") + ",\n";
   out += "  \"symmetry\": " + (summary.symmetry.empty() ? std::string("null") : quoted(summary.symmetry)) + ",\n";
+  out += "  \"plane_arcs\": " + std::to_string(summary.plane_arcs) + ",\n";
+  out += "  \"merged\": " + std::to_string(summary.merged) + ",\n";
   out += "  \"candidates\": " + std::to_string(summary.candidates) + ",\n";
   out += "  \"evaluations\": " + std::to_string(layout.evaluations) + ",\n";
   out += "  \"insertions\": " + std::to_string(layout.insertions) + ",\n";

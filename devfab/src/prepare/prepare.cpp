@@ -9,6 +9,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
@@ -367,6 +368,44 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
   TriangleSurface surface = export_surface(mesh);
   if (report_out != nullptr) *report_out = report;
   return surface;
+}
+
+TriangleSurface clip_surface(const TriangleSurface& surface, int axis, double value, const std::string& source) {
+  if (axis < 0 || axis > 2) throw fabcore::InputError(source + ": the mirror axis must be x, y or z");
+  Mesh mesh;
+  std::vector<VertexHandle> handles;
+  handles.reserve(surface.num_vertices());
+  // Vertices within rounding of the plane go onto it first, so that the clip passes through
+  // them instead of making a second vertex a rounding error away.
+  const double tolerance = 1e-9 * surface.bounding_box_diagonal();
+  for (auto p : surface.positions) {
+    if (std::abs(p[axis] - value) <= tolerance) p[axis] = value;
+    handles.push_back(mesh.add_vertex(Point(p.x(), p.y(), p.z())));
+  }
+  for (const auto& t : surface.triangles) mesh.add_face(handles[t[0]], handles[t[1]], handles[t[2]]);
+  std::size_t below = 0, above = 0;
+  for (const auto& p : surface.positions) (p[axis] < value ? below : above) += 1;
+  if (below == 0 || above == 0)
+    refuse(source, std::string("the plane ") + "xyz"[axis] + " = " + std::to_string(value) +
+                       " does not cut the surface; --symmetry needs a surface on both sides of its centre plane");
+  Kernel::Vector_3 normal(axis == 0 ? 1 : 0, axis == 1 ? 1 : 0, axis == 2 ? 1 : 0);
+  const Kernel::Plane_3 plane(Point(axis == 0 ? value : 0.0, axis == 1 ? value : 0.0, axis == 2 ? value : 0.0), normal);
+  PMP::clip(mesh, plane, CGAL::parameters::clip_volume(false));
+  PMP::remove_degenerate_edges(mesh);
+  PMP::remove_degenerate_faces(mesh);
+  PMP::remove_isolated_vertices(mesh);
+  mesh.collect_garbage();
+  if (mesh.number_of_faces() == 0) refuse(source, "nothing of the surface is left on one side of its centre plane");
+  // The clip's vertices on the plane are rounded; put them on it.
+  for (VertexHandle v : mesh.vertices()) {
+    Point p = mesh.point(v);
+    double c[3] = {p.x(), p.y(), p.z()};
+    if (std::abs(c[axis] - value) <= tolerance) {
+      c[axis] = value;
+      mesh.point(v) = Point(c[0], c[1], c[2]);
+    }
+  }
+  return export_surface(mesh);
 }
 
 }  // namespace devfab

@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <map>
 #include <memory>
+#include <set>
 
 namespace {
 
@@ -140,6 +142,59 @@ TEST(DevfabLayout, ResultDoesNotDependOnTheThreadCount) {
     EXPECT_EQ(a.morph.positions[p], b.morph.positions[p]) << p;
     EXPECT_EQ(a.reports[p].ruling_family, b.reports[p].ruling_family) << p;
   }
+}
+
+// A torus is mirror-symmetric in x = 0: laid out with symmetry, its layout is its own mirror
+// image (each refined vertex has its image among the vertices, each patch's vertices are
+// another patch's images) within 1e-6, and it is viable.
+TEST(DevfabLayout, SymmetricInputGivesASymmetricLayout) {
+  const devfab::LayoutOptions options = with_emax(0.02);
+  devfab::PrepareOptions prepare;
+  prepare.allow_remesh = false;
+  const devfab::TriangleSurface full = devfab::prepare_surface(devfab::make_torus(3.0, 1.0, 64, 20), "torus", prepare);
+  const devfab::TriangleSurface half = devfab::clip_surface(full, 0, 0.0, "torus");
+  for (const auto& p : half.positions) EXPECT_LE(p.x(), 0.0);
+  const devfab::Curvature curvature = devfab::compute_curvature(half);
+  const devfab::CrossField field = devfab::compute_cross_field(half, curvature);
+  const devfab::FieldGraph graph(half, field);
+  const auto candidates = devfab::trace_candidates(graph, 120, 4.0 * half.bounding_box_diagonal());
+  devfab::LayoutOptions half_options = options;
+  half_options.diagonal = full.bounding_box_diagonal();
+  const devfab::Layout layout = devfab::build_layout(half, curvature, graph, candidates, half_options);
+  const devfab::MirroredLayout mirrored = devfab::mirror_layout(half, curvature, layout, 0, 0.0, half_options);
+  const devfab::LayoutEvaluation& result = mirrored.layout.result;
+  ASSERT_TRUE(result.viable);
+  EXPECT_GE(mirrored.plane_arcs, 2u);  // the plane crosses the tube twice
+  const auto& positions = result.embedding.surface.positions;
+  // Vertices by position, rounded to 1e-6.
+  auto key = [](const Eigen::Vector3d& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+  };
+  std::map<std::array<long long, 3>, devfab::Index> at;
+  for (devfab::Index v = 0; v < positions.size(); ++v) at[key(positions[v])] = v;
+  std::vector<std::set<devfab::Index>> patch_vertices(result.patches.patches.size());
+  for (std::size_t p = 0; p < result.patches.patches.size(); ++p)
+    for (devfab::Index v : result.patches.patches[p].vertex_origin) patch_vertices[p].insert(v);
+  std::size_t unmatched = 0;
+  std::vector<devfab::Index> image(positions.size(), devfab::invalid_index);
+  for (devfab::Index v = 0; v < positions.size(); ++v) {
+    const Eigen::Vector3d mirrored_point(-positions[v].x(), positions[v].y(), positions[v].z());
+    const auto found = at.find(key(mirrored_point));
+    if (found == at.end() || (positions[found->second] - mirrored_point).norm() > 1e-6) {
+      ++unmatched;
+      continue;
+    }
+    image[v] = found->second;
+  }
+  EXPECT_EQ(unmatched, 0u);
+  std::size_t unmatched_patches = 0;
+  for (const auto& vertices : patch_vertices) {
+    std::set<devfab::Index> images;
+    for (devfab::Index v : vertices) images.insert(image[v]);
+    unmatched_patches += std::count(patch_vertices.begin(), patch_vertices.end(), images) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(unmatched_patches, 0u);
+  EXPECT_LE(result.max_displacement, options.emax);
 }
 
 }  // namespace
