@@ -74,8 +74,14 @@ struct PrepareOptions {
   // the surface by about L^2 / (8 r) at curvature radius r, which stays below L / 8 where the
   // mesh resolves the curvature at all.
   double error_bound = 0.0;
-  // Edges whose faces meet at a dihedral angle above this are sharp: kept by the remeshing.
+  // Edges whose faces meet at a dihedral angle above this are sharp, and kept by the
+  // remeshing where at least minimum_feature_edges of them join into a line (a noisy scan
+  // has isolated sharp edges everywhere, which are no features).
   double sharp_angle_degrees = 60.0;
+  std::size_t minimum_feature_edges = 4;
+  // When more than this fraction of the edges is sharp, the surface is noisy (a scan) or too
+  // coarse for its shape, and its sharp edges are not taken for features.
+  double noisy_sharp_fraction = 0.05;
   // Surfaces with fewer faces are remeshed too: too coarse for curvature at any scale.
   std::size_t minimum_faces = 500;
   // Iterations of splits, collapses and flips without tangential relaxation; one more with

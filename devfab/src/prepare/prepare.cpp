@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -260,6 +261,30 @@ std::size_t count_components(Mesh& mesh) {
   return count;
 }
 
+// Sharp edges that form lines of at least `minimum` edges (joined at their vertices) are
+// features; shorter runs, which a noisy scan has everywhere, are not kept.
+void keep_feature_lines(const Mesh& mesh, Mesh::Property_map<EdgeHandle, bool>& sharp, std::size_t minimum) {
+  std::vector<EdgeHandle> edges;
+  for (EdgeHandle e : mesh.edges())
+    if (sharp[e]) edges.push_back(e);
+  // Union-find over the vertices of sharp edges.
+  std::map<std::size_t, std::size_t> parent;
+  std::function<std::size_t(std::size_t)> root = [&](std::size_t v) {
+    auto found = parent.find(v);
+    if (found == parent.end()) return parent[v] = v;
+    if (found->second == v) return v;
+    return found->second = root(found->second);
+  };
+  for (EdgeHandle e : edges) {
+    const std::size_t a = root(mesh.vertex(e, 0).idx()), b = root(mesh.vertex(e, 1).idx());
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::map<std::size_t, std::size_t> size;
+  for (EdgeHandle e : edges) ++size[root(mesh.vertex(e, 0).idx())];
+  for (EdgeHandle e : edges)
+    if (size[root(mesh.vertex(e, 0).idx())] < minimum) sharp[e] = false;
+}
+
 // Triangle quality decides whether to remesh:
 // isotropically to the target edge length, boundaries and sharp edges kept; needles that may
 // not be remeshed are refused. The distance between the remeshed surface and the mesh it
@@ -296,6 +321,15 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     // moved or collapsed.
     auto sharp = mesh.add_property_map<EdgeHandle, bool>("e:devfab_sharp", false).first;
     PMP::detect_sharp_edges(mesh, options.sharp_angle_degrees, sharp);
+    keep_feature_lines(mesh, sharp, options.minimum_feature_edges);
+    std::size_t sharp_count = 0;
+    for (EdgeHandle e : mesh.edges()) sharp_count += sharp[e] && !mesh.is_border(e) ? 1 : 0;
+    if (static_cast<double>(sharp_count) > options.noisy_sharp_fraction * static_cast<double>(mesh.number_of_edges())) {
+      report.repairs.push_back(std::to_string(sharp_count) + " sharp edges (" +
+                               std::to_string(static_cast<int>(std::lround(100.0 * sharp_count / mesh.number_of_edges()))) +
+                               " % of all) taken for noise, not features: not kept");
+      for (EdgeHandle e : mesh.edges()) sharp[e] = false;
+    }
     std::vector<EdgeHandle> kept;
     for (EdgeHandle e : mesh.edges())
       if (mesh.is_border(e) || sharp[e]) kept.push_back(e);
