@@ -64,6 +64,12 @@ struct FieldOptions {
   double alignment_weight = 1.0;
   // Fix the faces on the boundary to the direction of their boundary edge.
   bool align_boundary = true;
+  // Singularities of opposite index closer than cancel_distance curvature radii are the
+  // field following noise (a scan's curvature directions): the alignment is dropped within
+  // that distance of them and the field solved again (on the same analysis), up to
+  // cancel_rounds times. 0 keeps every singularity.
+  double cancel_distance = 2.0;
+  int cancel_rounds = 4;
 };
 
 struct Singularity {
@@ -78,6 +84,8 @@ struct CrossField {
   std::vector<Eigen::Vector3d> vertex_direction;  // in the vertex tangent plane
   std::vector<Eigen::Vector3d> vertex_normal;
   std::vector<Singularity> singularities;
+  std::size_t initial_singularities = 0;  // before close pairs were released
+  std::size_t released_pairs = 0;         // close pairs whose alignment was dropped
   int index_sum() const;
 };
 

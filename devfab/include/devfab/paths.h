@@ -45,6 +45,11 @@ struct TracedPath {
   std::vector<Index> nodes;  // node 4 v + d; a loop repeats its first node at the end
   bool loop = false;
   double cost = 0.0;
+  // Angle between each step and the field direction it follows (radians): the mean over
+  // the steps, weighted by their length, and the largest.
+  double mean_deviation = 0.0;
+  double max_deviation = 0.0;
+  double length = 0.0;  // in space, along the steps
   Index vertex(std::size_t i) const { return nodes[i] / 4; }
 };
 
@@ -58,6 +63,9 @@ public:
   const std::vector<Index>& arc_offsets() const { return arc_offsets_; }
   const std::vector<Index>& arc_targets() const { return arc_targets_; }
   const std::vector<double>& arc_costs() const { return arc_costs_; }
+  // Angle between each arc's step and its node's direction (radians), and its length.
+  const std::vector<float>& arc_angles() const { return arc_angles_; }
+  const std::vector<float>& arc_lengths() const { return arc_lengths_; }
   // Boundary nodes whose direction points into the surface / out of it.
   bool enters(Index node) const { return role_[node] == 1; }
   bool exits(Index node) const { return role_[node] == 2; }
@@ -79,6 +87,7 @@ private:
   std::vector<Index> arc_offsets_;
   std::vector<Index> arc_targets_;
   std::vector<double> arc_costs_;
+  std::vector<float> arc_angles_, arc_lengths_;
   std::vector<std::uint8_t> role_;
   std::vector<double> boundary_distance_;
   std::vector<Index> landmark_nodes_;
@@ -120,14 +129,37 @@ TracedPath trace_loop(const FieldGraph& graph, Index source, TraceWorkspace& wor
 TracedPath trace_border_path(const FieldGraph& graph, Index source, TraceWorkspace& workspace,
                              double maximum_cost = 0.0, const std::vector<std::uint8_t>* blocked = nullptr);
 
-// `count` candidate paths from sources spread evenly over the surface: loops from interior
-// nodes and border paths from entering boundary nodes (in proportion to their numbers).
+// `count` candidate paths from sources spread over the surface by farthest-point sampling
+// (each source the vertex farthest in space from those chosen before it, starting from the
+// one farthest from the centre of the bounding box): loops from interior vertices in both
+// directions and border paths from entering boundary nodes, in proportion to their numbers.
 // Runs in parallel; the result does not depend on the thread count.
 std::vector<TracedPath> trace_candidates(const FieldGraph& graph, std::size_t count, double maximum_cost = 0.0);
+
+// `count` of the given vertices by farthest-point sampling (see trace_candidates), in the
+// order they are chosen.
+std::vector<Index> farthest_point_sample(const TriangleSurface& surface, const std::vector<Index>& vertices,
+                                         std::size_t count);
 
 // True when the two paths share an edge, or meet at a vertex in directions that are not
 // orthogonal (the same direction parity), which a patch layout cannot take.
 bool cross_tangentially(const TracedPath& a, const TracedPath& b);
+// True when the path passes a vertex twice (a loop's return to its start aside): a loop that
+// touches itself makes a patch that touches itself.
+bool touches_itself(const TracedPath& path);
+
+struct CandidateFilter {
+  // Paths that stray from the field more than this on average, or in one step, follow no
+  // curvature direction (they run through singular regions).
+  double max_mean_deviation_degrees = 20.0;
+  double max_deviation_degrees = 45.0;
+  // Shorter paths (in mean edge lengths of the surface) make slivers, not patches.
+  double min_length_edges = 6.0;
+};
+
+// The candidates that pass the filter and do not touch themselves, in their order.
+std::vector<TracedPath> filter_candidates(const FieldGraph& graph, std::vector<TracedPath> paths,
+                                          const CandidateFilter& filter = {});
 
 // Greedy selection in order: keeps each path that does not cross a kept one tangentially.
 std::vector<TracedPath> select_compatible_paths(std::vector<TracedPath> paths);

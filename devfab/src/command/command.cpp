@@ -126,7 +126,8 @@ int run_field(const FieldArguments& arguments, std::ostream& out) {
   const CrossField field = compute_cross_field(surface, curvature, arguments.field);
   const FieldGraph graph(surface, field);
   const double limit = 4.0 * surface.bounding_box_diagonal();
-  const std::vector<TracedPath> kept = select_compatible_paths(trace_candidates(graph, arguments.paths, limit));
+  const std::vector<TracedPath> kept =
+      select_compatible_paths(filter_candidates(graph, trace_candidates(graph, arguments.paths, limit)));
   const SurfaceProjector projector(surface);
   const std::vector<Polyline> polylines = smooth_paths(surface, projector, kept);
 
@@ -141,7 +142,8 @@ int run_field(const FieldArguments& arguments, std::ostream& out) {
     if (curvature.unfitted_vertices > 0)
       out << " (" << curvature.unfitted_vertices << " vertices in tiny components left flat)";
     out << "\n";
-    out << field.singularities.size() << " singularities, index sum " << field.index_sum() << " quarters; "
+    out << field.singularities.size() << " singularities (" << field.initial_singularities << " before "
+        << field.released_pairs << " close pairs were released), index sum " << field.index_sum() << " quarters; "
         << kept.size() << " paths kept of " << arguments.paths << " requested\n";
     out << "wrote " << arguments.out << "/{cross_field.csv,singularities.csv,paths.obj,field.svg}\n";
   }
@@ -273,7 +275,7 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   }();
   {
     const fabcore::StageTimer timer(stages.slot("trace"));
-    candidates = trace_candidates(graph, arguments.paths, 4.0 * diagonal);
+    candidates = filter_candidates(graph, trace_candidates(graph, arguments.paths, 4.0 * diagonal));
   }
   LayoutOptions options = arguments.layout;
   options.diagonal = data_diagonal;
@@ -340,7 +342,8 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   if (!arguments.quiet) {
     out << arguments.mesh << ": " << report.summary() << "\n";
     out << "prepared " << surface.num_vertices() << " vertices, " << surface.num_faces() << " faces; "
-        << field.singularities.size() << " singularities; " << candidates.size() << " candidate paths\n";
+        << field.singularities.size() << " singularities (" << field.initial_singularities << " before releasing close pairs); "
+        << candidates.size() << " candidate paths\n";
     out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths ("
         << layout.insertions << " inserted, " << layout.removed.size() << " removed";
     if (options.tjunctions) out << ", " << layout.removed_arcs << " arcs removed";

@@ -165,7 +165,8 @@ void add_smoothness(const TriangleSurface& surface, const std::vector<FaceFrame>
 
 // The soft alignment to the major principal direction, weighted by anisotropy and area.
 void add_alignment(const TriangleSurface& surface, const Curvature& curvature, const std::vector<FaceFrame>& frames,
-                   const BoundaryConstraints& constraints, const FieldOptions& options, PowerSystem& system) {
+                   const BoundaryConstraints& constraints, const FieldOptions& options,
+                   const std::vector<double>& multiplier, PowerSystem& system) {
   // The alignment energy is weight / length^2 times the anisotropy-weighted area integral of
   // |u - c|^2, while the Dirichlet energy is scale free: so the field trades curvature
   // alignment for smoothness over distances of about `length`, whatever the resolution.
@@ -174,7 +175,7 @@ void add_alignment(const TriangleSurface& surface, const Curvature& curvature, c
   for (Index f = 0; f < surface.num_faces(); ++f) {
     if (constraints.fixed[f]) continue;
     const double anisotropy = curvature.face_anisotropy[f];
-    const double weight = alignment_scale * anisotropy * surface.face_area(f);
+    const double weight = alignment_scale * anisotropy * multiplier[f] * surface.face_area(f);
     // A tiny pull towards zero keeps components without any constraint definite; it
     // scales |u|, never its angle.
     system.diagonal[system.unknown[f]] += weight + 1e-9;
@@ -187,7 +188,7 @@ void add_alignment(const TriangleSurface& surface, const Curvature& curvature, c
 
 PowerSystem assemble_power_system(const TriangleSurface& surface, const Curvature& curvature,
                                   const std::vector<FaceFrame>& frames, const BoundaryConstraints& constraints,
-                                  const FieldOptions& options) {
+                                  const FieldOptions& options, const std::vector<double>& multiplier) {
   const std::size_t face_count = surface.num_faces();
   PowerSystem system;
   system.unknown.assign(face_count, invalid_index);
@@ -197,7 +198,7 @@ PowerSystem assemble_power_system(const TriangleSurface& surface, const Curvatur
   system.blocks.reserve(surface.num_edges());
   system.rhs = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(system.free_count));
   add_smoothness(surface, frames, constraints, system);
-  add_alignment(surface, curvature, frames, constraints, options, system);
+  add_alignment(surface, curvature, frames, constraints, options, multiplier, system);
   return system;
 }
 
@@ -220,28 +221,35 @@ std::vector<int> elimination_order(const PowerSystem& system, const std::vector<
 }
 
 // The fourth power of each face's direction: the solution on the free faces, the
-// constraint on the fixed ones.
-std::vector<Complex> solve_power_system(const PowerSystem& system, const std::vector<FaceFrame>& frames,
-                                        const BoundaryConstraints& constraints) {
-  std::vector<Complex> power = constraints.value;
-  if (system.free_count == 0) return power;
-  const fabcore::ComplexSparseMatrix matrix = lower_hermitian_matrix(system.free_count, system.diagonal, system.blocks);
-  const std::vector<int> ordering = elimination_order(system, frames);
-  // CHOLMOD keeps this ordering only when its factor is sparser than AMD's.
-  fabcore::SparseCholesky solver;
-  try {
-    solver.analyse(matrix, ordering);
-    solver.factorise(matrix);
-  } catch (const fabcore::NumericalError& error) {
-    throw fabcore::NumericalError(std::string("cross-field: the smoothness system is not positive definite (") +
-                                  error.what() + ")");
+// constraint on the fixed ones. A second system of the same pattern (other alignment
+// weights) is factorised on the first one's analysis.
+class PowerSolver {
+public:
+  std::vector<Complex> solve(const PowerSystem& system, const std::vector<FaceFrame>& frames,
+                             const BoundaryConstraints& constraints) {
+    std::vector<Complex> power = constraints.value;
+    if (system.free_count == 0) return power;
+    const fabcore::ComplexSparseMatrix matrix = lower_hermitian_matrix(system.free_count, system.diagonal, system.blocks);
+    try {
+      if (!solver_.analysed()) {
+        // CHOLMOD keeps this ordering only when its factor is sparser than AMD's.
+        solver_.analyse(matrix, elimination_order(system, frames));
+      }
+      solver_.factorise(matrix);
+    } catch (const fabcore::NumericalError& error) {
+      throw fabcore::NumericalError(std::string("cross-field: the smoothness system is not positive definite (") +
+                                    error.what() + ")");
+    }
+    const Eigen::VectorXcd solution = solver_.solve(system.rhs);
+    if (!solution.allFinite()) throw fabcore::NumericalError("cross-field: the solve returned non-finite values");
+    for (Index f = 0; f < power.size(); ++f)
+      if (!constraints.fixed[f]) power[f] = solution(system.unknown[f]);
+    return power;
   }
-  const Eigen::VectorXcd solution = solver.solve(system.rhs);
-  if (!solution.allFinite()) throw fabcore::NumericalError("cross-field: the solve returned non-finite values");
-  for (Index f = 0; f < power.size(); ++f)
-    if (!constraints.fixed[f]) power[f] = solution(system.unknown[f]);
-  return power;
-}
+
+private:
+  fabcore::SparseCholesky solver_;
+};
 
 // Vertex crosses: corner-angle weighted mean of the fourth powers of the incident faces,
 // in the tangent plane of the vertex normal.
@@ -326,6 +334,59 @@ CrossField extract_cross_field(const TriangleSurface& surface, const std::vector
   return field;
 }
 
+// Singularities of opposite sign closer than `reach`, matched greedily from the closest:
+// a field that follows noisy curvature directions makes such pairs a few faces apart.
+std::vector<std::pair<Index, Index>> close_pairs(const TriangleSurface& surface,
+                                                 const std::vector<Singularity>& singularities, double reach) {
+  struct Candidate {
+    double distance;
+    std::size_t a, b;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t i = 0; i < singularities.size(); ++i)
+    for (std::size_t j = i + 1; j < singularities.size(); ++j) {
+      if (singularities[i].index * singularities[j].index >= 0) continue;
+      const double d = (surface.positions[singularities[i].vertex] - surface.positions[singularities[j].vertex]).norm();
+      if (d < reach) candidates.push_back({d, i, j});
+    }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    return x.distance < y.distance || (x.distance == y.distance && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+  });
+  std::vector<std::uint8_t> used(singularities.size(), 0);
+  std::vector<std::pair<Index, Index>> pairs;
+  for (const Candidate& c : candidates) {
+    if (used[c.a] || used[c.b]) continue;
+    used[c.a] = used[c.b] = 1;
+    pairs.emplace_back(singularities[c.a].vertex, singularities[c.b].vertex);
+  }
+  return pairs;
+}
+
+// Drops the curvature alignment of the faces within `reach` of vertex v (connected to its
+// fan), so that smoothness decides the field there.
+void release_alignment(const TriangleSurface& surface, const std::vector<FaceFrame>& frames, Index v, double reach,
+                       std::vector<double>& multiplier) {
+  const Eigen::Vector3d& centre = surface.positions[v];
+  std::vector<Index> queue;
+  for (Index k = surface.ring_offsets[v]; k < surface.ring_offsets[v + 1]; ++k)
+    if (surface.ring_faces[k] != invalid_index) {
+      queue.push_back(surface.ring_faces[k]);
+    }
+  std::vector<Index> seen(queue);
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const Index f = queue[k];
+    multiplier[f] = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const Index e = surface.face_edges[f][i];
+      const Index g = surface.edge_faces[e][0] == f ? surface.edge_faces[e][1] : surface.edge_faces[e][0];
+      if (g == invalid_index || (frames[g].centroid - centre).norm() > reach) continue;
+      if (std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
+      seen.push_back(g);
+      queue.push_back(g);
+    }
+  }
+}
+
 }  // namespace
 
 int CrossField::index_sum() const {
@@ -357,9 +418,28 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
                               " faces but the surface has " + std::to_string(surface.num_faces()));
   const std::vector<FaceFrame> frames = face_frames(surface);
   const BoundaryConstraints constraints = boundary_constraints(surface, frames, options);
-  const PowerSystem system = assemble_power_system(surface, curvature, frames, constraints, options);
-  const std::vector<Complex> power = solve_power_system(system, frames, constraints);
-  return extract_cross_field(surface, frames, constraints, power);
+  std::vector<double> multiplier(surface.num_faces(), 1.0);
+  PowerSolver solver;
+  CrossField field = extract_cross_field(
+      surface, frames, constraints,
+      solver.solve(assemble_power_system(surface, curvature, frames, constraints, options, multiplier), frames, constraints));
+  const std::size_t initial = field.singularities.size();
+  std::size_t cancelled = 0;
+  const double reach = options.cancel_distance * curvature.radius;
+  for (int round = 0; round < options.cancel_rounds && reach > 0.0; ++round) {
+    const std::vector<std::pair<Index, Index>> pairs = close_pairs(surface, field.singularities, reach);
+    if (pairs.empty()) break;
+    for (const auto& [a, b] : pairs)
+      for (Index v : {a, b}) release_alignment(surface, frames, v, reach, multiplier);
+    field = extract_cross_field(
+        surface, frames, constraints,
+        solver.solve(assemble_power_system(surface, curvature, frames, constraints, options, multiplier), frames,
+                     constraints));
+    cancelled += pairs.size();
+  }
+  field.initial_singularities = initial;
+  field.released_pairs = cancelled;
+  return field;
 }
 
 }  // namespace devfab

@@ -193,7 +193,7 @@ std::vector<TracedPath> trace_into_failing(const TriangleSurface& surface, const
   std::vector<TracedPath> kept;
   for (auto& path : traced)
     if (!path.nodes.empty()) kept.push_back(std::move(path));
-  return kept;
+  return filter_candidates(graph, std::move(kept));
 }
 
 Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, const FieldGraph& graph,

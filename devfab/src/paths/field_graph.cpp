@@ -63,6 +63,7 @@ struct Arcs {
   std::vector<Index> offsets;
   std::vector<Index> targets;
   std::vector<double> costs;
+  std::vector<float> angles, lengths;
 };
 
 // A node's arcs: the steps that lie within the maximum angle of its direction, each to the
@@ -70,6 +71,9 @@ struct Arcs {
 Arcs field_arcs(const TriangleSurface& surface, const CrossField& field, const std::vector<Eigen::Vector3d>& direction,
                 const Steps& steps, const GraphOptions& options) {
   const std::size_t vertex_count = surface.num_vertices();
+  // A singular vertex has no field direction to follow: no arc enters it.
+  std::vector<std::uint8_t> singular(vertex_count, 0);
+  for (const Singularity& s : field.singularities) singular[s.vertex] = 1;
   const double maximum_angle = options.maximum_angle_degrees * fabcore::pi / 180.0;
   const double cos_maximum = std::cos(maximum_angle);
   Arcs arcs;
@@ -81,6 +85,7 @@ Arcs field_arcs(const TriangleSurface& surface, const CrossField& field, const s
       const Eigen::Vector3d& heading = direction[node];
       for (Index k = steps.offsets[v]; k < steps.offsets[v + 1]; ++k) {
         const Index w = steps.targets[k];
+        if (singular[w]) continue;
         const Eigen::Vector3d edge = surface.positions[w] - surface.positions[v];
         Eigen::Vector3d tangent = edge - edge.dot(n) * n;
         const double tangent_length = tangent.norm();
@@ -95,6 +100,8 @@ Arcs field_arcs(const TriangleSurface& surface, const CrossField& field, const s
         const double ratio = angle / maximum_angle;
         arcs.targets.push_back(4 * w + static_cast<Index>(best));
         arcs.costs.push_back(edge.norm() * (1.0 + options.deviation_penalty * ratio * ratio));
+        arcs.angles.push_back(static_cast<float>(angle));
+        arcs.lengths.push_back(static_cast<float>(edge.norm()));
       }
       arcs.offsets[node + 1] = static_cast<Index>(arcs.targets.size());
     }
@@ -151,6 +158,8 @@ FieldGraph::FieldGraph(const TriangleSurface& surface, const CrossField& field, 
   arc_offsets_ = std::move(arcs.offsets);
   arc_targets_ = std::move(arcs.targets);
   arc_costs_ = std::move(arcs.costs);
+  arc_angles_ = std::move(arcs.angles);
+  arc_lengths_ = std::move(arcs.lengths);
   boundary_distance_ = boundary_distances(surface);
   role_ = boundary_roles(surface, field, direction_);
   compute_landmarks(std::min<std::size_t>(options.landmarks, 16));

@@ -130,6 +130,22 @@ TracedPath run_search(const FieldGraph& graph, Index source, TraceWorkspace& wor
   }
   path.nodes.push_back(source);
   std::reverse(path.nodes.begin(), path.nodes.end());
+  // The deviation from the field along the way, from the arcs taken (the cheapest arc
+  // between two nodes is the one the search relaxed).
+  const float* angles = graph.arc_angles().data();
+  const float* lengths = graph.arc_lengths().data();
+  double weighted = 0.0;
+  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+    const Index from = path.nodes[i], to = path.nodes[i + 1];
+    Index taken = invalid_index;
+    for (Index a = offsets[from]; a < offsets[from + 1]; ++a)
+      if (targets[a] == to && (taken == invalid_index || costs[a] < costs[taken])) taken = a;
+    if (taken == invalid_index) continue;
+    weighted += static_cast<double>(angles[taken]) * lengths[taken];
+    path.length += lengths[taken];
+    path.max_deviation = std::max(path.max_deviation, static_cast<double>(angles[taken]));
+  }
+  path.mean_deviation = path.length > 0.0 ? weighted / path.length : 0.0;
   return path;
 }
 

@@ -197,7 +197,11 @@ TEST_F(DevfabCommand, FieldWritesTheFourOutputsAndRepeatsThemByteForByte) {
   EXPECT_NE(report[2].find("index sum 4 quarters"), std::string::npos) << report[2];
   EXPECT_EQ(report[3], "wrote " + out + "/{cross_field.csv,singularities.csv,paths.obj,field.svg}");
   std::size_t kept = 0;
-  ASSERT_EQ(std::sscanf(report[2].c_str(), "%*u singularities, index sum %*d quarters; %zu paths kept of 40", &kept), 1)
+  ASSERT_EQ(std::sscanf(report[2].c_str(),
+                        "%*u singularities (%*u before %*u close pairs were released), index sum %*d quarters; "
+                        "%zu paths kept of 40",
+                        &kept),
+            1)
       << report[2];
 
   // cross_field.csv: one unit direction in the plane of the disk per face; a flat surface

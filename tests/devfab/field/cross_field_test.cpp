@@ -132,4 +132,27 @@ TEST(DevfabCrossField, EachComponentGetsItsOwnField) {
   EXPECT_GE(static_cast<double>(aligned) / cylinder_faces, 0.95);
 }
 
+// A sphere with noise a tenth of an edge deep on its vertices: the curvature directions
+// follow the noise, and a field aligned to them has singularity pairs of opposite sign a few
+// faces apart. Releasing the alignment around the close pairs leaves fewer singularities
+// (at most half) and keeps the index sum of a genus-0 surface, 8 quarters.
+TEST(DevfabCrossField, NoiseSingularityPairsAreReleased) {
+  fabcore::MeshData mesh = devfab::make_ellipsoid(1.0, 1.0, 1.0, 4);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const double noise = 0.006 * std::sin(12.9898 * static_cast<double>(v) + 78.233 * std::cos(static_cast<double>(v)));
+    mesh.positions[v] *= 1.0 + noise;
+  }
+  devfab::FieldOptions keep_all;
+  keep_all.cancel_distance = 0.0;
+  const auto noisy = devfab_test::run_pipeline(mesh, keep_all);
+  const auto released = devfab_test::run_pipeline(mesh);
+  std::printf("noisy sphere: %zu singularities kept all, %zu after releasing %zu pairs\n", noisy.field.singularities.size(),
+              released.field.singularities.size(), released.field.released_pairs);
+  EXPECT_EQ(noisy.field.index_sum(), 8);
+  EXPECT_EQ(released.field.index_sum(), 8);
+  EXPECT_EQ(released.field.initial_singularities, noisy.field.singularities.size());
+  EXPECT_GE(noisy.field.singularities.size(), 30u);  // the noise does make pairs
+  EXPECT_LE(2 * released.field.singularities.size(), noisy.field.singularities.size());
+}
+
 }  // namespace
