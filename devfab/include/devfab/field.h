@@ -67,7 +67,9 @@ struct FieldOptions {
   // Singularities of opposite index closer than cancel_distance curvature radii are the
   // field following noise (a scan's curvature directions): the alignment is dropped within
   // that distance of them and the field solved again (on the same analysis), up to
-  // cancel_rounds times. 0 keeps every singularity.
+  // cancel_rounds times; pairs still that close (the surface's own noise: curvature spikes
+  // of opposite sign) are then merged into one singularity of their summed index, none
+  // where they cancel. 0 keeps every singularity.
   double cancel_distance = 2.0;
   int cancel_rounds = 4;
 };
@@ -85,7 +87,8 @@ struct CrossField {
   std::vector<Eigen::Vector3d> vertex_normal;
   std::vector<Singularity> singularities;
   std::size_t initial_singularities = 0;  // before close pairs were released
-  std::size_t released_pairs = 0;         // close pairs whose alignment was dropped
+  std::size_t released_pairs = 0;         // close pairs whose alignment was dropped (all rounds)
+  std::size_t merged_pairs = 0;           // close pairs merged after that
   int index_sum() const;
 };
 

@@ -142,8 +142,9 @@ int run_field(const FieldArguments& arguments, std::ostream& out) {
     if (curvature.unfitted_vertices > 0)
       out << " (" << curvature.unfitted_vertices << " vertices in tiny components left flat)";
     out << "\n";
-    out << field.singularities.size() << " singularities (" << field.initial_singularities << " before "
-        << field.released_pairs << " close pairs were released), index sum " << field.index_sum() << " quarters; "
+    out << field.singularities.size() << " singularities (" << field.initial_singularities << " before; "
+        << field.released_pairs << " close pairs released, " << field.merged_pairs << " merged), index sum "
+        << field.index_sum() << " quarters; "
         << kept.size() << " paths kept of " << arguments.paths << " requested\n";
     out << "wrote " << arguments.out << "/{cross_field.csv,singularities.csv,paths.obj,field.svg}\n";
   }
@@ -342,7 +343,8 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   if (!arguments.quiet) {
     out << arguments.mesh << ": " << report.summary() << "\n";
     out << "prepared " << surface.num_vertices() << " vertices, " << surface.num_faces() << " faces; "
-        << field.singularities.size() << " singularities (" << field.initial_singularities << " before releasing close pairs); "
+        << field.singularities.size() << " singularities (" << field.initial_singularities << " before; "
+        << field.released_pairs << " close pairs released, " << field.merged_pairs << " merged); "
         << candidates.size() << " candidate paths\n";
     out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths ("
         << layout.insertions << " inserted, " << layout.removed.size() << " removed";

@@ -334,9 +334,10 @@ CrossField extract_cross_field(const TriangleSurface& surface, const std::vector
   return field;
 }
 
-// Singularities of opposite sign closer than `reach`, matched greedily from the closest:
-// a field that follows noisy curvature directions makes such pairs a few faces apart.
-std::vector<std::pair<Index, Index>> close_pairs(const TriangleSurface& surface,
+// Singularities of opposite sign closer than `reach`, matched greedily from the closest
+// (positions in the list): a field that follows noisy curvature directions makes such
+// pairs a few faces apart.
+std::vector<std::pair<std::size_t, std::size_t>> close_pairs(const TriangleSurface& surface,
                                                  const std::vector<Singularity>& singularities, double reach) {
   struct Candidate {
     double distance;
@@ -353,13 +354,40 @@ std::vector<std::pair<Index, Index>> close_pairs(const TriangleSurface& surface,
     return x.distance < y.distance || (x.distance == y.distance && (x.a < y.a || (x.a == y.a && x.b < y.b)));
   });
   std::vector<std::uint8_t> used(singularities.size(), 0);
-  std::vector<std::pair<Index, Index>> pairs;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
   for (const Candidate& c : candidates) {
     if (used[c.a] || used[c.b]) continue;
     used[c.a] = used[c.b] = 1;
-    pairs.emplace_back(singularities[c.a].vertex, singularities[c.b].vertex);
+    pairs.emplace_back(c.a, c.b);
   }
   return pairs;
+}
+
+// Merges each close pair into one singularity of their summed index at the one with the
+// larger index magnitude (none when they cancel), until no close pair is left. The index
+// sum is kept; the result is in vertex order. Returns the number of pairs merged.
+std::size_t merge_close_pairs(const TriangleSurface& surface, std::vector<Singularity>& singularities, double reach) {
+  std::size_t merged = 0;
+  for (;;) {
+    const std::vector<std::pair<std::size_t, std::size_t>> pairs = close_pairs(surface, singularities, reach);
+    if (pairs.empty()) break;
+    std::vector<std::uint8_t> gone(singularities.size(), 0);
+    std::vector<Singularity> kept;
+    for (const auto& [a, b] : pairs) {
+      gone[a] = gone[b] = 1;
+      const Singularity& x = singularities[a];
+      const Singularity& y = singularities[b];
+      const int sum = x.index + y.index;
+      const bool keep_x = std::abs(x.index) > std::abs(y.index) || (std::abs(x.index) == std::abs(y.index) && x.vertex < y.vertex);
+      if (sum != 0) kept.push_back({keep_x ? x.vertex : y.vertex, sum});
+    }
+    for (std::size_t i = 0; i < singularities.size(); ++i)
+      if (!gone[i]) kept.push_back(singularities[i]);
+    std::sort(kept.begin(), kept.end(), [](const Singularity& x, const Singularity& y) { return x.vertex < y.vertex; });
+    singularities = std::move(kept);
+    merged += pairs.size();
+  }
+  return merged;
 }
 
 // Drops the curvature alignment of the faces within `reach` of vertex v (connected to its
@@ -427,10 +455,10 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
   std::size_t cancelled = 0;
   const double reach = options.cancel_distance * curvature.radius;
   for (int round = 0; round < options.cancel_rounds && reach > 0.0; ++round) {
-    const std::vector<std::pair<Index, Index>> pairs = close_pairs(surface, field.singularities, reach);
+    const std::vector<std::pair<std::size_t, std::size_t>> pairs = close_pairs(surface, field.singularities, reach);
     if (pairs.empty()) break;
     for (const auto& [a, b] : pairs)
-      for (Index v : {a, b}) release_alignment(surface, frames, v, reach, multiplier);
+      for (std::size_t i : {a, b}) release_alignment(surface, frames, field.singularities[i].vertex, reach, multiplier);
     field = extract_cross_field(
         surface, frames, constraints,
         solver.solve(assemble_power_system(surface, curvature, frames, constraints, options, multiplier), frames,
@@ -439,6 +467,9 @@ CrossField compute_cross_field(const TriangleSurface& surface, const Curvature& 
   }
   field.initial_singularities = initial;
   field.released_pairs = cancelled;
+  // Pairs the smoother field still has come from the surface's own noise (curvature spikes
+  // of opposite sign a few faces apart); they are merged.
+  if (reach > 0.0) field.merged_pairs = merge_close_pairs(surface, field.singularities, reach);
   return field;
 }
 

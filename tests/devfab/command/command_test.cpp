@@ -198,7 +198,7 @@ TEST_F(DevfabCommand, FieldWritesTheFourOutputsAndRepeatsThemByteForByte) {
   EXPECT_EQ(report[3], "wrote " + out + "/{cross_field.csv,singularities.csv,paths.obj,field.svg}");
   std::size_t kept = 0;
   ASSERT_EQ(std::sscanf(report[2].c_str(),
-                        "%*u singularities (%*u before %*u close pairs were released), index sum %*d quarters; "
+                        "%*u singularities (%*u before; %*u close pairs released, %*u merged), index sum %*d quarters; "
                         "%zu paths kept of 40",
                         &kept),
             1)

@@ -155,4 +155,33 @@ TEST(DevfabCrossField, NoiseSingularityPairsAreReleased) {
   EXPECT_LE(2 * released.field.singularities.size(), noisy.field.singularities.size());
 }
 
+// Without any re-solve, the close pairs are merged: no two singularities of opposite sign
+// are left closer than two curvature radii, and the merges keep the index sum.
+TEST(DevfabCrossField, CloseSingularityPairsLeftAreMerged) {
+  fabcore::MeshData mesh = devfab::make_ellipsoid(1.0, 1.0, 1.0, 4);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const double noise = 0.01 * std::sin(12.9898 * static_cast<double>(v) + 78.233 * std::cos(static_cast<double>(v)));
+    mesh.positions[v] *= 1.0 + noise;
+  }
+  devfab::FieldOptions keep_all;
+  keep_all.cancel_distance = 0.0;
+  devfab::FieldOptions merge_only;
+  merge_only.cancel_rounds = 0;
+  const auto noisy = devfab_test::run_pipeline(mesh, keep_all);
+  const auto merged = devfab_test::run_pipeline(mesh, merge_only);
+  EXPECT_EQ(merged.field.released_pairs, 0u);
+  EXPECT_GT(merged.field.merged_pairs, 0u);
+  EXPECT_EQ(merged.field.initial_singularities, noisy.field.singularities.size());
+  EXPECT_EQ(merged.field.index_sum(), 8);
+  const double reach = merge_only.cancel_distance * merged.curvature.radius;
+  const auto& s = merged.field.singularities;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_NE(s[i].index, 0);
+    for (std::size_t j = i + 1; j < s.size(); ++j) {
+      if (s[i].index * s[j].index >= 0) continue;
+      EXPECT_GE((merged.surface.positions[s[i].vertex] - merged.surface.positions[s[j].vertex]).norm(), reach);
+    }
+  }
+}
+
 }  // namespace
