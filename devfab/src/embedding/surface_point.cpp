@@ -10,7 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
 #include <string>
+#include <utility>
 
 namespace devfab {
 
@@ -249,7 +253,7 @@ public:
       out.push_back(b);
       return;
     }
-    if (depth == 0) fail();
+    if (depth == 0) return detour(a, b, out);
     Site crossing;
     if (crossing_between(a, b, crossing)) {
       out.push_back(crossing);
@@ -260,7 +264,7 @@ public:
     if (same_site(middle, a) || same_site(middle, b)) {
       // The way passes a vertex both sites' faces hold.
       Site corner;
-      if (!shared_corner(a, b, corner)) fail();
+      if (!shared_corner(a, b, corner)) return detour(a, b, out);
       out.push_back(corner);
       out.push_back(b);
       return;
@@ -270,6 +274,61 @@ public:
   }
 
 private:
+  // Where the straight way cannot be followed (the halving keeps landing on another sheet
+  // of a thin part, or on a fold), the way goes along the mesh edges: the shortest chain of
+  // vertices from a corner of a's faces to a corner of b's faces.
+  void detour(const Site& a, const Site& b, std::vector<Site>& out) {
+    site_faces(surface_, a, faces_a_);
+    site_faces(surface_, b, faces_b_);
+    const Eigen::Vector3d pa = site_position(surface_, a);
+    std::vector<std::uint8_t> target(surface_.num_vertices(), 0);
+    for (Index g : faces_b_)
+      for (Index w : surface_.triangles[g]) target[w] = 1;
+    std::vector<double> distance(surface_.num_vertices(), std::numeric_limits<double>::infinity());
+    std::vector<Index> previous(surface_.num_vertices(), invalid_index);
+    using Entry = std::pair<double, Index>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    for (Index f : faces_a_)
+      for (Index v : surface_.triangles[f]) {
+        const double d = (surface_.positions[v] - pa).norm();
+        if (d < distance[v]) {
+          distance[v] = d;
+          queue.emplace(d, v);
+        }
+      }
+    Index reached = invalid_index;
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > distance[v]) continue;
+      if (target[v]) {
+        reached = v;
+        break;
+      }
+      for (Index k = surface_.ring_offsets[v]; k < surface_.ring_offsets[v + 1]; ++k) {
+        const Index w = surface_.ring_vertices[k];
+        const double dw = d + (surface_.positions[w] - surface_.positions[v]).norm();
+        if (dw < distance[w]) {
+          distance[w] = dw;
+          previous[w] = v;
+          queue.emplace(dw, w);
+        }
+      }
+    }
+    if (reached == invalid_index) fail();
+    std::vector<Site> chain;
+    for (Index v = reached; v != invalid_index; v = previous[v]) {
+      Site corner;
+      corner.kind = SiteKind::vertex;
+      corner.element = v;
+      chain.push_back(corner);
+    }
+    std::reverse(chain.begin(), chain.end());
+    for (const Site& corner : chain)
+      if (!same_site(corner, a) && !same_site(corner, b)) out.push_back(corner);
+    out.push_back(b);
+  }
+
   [[noreturn]] void fail() const {
     throw fabcore::NumericalError("embedding: curve " + std::to_string(curve_) +
                                   " has consecutive points that cannot be joined on the surface");
