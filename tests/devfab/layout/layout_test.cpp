@@ -34,7 +34,9 @@ std::unique_ptr<Run> run_layout(const fabcore::MeshData& mesh, const devfab::Lay
   run->curvature = devfab::compute_curvature(run->surface);
   run->field = devfab::compute_cross_field(run->surface, run->curvature);
   run->graph = std::make_unique<devfab::FieldGraph>(run->surface, run->field);
-  run->candidates = devfab::trace_candidates(*run->graph, paths, 4.0 * run->surface.bounding_box_diagonal());
+  // As devfab layout does: the traced candidates, filtered.
+  run->candidates = devfab::filter_candidates(
+      *run->graph, devfab::trace_candidates(*run->graph, paths, 4.0 * run->surface.bounding_box_diagonal()));
   run->layout = devfab::build_layout(run->surface, run->curvature, *run->graph, run->candidates, options);
   return run;
 }
@@ -157,7 +159,8 @@ TEST(DevfabLayout, SymmetricInputGivesASymmetricLayout) {
   const devfab::Curvature curvature = devfab::compute_curvature(half);
   const devfab::CrossField field = devfab::compute_cross_field(half, curvature);
   const devfab::FieldGraph graph(half, field);
-  const auto candidates = devfab::trace_candidates(graph, 120, 4.0 * half.bounding_box_diagonal());
+  const auto candidates =
+      devfab::filter_candidates(graph, devfab::trace_candidates(graph, 120, 4.0 * half.bounding_box_diagonal()));
   devfab::LayoutOptions half_options = options;
   half_options.diagonal = full.bounding_box_diagonal();
   const devfab::Layout layout = devfab::build_layout(half, curvature, graph, candidates, half_options);
