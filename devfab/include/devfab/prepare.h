@@ -79,8 +79,9 @@ struct PrepareOptions {
   // has isolated sharp edges everywhere, which are no features).
   double sharp_angle_degrees = 60.0;
   std::size_t minimum_feature_edges = 4;
-  // When more than this fraction of the edges is sharp, the surface is noisy (a scan) or too
-  // coarse for its shape, and its sharp edges are not taken for features.
+  // When more than this fraction of the edges of a mesh that is not coarse (at least
+  // minimum_faces faces) is sharp, the surface is noisy (a scan), and its sharp edges are
+  // not taken for features. A coarse mesh (a polyhedron) keeps them.
   double noisy_sharp_fraction = 0.05;
   // Surfaces with fewer faces are remeshed too: too coarse for curvature at any scale.
   std::size_t minimum_faces = 500;

@@ -324,7 +324,9 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     keep_feature_lines(mesh, sharp, options.minimum_feature_edges);
     std::size_t sharp_count = 0;
     for (EdgeHandle e : mesh.edges()) sharp_count += sharp[e] && !mesh.is_border(e) ? 1 : 0;
-    if (static_cast<double>(sharp_count) > options.noisy_sharp_fraction * static_cast<double>(mesh.number_of_edges())) {
+    // A coarse mesh (a polyhedron, a CAD export) has most of its edges sharp by design.
+    if (!coarse &&
+        static_cast<double>(sharp_count) > options.noisy_sharp_fraction * static_cast<double>(mesh.number_of_edges())) {
       report.repairs.push_back(std::to_string(sharp_count) + " sharp edges (" +
                                std::to_string(static_cast<int>(std::lround(100.0 * sharp_count / mesh.number_of_edges()))) +
                                " % of all) taken for noise, not features: not kept");

@@ -66,4 +66,37 @@ TEST(DevfabPrepareBound, SharpEdgesSurviveTheRemeshing) {
   EXPECT_LE(report.distance, 1e-2 * report.target_edge_length + 1e-12);
 }
 
+// A cube of six quadrilaterals is coarse (under minimum_faces) and all its twelve edges are
+// sharp: they are its features, not noise, and every remeshed face lies on one of its six
+// planes.
+TEST(DevfabPrepareBound, CoarsePolyhedronKeepsItsSharpEdges) {
+  fabcore::MeshData cube;
+  for (int i = 0; i < 8; ++i) cube.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  const devfab::Index quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  cube.face_offsets.push_back(0);
+  for (const auto& q : quads) {
+    cube.face_vertices.insert(cube.face_vertices.end(), q, q + 4);
+    cube.face_offsets.push_back(static_cast<devfab::Index>(cube.face_vertices.size()));
+  }
+  devfab::PrepareOptions options;
+  options.target_edge_fraction = 0.05;
+  devfab::PrepareReport report;
+  const devfab::TriangleSurface s = devfab::prepare_surface(cube, "cube", options, &report);
+  ASSERT_TRUE(report.remeshed);
+  for (const auto& repair : report.repairs) EXPECT_EQ(repair.find("noise"), std::string::npos) << repair;
+  EXPECT_EQ(report.sharp_edges, 12u);  // of the input, before the splits
+  std::size_t off_planes = 0;
+  for (devfab::Index f = 0; f < s.num_faces(); ++f) {
+    bool on_a_plane = false;
+    for (int axis = 0; axis < 3; ++axis)
+      for (double side : {0.0, 1.0}) {
+        bool all = true;
+        for (devfab::Index v : s.triangles[f]) all = all && std::abs(s.positions[v][axis] - side) < 1e-9;
+        on_a_plane = on_a_plane || all;
+      }
+    off_planes += on_a_plane ? 0 : 1;
+  }
+  EXPECT_EQ(off_planes, 0u);
+}
+
 }  // namespace
