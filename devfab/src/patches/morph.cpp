@@ -89,12 +89,19 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
     // E_approx.
     for (Index v = 0; v < count; ++v) add({{id(v), 1.0}}, x[v], weights.approx);
 
-    // E_straight, and which vertices lie on rulings.
+    // E_straight, and which vertices lie on rulings. A vertex on two rulings (where the
+    // lines of a fan converge, closer than the snapping tolerance, and at its apex) cannot
+    // lie on both lines: it is left out of the straightness of each, or the lines would be
+    // bent towards one another (a flat triangle's fan moved by 13 % of its diagonal).
     std::vector<std::uint8_t> on_ruling(count, 0);
+    for (const auto& chain : model->rulings)
+      for (Index v : chain) on_ruling[v] = on_ruling[v] < 2 ? on_ruling[v] + 1 : 2;
     for (std::size_t r = 0; r < model->rulings.size(); ++r) {
-      const auto& chain = model->rulings[r];
+      std::vector<Index> chain;
+      for (Index v : model->rulings[r])
+        if (on_ruling[v] == 1) chain.push_back(v);
+      if (chain.size() < 3) continue;
       const Eigen::Vector2d& d = model->line_direction[model->ruling_line[r]];
-      for (Index v : chain) on_ruling[v] = 1;
       const double length = std::abs(d.dot(model->uv[chain.back()] - model->uv[chain.front()]));
       // Spacings below a quarter of the mean count as that much: two vertices snapped close
       // together would otherwise scale their triplet beyond what the solver can resolve.

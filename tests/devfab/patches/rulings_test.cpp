@@ -156,6 +156,44 @@ TEST(DevfabMorph, DevelopableCylinderBarelyMoves) {
   EXPECT_EQ(result.unknowns, m.models[0].positions.size());
 }
 
+// A flat right triangle is one patch of three sides, ruled by a fan from a corner to the
+// opposite side: already flat, it needs no motion. Its fan's lines converge at the apex,
+// closer there than the snapping of their crossings, so vertices near it lie on several
+// rulings; they must not bend the lines towards one another. The motion left is that of the
+// crossings snapped to vertices, under a tenth of the mean edge.
+TEST(DevfabMorph, FlatTriangleFanBarelyMoves) {
+  constexpr int n = 60;
+  fabcore::MeshData mesh;
+  auto at = [](int i, int j) { return static_cast<Index>(j * (n + 1) - j * (j - 1) / 2 + i); };  // i + j <= n
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i + j <= n; ++i) {
+      // Inner vertices moved in the plane by up to a quarter step (as a remeshing leaves
+      // them), so that the lines do not run along the grid.
+      const bool inner = i > 0 && j > 0 && i + j < n;
+      const double k = static_cast<double>(mesh.positions.size());
+      const double du = inner ? 0.25 * std::sin(12.9898 * k) : 0.0, dv = inner ? 0.25 * std::sin(78.233 * k) : 0.0;
+      mesh.positions.emplace_back((i + du) / n, (j + dv) / n, 0.0);
+    }
+  mesh.face_offsets.push_back(0);
+  auto triangle = [&](Index a, Index b, Index c) {
+    mesh.face_vertices.insert(mesh.face_vertices.end(), {a, b, c});
+    mesh.face_offsets.push_back(static_cast<Index>(mesh.face_vertices.size()));
+  };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i + j < n; ++i) {
+      triangle(at(i, j), at(i + 1, j), at(i, j + 1));
+      if (i + j + 1 < n) triangle(at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  const devfab::TriangleSurface s = prepared(mesh);
+  const Modelled m = model_all(s, {}, 3.0 * s.mean_edge_length());
+  ASSERT_EQ(m.layout.patches.size(), 1u);
+  EXPECT_EQ(m.layout.patches[0].arcs, 3u);
+  ASSERT_TRUE(m.models[0].simple);
+  EXPECT_EQ(m.models[0].family.rfind("fan", 0), 0u) << m.models[0].family;
+  const devfab::MorphResult result = morph(m, s);
+  EXPECT_LT(result.max_displacement, 0.1 * s.mean_edge_length());
+}
+
 // The cap of the unit sphere above z = 0.3 (a disk bounded by one loop, no corners). A
 // straight segment between two points of a unit sphere at distance L is at L^2 / 8 (the
 // sagitta, for L small) from the sphere at its middle, and the best line through a ruling's
