@@ -47,6 +47,10 @@ struct LayoutOptions {
   PatchOptions patches;
   RulingOptions rulings;
   MorphWeights weights;
+  // Feature lines of the surface (chains of its vertices, feature_lines in prepare.h): paths
+  // of every layout from the start, never removed; candidates that run along them are not
+  // inserted. A crease cannot be ruled across, so a polyhedron starts as its faces.
+  std::vector<std::vector<Index>> features;
   // Told a line of progress after each evaluation, when set.
   std::function<void(const std::string&)> progress;
 };
@@ -106,6 +110,9 @@ private:
 };
 
 struct Layout {
+  // The feature lines' curves carry path ids feature_path_base + k.
+  static constexpr Index feature_path_base = 1000000;
+  std::size_t features = 0;     // feature lines, in every layout
   std::vector<Index> inserted;  // candidate indices of the paths kept, in insertion order
   std::vector<Index> removed;   // candidate indices removed, in the order of removal
   std::size_t removed_arcs = 0;  // with T-junctions

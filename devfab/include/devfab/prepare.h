@@ -135,6 +135,15 @@ TriangleSurface assemble_triangle_surface(std::vector<Eigen::Vector3d> positions
 // fabcore::InputError naming `source` when nothing or everything lies on the kept side.
 TriangleSurface clip_surface(const TriangleSurface& surface, int axis, double value, const std::string& source);
 
+// The surface's feature lines: interior edges whose faces meet at a dihedral angle above
+// options.sharp_angle_degrees, in lines of at least options.minimum_feature_edges edges
+// (joined at their vertices), as chains of vertices from junction to junction (vertices
+// where other than two feature edges meet, or the boundary); a closed chain repeats its
+// first vertex at the end. Chains are in the order of their first edge. (Whether the
+// creases of a prepared surface are features is the preparation's call: see
+// PrepareReport::sharp_edges.)
+std::vector<std::vector<Index>> feature_lines(const TriangleSurface& surface, const PrepareOptions& options = {});
+
 // Back to plain mesh data (for writing).
 fabcore::MeshData to_mesh_data(const TriangleSurface& surface);
 

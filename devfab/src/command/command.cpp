@@ -280,6 +280,18 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   }
   LayoutOptions options = arguments.layout;
   options.diagonal = data_diagonal;
+  {
+    const fabcore::StageTimer timer(stages.slot("features"));
+    // A remeshed surface has feature lines only where the preparation kept sharp edges (it
+    // takes those of a noisy scan for noise); one as it came has its creases unless more
+    // than the noisy share of its edges lies on them.
+    if (!report.remeshed || report.sharp_edges > 0) options.features = feature_lines(working, prepare);
+    std::size_t feature_edges = 0;
+    for (const auto& chain : options.features) feature_edges += chain.size() - 1;
+    if (!report.remeshed &&
+        static_cast<double>(feature_edges) > prepare.noisy_sharp_fraction * static_cast<double>(working.num_edges()))
+      options.features.clear();
+  }
   if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
   Layout layout = [&] {
     const fabcore::StageTimer timer(stages.slot("layout"));
@@ -346,7 +358,9 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
         << field.singularities.size() << " singularities (" << field.initial_singularities << " before; "
         << field.released_pairs << " close pairs released, " << field.merged_pairs << " merged); "
         << candidates.size() << " candidate paths\n";
-    out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths ("
+    out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths";
+    if (layout.features > 0) out << " and " << layout.features << " feature lines";
+    out << " ("
         << layout.insertions << " inserted, " << layout.removed.size() << " removed";
     if (options.tjunctions) out << ", " << layout.removed_arcs << " arcs removed";
     if (axis >= 0) out << "; mirrored at " << arguments.symmetry << " = " << format("%.6g", centre) << ", " << mirrored.merged

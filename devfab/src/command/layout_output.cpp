@@ -125,6 +125,7 @@ std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
   out += "  \"plane_arcs\": " + std::to_string(summary.plane_arcs) + ",\n";
   out += "  \"merged\": " + std::to_string(summary.merged) + ",\n";
   out += "  \"candidates\": " + std::to_string(summary.candidates) + ",\n";
+  out += "  \"features\": " + std::to_string(layout.features) + ",\n";
   out += "  \"evaluations\": " + std::to_string(layout.evaluations) + ",\n";
   out += "  \"insertions\": " + std::to_string(layout.insertions) + ",\n";
   out += "  \"inserted\": " + json_list(layout.inserted, index) + ",\n";

@@ -201,8 +201,33 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
   LayoutEvaluator evaluator(surface, curvature, options);
   std::vector<TracedPath> candidates = traced;
   std::vector<SurfaceCurve> all_curves = path_curves(surface, candidates);
+  // The feature lines, in every layout; a candidate along one of their edges is not taken.
+  std::vector<SurfaceCurve> features;
+  std::vector<std::pair<Index, Index>> feature_edges;
+  std::vector<Index> feature_vertices;
+  for (const auto& chain : options.features) {
+    if (chain.size() < 2) continue;
+    SurfaceCurve curve;
+    curve.closed = chain.size() > 2 && chain.front() == chain.back();
+    curve.path = Layout::feature_path_base + static_cast<Index>(features.size());
+    const std::size_t count = curve.closed ? chain.size() - 1 : chain.size();
+    for (std::size_t i = 0; i < count; ++i) curve.points.push_back(vertex_point(surface, chain[i]));
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+      feature_edges.emplace_back(std::min(chain[i], chain[i + 1]), std::max(chain[i], chain[i + 1]));
+    feature_vertices.insert(feature_vertices.end(), chain.begin(), chain.end());
+    features.push_back(std::move(curve));
+  }
+  std::sort(feature_edges.begin(), feature_edges.end());
+  auto along_feature = [&](const TracedPath& path) {
+    for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+      const Index a = path.vertex(i), b = path.vertex(i + 1);
+      if (std::binary_search(feature_edges.begin(), feature_edges.end(), std::make_pair(std::min(a, b), std::max(a, b))))
+        return true;
+    }
+    return false;
+  };
   auto curves_of = [&](const std::vector<Index>& ids) {
-    std::vector<SurfaceCurve> curves;
+    std::vector<SurfaceCurve> curves = features;
     for (Index id : ids) curves.push_back(all_curves[id]);
     return curves;
   };
@@ -215,8 +240,9 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
 
   Layout layout;
   double choice_seconds = 0.0;
-  LayoutEvaluation current = evaluator.evaluate({});
-  tell("no path: " + summary(current));
+  LayoutEvaluation current = evaluator.evaluate(features);
+  tell(std::string(features.empty() ? "no path: " : std::to_string(features.size()) + " feature lines: ") +
+       summary(current));
   std::vector<std::uint8_t> inserted_flag(candidates.size(), 0);
   while (!current.viable) {
     if (layout.insertions >= options.max_insertions)
@@ -248,6 +274,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
         }
       }
       std::vector<Index> sources = boundary_vertices;
+      sources.insert(sources.end(), feature_vertices.begin(), feature_vertices.end());
       for (Index id : layout.inserted)
         for (std::size_t i = 0; i < candidates[id].nodes.size(); ++i) sources.push_back(candidates[id].vertex(i));
       const std::vector<double> distance = distances_from(graph, sources);
@@ -274,6 +301,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
           if (loop_patch[reached[k]] == loop_patch[reached[k - 1]]) joins = 1;
         const double score = total / static_cast<double>(path.nodes.size());
         if (joins < best_joins || (joins == best_joins && !(score > best_score))) continue;
+        if (!feature_edges.empty() && along_feature(path)) continue;
         bool tangential = false;
         for (Index id : layout.inserted)
           if (cross_tangentially(path, candidates[id])) {
@@ -369,6 +397,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       }
     }
   }
+  layout.features = features.size();
   layout.candidates = candidates.size();
   layout.seconds = evaluator.seconds();
   layout.seconds.add("choice", choice_seconds);

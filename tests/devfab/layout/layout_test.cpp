@@ -88,6 +88,41 @@ TEST(DevfabLayout, PlaneStaysOnePatch) {
   EXPECT_EQ(run->layout.result.patches.patches[0].arcs, 4u);
 }
 
+// A cube's creases are its feature lines and in every layout: its six faces are flat
+// squares, so the first evaluation is viable, with no path inserted.
+TEST(DevfabLayout, CubeEndsAsItsSixFaces) {
+  fabcore::MeshData cube;
+  for (int i = 0; i < 8; ++i) cube.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  const devfab::Index quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  cube.face_offsets.push_back(0);
+  for (const auto& q : quads) {
+    cube.face_vertices.insert(cube.face_vertices.end(), q, q + 4);
+    cube.face_offsets.push_back(static_cast<devfab::Index>(cube.face_vertices.size()));
+  }
+  devfab::PrepareOptions prepare;
+  prepare.target_edge_fraction = 0.04;
+  const devfab::TriangleSurface surface = devfab::prepare_surface(cube, "cube", prepare);
+  const devfab::Curvature curvature = devfab::compute_curvature(surface);
+  const devfab::CrossField field = devfab::compute_cross_field(surface, curvature);
+  const devfab::FieldGraph graph(surface, field);
+  devfab::LayoutOptions options = with_emax(0.01);
+  options.features = devfab::feature_lines(surface, prepare);
+  ASSERT_EQ(options.features.size(), 12u);
+  const auto candidates =
+      devfab::filter_candidates(graph, devfab::trace_candidates(graph, 60, 4.0 * surface.bounding_box_diagonal()));
+  const devfab::Layout layout = devfab::build_layout(surface, curvature, graph, candidates, options);
+  ASSERT_TRUE(layout.result.viable);
+  EXPECT_EQ(layout.features, 12u);
+  EXPECT_TRUE(layout.inserted.empty());
+  EXPECT_EQ(layout.evaluations, 1u);
+  ASSERT_EQ(layout.result.reports.size(), 6u);
+  for (const auto& report : layout.result.reports) {
+    EXPECT_TRUE(report.disk);
+    EXPECT_EQ(report.arcs, 4u);
+    EXPECT_LE(report.max_displacement, options.emax);
+  }
+}
+
 TEST(DevfabLayout, ClosedSurfacesEndAsSmallDisks) {
   const devfab::LayoutOptions options = with_emax(0.02);
   const fabcore::MeshData meshes[] = {devfab::make_torus(3.0, 1.0, 64, 20), devfab::make_capsule(1.0, 2.0, 0.15)};

@@ -99,4 +99,38 @@ TEST(DevfabPrepareBound, CoarsePolyhedronKeepsItsSharpEdges) {
   EXPECT_EQ(off_planes, 0u);
 }
 
+// The cube's feature lines are its twelve edges, each a chain from one corner to another
+// along the edge; the fold's is its crease, from boundary to boundary.
+TEST(DevfabPrepareBound, FeatureLinesAreTheCreases) {
+  fabcore::MeshData cube;
+  for (int i = 0; i < 8; ++i) cube.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  const devfab::Index quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  cube.face_offsets.push_back(0);
+  for (const auto& q : quads) {
+    cube.face_vertices.insert(cube.face_vertices.end(), q, q + 4);
+    cube.face_offsets.push_back(static_cast<devfab::Index>(cube.face_vertices.size()));
+  }
+  devfab::PrepareOptions options;
+  options.target_edge_fraction = 0.05;
+  const devfab::TriangleSurface s = devfab::prepare_surface(cube, "cube", options);
+  const auto lines = devfab::feature_lines(s, options);
+  ASSERT_EQ(lines.size(), 12u);
+  for (const auto& chain : lines) {
+    ASSERT_GE(chain.size(), 2u);
+    const Eigen::Vector3d a = s.positions[chain.front()], b = s.positions[chain.back()];
+    // Corners: every coordinate 0 or 1; one apart.
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(std::min(std::abs(a[k]), std::abs(a[k] - 1.0)), 0.0, 1e-9);
+      EXPECT_NEAR(std::min(std::abs(b[k]), std::abs(b[k] - 1.0)), 0.0, 1e-9);
+    }
+    EXPECT_NEAR((b - a).norm(), 1.0, 1e-9);
+    for (devfab::Index v : chain) {
+      const Eigen::Vector3d p = s.positions[v];
+      EXPECT_NEAR(((p - a) - (p - a).dot(b - a) * (b - a)).norm(), 0.0, 1e-9);
+    }
+  }
+  // A smooth surface has none.
+  EXPECT_TRUE(devfab::feature_lines(devfab_test::run_pipeline(devfab::make_torus(3.0, 1.0, 64, 20)).surface).empty());
+}
+
 }  // namespace
