@@ -63,7 +63,13 @@ void as_rigid_as_possible(const std::vector<Eigen::Vector3d>& positions,
     }
   fabcore::SparseMatrix matrix(free_count, free_count);
   matrix.setFromTriplets(entries.begin(), entries.end());
+  // Patches are modelled in parallel, and CHOLMOD's supernodal factorisation and solves
+  // call the BLAS: the same run on a cube (six faces flattened together) once passed and
+  // once stopped with "not positive definite", a matrix that is a Laplacian with positive
+  // weights and one vertex pinned. One thread at a time factorises or solves; the local
+  // steps stay parallel.
   fabcore::SparseCholesky solver;
+#pragma omp critical(devfab_cholmod)
   solver.compute(matrix);
 
   std::vector<Eigen::Matrix2d> rotation(triangle_count);
@@ -90,7 +96,9 @@ void as_rigid_as_possible(const std::vector<Eigen::Vector3d>& positions,
         if (a == pinned && b != pinned) rhs.row(free_index(b)) += weight[t][i] * uv[pinned].transpose();
         if (b == pinned && a != pinned) rhs.row(free_index(a)) += weight[t][i] * uv[pinned].transpose();
       }
-    const Eigen::MatrixXd solution = solver.solve(rhs);
+    Eigen::MatrixXd solution;
+#pragma omp critical(devfab_cholmod)
+    solution = solver.solve(rhs);
     for (Index v = 0; v < vertex_count; ++v)
       if (v != pinned) uv[v] = solution.row(free_index(v)).transpose();
   }
