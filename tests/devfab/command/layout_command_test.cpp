@@ -95,6 +95,10 @@ TEST_F(DevfabLayoutCommand, WritesTheLayoutAndItsReport) {
   EXPECT_EQ(json_number(json, "prepare_distance"), 0.0);  // the generated cylinder is not remeshed
   EXPECT_GE(json_number(json, "evaluations"), 2.0);
   EXPECT_EQ(json_number(json, "threads"), 2.0);
+  EXPECT_EQ(json_number(json, "features"), 0.0);  // a cylinder has no crease
+  std::size_t entries = 0;
+  for (std::size_t at = json.find("{\"id\": "); at != std::string::npos; at = json.find("{\"id\": ", at + 1)) ++entries;
+  EXPECT_EQ(entries, 1u);  // one per_patch entry per patch
   EXPECT_GT(json_number(json, "seconds"), 0.0);
   for (const char* key : {"\"inserted\": [", "\"removed\": [", "\"stages\": {", "\"per_patch\": [", "\"ruling_family\": \"",
                           "\"disk\": true", "\"arcs\": 4"})
