@@ -69,6 +69,20 @@ struct PrepareOptions {
   double needle_angle_degrees = 2.0;
   // Target edge length of the isotropic remeshing, as a fraction of the bounding-box diagonal.
   double target_edge_fraction = 0.01;
+  // The error the later stages may make (emax, a fraction of the diagonal), 0 if none: the
+  // remeshing's target edge is then at most this long, since a remeshing of edge L moves
+  // the surface by about L^2 / (8 r) at curvature radius r, which stays below L / 8 where the
+  // mesh resolves the curvature at all.
+  double error_bound = 0.0;
+  // Edges whose faces meet at a dihedral angle above this are sharp, and kept by the
+  // remeshing where at least minimum_feature_edges of them join into a line (a noisy scan
+  // has isolated sharp edges everywhere, which are no features).
+  double sharp_angle_degrees = 60.0;
+  std::size_t minimum_feature_edges = 4;
+  // When more than this fraction of the edges of a mesh that is not coarse (at least
+  // minimum_faces faces) is sharp, the surface is noisy (a scan), and its sharp edges are
+  // not taken for features. A coarse mesh (a polyhedron) keeps them.
+  double noisy_sharp_fraction = 0.05;
   // Surfaces with fewer faces are remeshed too: too coarse for curvature at any scale.
   std::size_t minimum_faces = 500;
   // Iterations of splits, collapses and flips without tangential relaxation; one more with
@@ -88,6 +102,11 @@ struct PrepareReport {
   std::size_t poor_triangles = 0;  // before remeshing
   bool remeshed = false;
   double target_edge_length = 0.0;  // when remeshed
+  std::size_t sharp_edges = 0;      // detected and kept by the remeshing
+  double mean_edge_fraction = 0.0;  // of the input, as a fraction of its diagonal
+  // Largest distance between the prepared surface and the repaired input (both ways), 0
+  // when it was not remeshed.
+  double distance = 0.0;
   std::vector<std::string> repairs;  // one line per repair made
   std::string summary() const;
 };
@@ -100,6 +119,30 @@ struct PrepareReport {
 TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string& source,
                                 const PrepareOptions& options = {},
                                 PrepareReport* report = nullptr);
+
+// The surface of the given triangles (counter-clockwise from outside), with the edges and
+// fans laid out as everywhere else: edges in the order faces first reach them, each running
+// the way its first face traverses it. For meshes the toolkit builds itself (the refined
+// layouts), whose triangles may be thin but must be manifold: throws fabcore::InputError
+// naming the first edge with more than two faces or traversed twice the same way, the first
+// vertex in no face or whose faces do not form one fan, or a corner index out of range.
+TriangleSurface assemble_triangle_surface(std::vector<Eigen::Vector3d> positions,
+                                          std::vector<std::array<Index, 3>> triangles);
+
+// The part of the surface where coordinate `axis` (0 x, 1 y, 2 z) is at most `value`,
+// clipped by CGAL's PMP::clip at that plane; the vertices the clip makes on the plane get
+// exactly `value` for that coordinate (so the half mirrors onto itself there). Throws
+// fabcore::InputError naming `source` when nothing or everything lies on the kept side.
+TriangleSurface clip_surface(const TriangleSurface& surface, int axis, double value, const std::string& source);
+
+// The surface's feature lines: interior edges whose faces meet at a dihedral angle above
+// options.sharp_angle_degrees, in lines of at least options.minimum_feature_edges edges
+// (joined at their vertices), as chains of vertices from junction to junction (vertices
+// where other than two feature edges meet, or the boundary); a closed chain repeats its
+// first vertex at the end. Chains are in the order of their first edge. (Whether the
+// creases of a prepared surface are features is the preparation's call: see
+// PrepareReport::sharp_edges.)
+std::vector<std::vector<Index>> feature_lines(const TriangleSurface& surface, const PrepareOptions& options = {});
 
 // Back to plain mesh data (for writing).
 fabcore::MeshData to_mesh_data(const TriangleSurface& surface);

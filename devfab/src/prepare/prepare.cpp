@@ -8,8 +8,11 @@
 #include "fabcore/error.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
+#include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -21,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -257,10 +261,37 @@ std::size_t count_components(Mesh& mesh) {
   return count;
 }
 
-// Triangle quality decides whether to remesh: isotropically to the target edge length,
-// boundaries kept; needles that may not be remeshed are refused.
+// Sharp edges that form lines of at least `minimum` edges (joined at their vertices) are
+// features; shorter runs, which a noisy scan has everywhere, are not kept.
+void keep_feature_lines(const Mesh& mesh, Mesh::Property_map<EdgeHandle, bool>& sharp, std::size_t minimum) {
+  std::vector<EdgeHandle> edges;
+  for (EdgeHandle e : mesh.edges())
+    if (sharp[e]) edges.push_back(e);
+  // Union-find over the vertices of sharp edges.
+  std::map<std::size_t, std::size_t> parent;
+  std::function<std::size_t(std::size_t)> root = [&](std::size_t v) {
+    auto found = parent.find(v);
+    if (found == parent.end()) return parent[v] = v;
+    if (found->second == v) return v;
+    return found->second = root(found->second);
+  };
+  for (EdgeHandle e : edges) {
+    const std::size_t a = root(mesh.vertex(e, 0).idx()), b = root(mesh.vertex(e, 1).idx());
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::map<std::size_t, std::size_t> size;
+  for (EdgeHandle e : edges) ++size[root(mesh.vertex(e, 0).idx())];
+  for (EdgeHandle e : edges)
+    if (size[root(mesh.vertex(e, 0).idx())] < minimum) sharp[e] = false;
+}
+
+// Triangle quality decides whether to remesh:
+// isotropically to the target edge length, boundaries and sharp edges kept; needles that may
+// not be remeshed are refused. The distance between the remeshed surface and the mesh it
+// came from is measured (both ways).
 void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions& options, PrepareReport& report) {
   std::size_t needles = 0;
+  double edge_total = 0.0;
   for (FaceHandle f : mesh.faces()) {
     HalfedgeHandle h = mesh.halfedge(f);
     const double angle = smallest_angle(to_eigen(mesh.point(mesh.source(h))), to_eigen(mesh.point(mesh.target(h))),
@@ -268,25 +299,48 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     if (angle < options.poor_angle_degrees * fabcore::pi / 180.0) ++report.poor_triangles;
     if (angle < options.needle_angle_degrees * fabcore::pi / 180.0) ++needles;
   }
+  for (EdgeHandle e : mesh.edges()) edge_total += std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+  const double mean_edge = mesh.number_of_edges() > 0 ? edge_total / static_cast<double>(mesh.number_of_edges()) : 0.0;
+  const CGAL::Bbox_3 box = PMP::bbox(mesh);
+  const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                    CGAL::square(box.zmax() - box.zmin()));
+  double fraction = options.target_edge_fraction;
+  if (options.error_bound > 0.0) fraction = std::min(fraction, options.error_bound);
+  const double target = fraction * diagonal;
   const bool coarse = mesh.number_of_faces() < options.minimum_faces;
   if (coarse && options.allow_remesh)
     report.repairs.push_back("only " + std::to_string(mesh.number_of_faces()) + " faces: remeshed finer");
+  report.mean_edge_fraction = diagonal > 0.0 ? mean_edge / diagonal : 0.0;
   const bool poor = coarse || needles > 0 ||
                     static_cast<double>(report.poor_triangles) > options.poor_fraction * mesh.number_of_faces();
   if (options.force_remesh || (poor && options.allow_remesh)) {
-    const CGAL::Bbox_3 box = PMP::bbox(mesh);
-    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                      CGAL::square(box.zmax() - box.zmin()));
-    report.target_edge_length = options.target_edge_fraction * diagonal;
+    report.target_edge_length = target;
     if (!(report.target_edge_length > 0.0)) refuse(source, "the mesh has a zero-size bounding box");
-    // Boundaries are protected: split to the target first, then never moved or collapsed.
-    std::vector<HalfedgeHandle> border_halfedges;
-    PMP::border_halfedges(faces(mesh), mesh, std::back_inserter(border_halfedges));
-    std::vector<EdgeHandle> border;
-    for (HalfedgeHandle h : border_halfedges) border.push_back(mesh.edge(h));
-    PMP::split_long_edges(border, report.target_edge_length, mesh);
+    const Mesh original = mesh;
+    // Boundaries and sharp edges are protected: split to the target first, then never
+    // moved or collapsed.
+    auto sharp = mesh.add_property_map<EdgeHandle, bool>("e:devfab_sharp", false).first;
+    PMP::detect_sharp_edges(mesh, options.sharp_angle_degrees, sharp);
+    keep_feature_lines(mesh, sharp, options.minimum_feature_edges);
+    std::size_t sharp_count = 0;
+    for (EdgeHandle e : mesh.edges()) sharp_count += sharp[e] && !mesh.is_border(e) ? 1 : 0;
+    // A coarse mesh (a polyhedron, a CAD export) has most of its edges sharp by design.
+    if (!coarse &&
+        static_cast<double>(sharp_count) > options.noisy_sharp_fraction * static_cast<double>(mesh.number_of_edges())) {
+      report.repairs.push_back(std::to_string(sharp_count) + " sharp edges (" +
+                               std::to_string(static_cast<int>(std::lround(100.0 * sharp_count / mesh.number_of_edges()))) +
+                               " % of all) taken for noise, not features: not kept");
+      for (EdgeHandle e : mesh.edges()) sharp[e] = false;
+    }
+    std::vector<EdgeHandle> kept;
+    for (EdgeHandle e : mesh.edges())
+      if (mesh.is_border(e) || sharp[e]) kept.push_back(e);
+    for (EdgeHandle e : mesh.edges())
+      if (sharp[e] && !mesh.is_border(e)) ++report.sharp_edges;
+    PMP::split_long_edges(kept, report.target_edge_length, mesh, CGAL::parameters::edge_is_constrained_map(sharp));
     auto constrained = mesh.add_property_map<EdgeHandle, bool>("e:devfab_constrained", false).first;
-    for (EdgeHandle e : mesh.edges()) constrained[e] = mesh.is_border(e);
+    for (EdgeHandle e : mesh.edges()) constrained[e] = mesh.is_border(e) || sharp[e];
+    mesh.remove_property_map(sharp);
     // Splits, collapses and flips first, without relaxation: CGAL 5.5's tangential
     // relaxation can crash on the needles and caps of a raw mesh (seen on CGAL's
     // b9_mesh.off); once they are gone, one iteration with relaxation evens the triangles.
@@ -303,6 +357,8 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     mesh.remove_property_map(constrained);
     mesh.collect_garbage();
     report.remeshed = true;
+    report.distance = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+        mesh, original, 1e-2 * report.target_edge_length);
   } else if (needles > 0) {
     refuse(source, std::to_string(needles) + " needle triangle(s) with an angle under " +
                        std::to_string(options.needle_angle_degrees) +
@@ -317,7 +373,11 @@ std::string PrepareReport::summary() const {
   out << "input " << input_vertices << " vertices, " << input_faces << " faces; " << components
       << (components == 1 ? " component" : " components") << "; " << poor_triangles
       << " poor triangles";
-  if (remeshed) out << "; remeshed with target edge length " << target_edge_length;
+  if (remeshed) {
+    out << "; remeshed with target edge length " << target_edge_length;
+    if (sharp_edges > 0) out << " keeping " << sharp_edges << " sharp edges";
+    out << ", at most " << distance << " from the input";
+  }
   for (const std::string& repair : repairs) out << "; " << repair;
   return out.str();
 }
@@ -344,6 +404,44 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
   TriangleSurface surface = export_surface(mesh);
   if (report_out != nullptr) *report_out = report;
   return surface;
+}
+
+TriangleSurface clip_surface(const TriangleSurface& surface, int axis, double value, const std::string& source) {
+  if (axis < 0 || axis > 2) throw fabcore::InputError(source + ": the mirror axis must be x, y or z");
+  Mesh mesh;
+  std::vector<VertexHandle> handles;
+  handles.reserve(surface.num_vertices());
+  // Vertices within rounding of the plane go onto it first, so that the clip passes through
+  // them instead of making a second vertex a rounding error away.
+  const double tolerance = 1e-9 * surface.bounding_box_diagonal();
+  for (auto p : surface.positions) {
+    if (std::abs(p[axis] - value) <= tolerance) p[axis] = value;
+    handles.push_back(mesh.add_vertex(Point(p.x(), p.y(), p.z())));
+  }
+  for (const auto& t : surface.triangles) mesh.add_face(handles[t[0]], handles[t[1]], handles[t[2]]);
+  std::size_t below = 0, above = 0;
+  for (const auto& p : surface.positions) (p[axis] < value ? below : above) += 1;
+  if (below == 0 || above == 0)
+    refuse(source, std::string("the plane ") + "xyz"[axis] + " = " + std::to_string(value) +
+                       " does not cut the surface; --symmetry needs a surface on both sides of its centre plane");
+  Kernel::Vector_3 normal(axis == 0 ? 1 : 0, axis == 1 ? 1 : 0, axis == 2 ? 1 : 0);
+  const Kernel::Plane_3 plane(Point(axis == 0 ? value : 0.0, axis == 1 ? value : 0.0, axis == 2 ? value : 0.0), normal);
+  PMP::clip(mesh, plane, CGAL::parameters::clip_volume(false));
+  PMP::remove_degenerate_edges(mesh);
+  PMP::remove_degenerate_faces(mesh);
+  PMP::remove_isolated_vertices(mesh);
+  mesh.collect_garbage();
+  if (mesh.number_of_faces() == 0) refuse(source, "nothing of the surface is left on one side of its centre plane");
+  // The clip's vertices on the plane are rounded; put them on it.
+  for (VertexHandle v : mesh.vertices()) {
+    Point p = mesh.point(v);
+    double c[3] = {p.x(), p.y(), p.z()};
+    if (std::abs(c[axis] - value) <= tolerance) {
+      c[axis] = value;
+      mesh.point(v) = Point(c[0], c[1], c[2]);
+    }
+  }
+  return export_surface(mesh);
 }
 
 }  // namespace devfab

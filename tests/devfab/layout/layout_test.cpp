@@ -1,0 +1,238 @@
+// The layout loop on procedural surfaces with known answers: developable surfaces and a
+// ruled helicoid band end as one or two patches, a plane as one, closed surfaces as disks
+// of at most six sides within emax; T-junctions never add patches; the cap is reported; the
+// result does not depend on the thread count.
+#include "devfab/layout.h"
+#include "devfab_test_support.h"
+
+#include "fabcore/error.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <map>
+#include <memory>
+#include <set>
+
+namespace {
+
+struct Run {
+  devfab::TriangleSurface surface;
+  devfab::Curvature curvature;
+  devfab::CrossField field;
+  std::unique_ptr<devfab::FieldGraph> graph;
+  std::vector<devfab::TracedPath> candidates;
+  devfab::Layout layout;
+};
+
+std::unique_ptr<Run> run_layout(const fabcore::MeshData& mesh, const devfab::LayoutOptions& options,
+                                std::size_t paths = 120) {
+  auto run = std::make_unique<Run>();
+  devfab::PrepareOptions prepare;
+  prepare.allow_remesh = false;
+  run->surface = devfab::prepare_surface(mesh, "test", prepare);
+  run->curvature = devfab::compute_curvature(run->surface);
+  run->field = devfab::compute_cross_field(run->surface, run->curvature);
+  run->graph = std::make_unique<devfab::FieldGraph>(run->surface, run->field);
+  // As devfab layout does: the traced candidates, filtered.
+  run->candidates = devfab::filter_candidates(
+      *run->graph, devfab::trace_candidates(*run->graph, paths, 4.0 * run->surface.bounding_box_diagonal()));
+  run->layout = devfab::build_layout(run->surface, run->curvature, *run->graph, run->candidates, options);
+  return run;
+}
+
+devfab::LayoutOptions with_emax(double emax) {
+  devfab::LayoutOptions options;
+  options.emax = emax;
+  return options;
+}
+
+// What every delivered layout guarantees: each patch a disk (one boundary loop, Euler
+// characteristic 1) with at most max_arcs sides, flattening without overlap, and no vertex
+// of the morph moved by more than emax.
+void expect_viable(const Run& run, const devfab::LayoutOptions& options) {
+  const devfab::LayoutEvaluation& result = run.layout.result;
+  ASSERT_TRUE(result.viable);
+  ASSERT_EQ(result.reports.size(), result.patches.patches.size());
+  const double limit = options.emax * run.surface.bounding_box_diagonal();
+  for (std::size_t p = 0; p < result.reports.size(); ++p) {
+    const devfab::Patch& patch = result.patches.patches[p];
+    EXPECT_EQ(patch.boundary_loops.size(), 1u) << p;
+    EXPECT_EQ(patch.euler_characteristic, 1) << p;
+    EXPECT_LE(patch.arcs, options.max_arcs) << p;
+    ASSERT_NE(result.models[p], nullptr) << p;
+    EXPECT_TRUE(result.models[p]->simple) << p;
+    EXPECT_LE(result.morph.patch_displacement[p], limit) << p;
+  }
+  EXPECT_LE(result.max_displacement, options.emax);
+}
+
+TEST(DevfabLayout, DevelopableAndRuledSurfacesEndAsOneOrTwoPatches) {
+  const devfab::LayoutOptions options = with_emax(0.01);
+  const fabcore::MeshData meshes[] = {devfab::make_cylinder(1.0, 3.0, 40, 24), devfab::make_cone(1.5, 0.5, 3.0, 40, 24),
+                                      devfab::make_helicoid_band(1.0, 1.6, 2.0, 0.5, 9, 60)};
+  for (const auto& mesh : meshes) {
+    const auto run = run_layout(mesh, options);
+    expect_viable(*run, options);
+    EXPECT_GE(run->layout.result.reports.size(), 1u);
+    EXPECT_LE(run->layout.result.reports.size(), 2u);
+  }
+}
+
+TEST(DevfabLayout, PlaneStaysOnePatch) {
+  const devfab::LayoutOptions options = with_emax(0.01);
+  const auto run = run_layout(devfab::make_square(2.0, 20), options);
+  expect_viable(*run, options);
+  EXPECT_EQ(run->layout.result.reports.size(), 1u);
+  EXPECT_TRUE(run->layout.inserted.empty());
+  EXPECT_EQ(run->layout.result.patches.patches[0].arcs, 4u);
+}
+
+// A cube's creases are its feature lines and in every layout: its six faces are flat
+// squares, so the first evaluation is viable, with no path inserted.
+TEST(DevfabLayout, CubeEndsAsItsSixFaces) {
+  fabcore::MeshData cube;
+  for (int i = 0; i < 8; ++i) cube.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  const devfab::Index quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  cube.face_offsets.push_back(0);
+  for (const auto& q : quads) {
+    cube.face_vertices.insert(cube.face_vertices.end(), q, q + 4);
+    cube.face_offsets.push_back(static_cast<devfab::Index>(cube.face_vertices.size()));
+  }
+  devfab::PrepareOptions prepare;
+  prepare.target_edge_fraction = 0.04;
+  const devfab::TriangleSurface surface = devfab::prepare_surface(cube, "cube", prepare);
+  const devfab::Curvature curvature = devfab::compute_curvature(surface);
+  const devfab::CrossField field = devfab::compute_cross_field(surface, curvature);
+  const devfab::FieldGraph graph(surface, field);
+  devfab::LayoutOptions options = with_emax(0.01);
+  options.features = devfab::feature_lines(surface, prepare);
+  ASSERT_EQ(options.features.size(), 12u);
+  const auto candidates =
+      devfab::filter_candidates(graph, devfab::trace_candidates(graph, 60, 4.0 * surface.bounding_box_diagonal()));
+  const devfab::Layout layout = devfab::build_layout(surface, curvature, graph, candidates, options);
+  ASSERT_TRUE(layout.result.viable);
+  EXPECT_EQ(layout.features, 12u);
+  EXPECT_TRUE(layout.inserted.empty());
+  EXPECT_EQ(layout.evaluations, 1u);
+  ASSERT_EQ(layout.result.reports.size(), 6u);
+  for (const auto& report : layout.result.reports) {
+    EXPECT_TRUE(report.disk);
+    EXPECT_EQ(report.arcs, 4u);
+    EXPECT_LE(report.max_displacement, options.emax);
+  }
+}
+
+TEST(DevfabLayout, ClosedSurfacesEndAsSmallDisks) {
+  const devfab::LayoutOptions options = with_emax(0.02);
+  const fabcore::MeshData meshes[] = {devfab::make_torus(3.0, 1.0, 64, 20), devfab::make_capsule(1.0, 2.0, 0.15)};
+  for (const auto& mesh : meshes) {
+    const auto run = run_layout(mesh, options);
+    expect_viable(*run, options);
+    // A closed surface is no disk: it takes paths, and more than one patch.
+    EXPECT_GE(run->layout.result.reports.size(), 2u);
+  }
+}
+
+TEST(DevfabLayout, TJunctionsNeverGiveMorePatches) {
+  devfab::LayoutOptions conforming = with_emax(0.02);
+  devfab::LayoutOptions tjunctions = conforming;
+  tjunctions.tjunctions = true;
+  const fabcore::MeshData mesh = devfab::make_capsule(1.0, 2.0, 0.15);
+  const auto plain = run_layout(mesh, conforming);
+  const auto with = run_layout(mesh, tjunctions);
+  expect_viable(*with, tjunctions);
+  EXPECT_LE(with->layout.result.reports.size(), plain->layout.result.reports.size());
+  // The arc removals start from the conforming layout, so they see the same paths.
+  EXPECT_EQ(with->layout.inserted, plain->layout.inserted);
+}
+
+TEST(DevfabLayout, IterationCapIsReported) {
+  devfab::LayoutOptions options = with_emax(0.005);
+  options.max_insertions = 1;
+  try {
+    run_layout(devfab::make_torus(3.0, 1.0, 64, 20), options);
+    FAIL() << "a torus is not laid out within 0.5 % by one path";
+  } catch (const fabcore::NumericalError& error) {
+    EXPECT_NE(std::string(error.what()).find("cap of 1 path insertions"), std::string::npos) << error.what();
+  }
+}
+
+TEST(DevfabLayout, ResultDoesNotDependOnTheThreadCount) {
+  const devfab::LayoutOptions options = with_emax(0.02);
+  const fabcore::MeshData mesh = devfab::make_torus(3.0, 1.0, 64, 20);
+  const int previous = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto one = run_layout(mesh, options);
+  omp_set_num_threads(2);
+  const auto two = run_layout(mesh, options);
+  omp_set_num_threads(previous);
+  EXPECT_EQ(one->layout.inserted, two->layout.inserted);
+  EXPECT_EQ(one->layout.removed, two->layout.removed);
+  EXPECT_EQ(one->layout.evaluations, two->layout.evaluations);
+  const auto& a = one->layout.result;
+  const auto& b = two->layout.result;
+  ASSERT_EQ(a.reports.size(), b.reports.size());
+  EXPECT_EQ(a.embedding.surface.positions, b.embedding.surface.positions);
+  EXPECT_EQ(a.patches.face_patch, b.patches.face_patch);
+  for (std::size_t p = 0; p < a.reports.size(); ++p) {
+    EXPECT_EQ(a.morph.positions[p], b.morph.positions[p]) << p;
+    EXPECT_EQ(a.reports[p].ruling_family, b.reports[p].ruling_family) << p;
+  }
+}
+
+// A torus is mirror-symmetric in x = 0: laid out with symmetry, its layout is its own mirror
+// image (each refined vertex has its image among the vertices, each patch's vertices are
+// another patch's images) within 1e-6, and it is viable.
+TEST(DevfabLayout, SymmetricInputGivesASymmetricLayout) {
+  const devfab::LayoutOptions options = with_emax(0.02);
+  devfab::PrepareOptions prepare;
+  prepare.allow_remesh = false;
+  const devfab::TriangleSurface full = devfab::prepare_surface(devfab::make_torus(3.0, 1.0, 64, 20), "torus", prepare);
+  const devfab::TriangleSurface half = devfab::clip_surface(full, 0, 0.0, "torus");
+  for (const auto& p : half.positions) EXPECT_LE(p.x(), 0.0);
+  const devfab::Curvature curvature = devfab::compute_curvature(half);
+  const devfab::CrossField field = devfab::compute_cross_field(half, curvature);
+  const devfab::FieldGraph graph(half, field);
+  const auto candidates =
+      devfab::filter_candidates(graph, devfab::trace_candidates(graph, 120, 4.0 * half.bounding_box_diagonal()));
+  devfab::LayoutOptions half_options = options;
+  half_options.diagonal = full.bounding_box_diagonal();
+  const devfab::Layout layout = devfab::build_layout(half, curvature, graph, candidates, half_options);
+  const devfab::MirroredLayout mirrored = devfab::mirror_layout(half, curvature, layout, 0, 0.0, half_options);
+  const devfab::LayoutEvaluation& result = mirrored.layout.result;
+  ASSERT_TRUE(result.viable);
+  EXPECT_GE(mirrored.plane_arcs, 2u);  // the plane crosses the tube twice
+  const auto& positions = result.embedding.surface.positions;
+  // Vertices by position, rounded to 1e-6.
+  auto key = [](const Eigen::Vector3d& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+  };
+  std::map<std::array<long long, 3>, devfab::Index> at;
+  for (devfab::Index v = 0; v < positions.size(); ++v) at[key(positions[v])] = v;
+  std::vector<std::set<devfab::Index>> patch_vertices(result.patches.patches.size());
+  for (std::size_t p = 0; p < result.patches.patches.size(); ++p)
+    for (devfab::Index v : result.patches.patches[p].vertex_origin) patch_vertices[p].insert(v);
+  std::size_t unmatched = 0;
+  std::vector<devfab::Index> image(positions.size(), devfab::invalid_index);
+  for (devfab::Index v = 0; v < positions.size(); ++v) {
+    const Eigen::Vector3d mirrored_point(-positions[v].x(), positions[v].y(), positions[v].z());
+    const auto found = at.find(key(mirrored_point));
+    if (found == at.end() || (positions[found->second] - mirrored_point).norm() > 1e-6) {
+      ++unmatched;
+      continue;
+    }
+    image[v] = found->second;
+  }
+  EXPECT_EQ(unmatched, 0u);
+  std::size_t unmatched_patches = 0;
+  for (const auto& vertices : patch_vertices) {
+    std::set<devfab::Index> images;
+    for (devfab::Index v : vertices) images.insert(image[v]);
+    unmatched_patches += std::count(patch_vertices.begin(), patch_vertices.end(), images) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(unmatched_patches, 0u);
+  EXPECT_LE(result.max_displacement, options.emax);
+}
+
+}  // namespace
