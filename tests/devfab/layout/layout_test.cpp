@@ -134,6 +134,24 @@ TEST(DevfabLayout, ClosedSurfacesEndAsSmallDisks) {
   }
 }
 
+// --max-arcs is a bound every delivered patch keeps, and a layout that cannot keep it is
+// refused: at 4 the capsule's patches have at most 4 sides; at 3 the loop finds no layout of
+// a torus within 10 insertions and says which patch has more sides.
+TEST(DevfabLayout, MaxArcsBoundsEveryPatch) {
+  devfab::LayoutOptions options = with_emax(0.02);
+  options.max_arcs = 4;
+  const auto run = run_layout(devfab::make_capsule(1.0, 2.0, 0.15), options);
+  expect_viable(*run, options);
+  options.max_arcs = 3;
+  options.max_insertions = 10;
+  try {
+    run_layout(devfab::make_torus(3.0, 1.0, 64, 20), options);
+    FAIL() << "a torus laid out in patches of at most 3 sides";
+  } catch (const fabcore::NumericalError& error) {
+    EXPECT_NE(std::string(error.what()).find("more than 3"), std::string::npos) << error.what();
+  }
+}
+
 TEST(DevfabLayout, TJunctionsNeverGiveMorePatches) {
   devfab::LayoutOptions conforming = with_emax(0.02);
   devfab::LayoutOptions tjunctions = conforming;
