@@ -13,6 +13,13 @@ set(FAB_OPEN_TARGETS
   # engine; the coefficient is still calibrated, not derived).
   SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius)
 list(JOIN FAB_OPEN_TARGETS ":" fab_open_filter)
+# Tests too long for the sanitizer build (over 30 minutes there), under the label `long`,
+# which the asan preset leaves out and the release preset runs.
+set(FAB_LONG_TESTS
+  # The cantilever's static Newton solve at 4 and 6 particles across: about 2 minutes in
+  # Release on 2 cores.
+  VerifyCantilever.TipDeflectionApproachesEulerBernoulli)
+list(JOIN FAB_LONG_TESTS ":" fab_long_filter)
 
 function(fab_add_test_suite name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
@@ -20,8 +27,10 @@ function(fab_add_test_suite name folder)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock OpenMP::OpenMP_CXX)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/${folder}")
   fab_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${fab_open_filter}"
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${fab_open_filter}:${fab_long_filter}"
     PROPERTIES ENVIRONMENT "FAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "${fab_long_filter}" TEST_PREFIX "long."
+    PROPERTIES ENVIRONMENT "FAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS long)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 TEST_FILTER "${fab_open_filter}" TEST_PREFIX "open."
     PROPERTIES ENVIRONMENT "FAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS open)
 endfunction()

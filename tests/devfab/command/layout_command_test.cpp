@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -35,10 +34,13 @@ std::size_t count_lines_starting(const std::string& text, const std::string& sta
 
 // The number after "key": in a JSON text (the first occurrence).
 double json_number(const std::string& text, const std::string& key) {
-  const std::regex pattern("\"" + key + "\": (-?[0-9.eE+-]+)");
-  std::smatch match;
-  if (!std::regex_search(text, match, pattern)) return -1.0;
-  return std::stod(match[1]);
+  const std::string quoted = "\"" + key + "\": ";
+  const std::size_t at = text.find(quoted);
+  if (at == std::string::npos) return -1.0;
+  const std::size_t start = at + quoted.size();
+  const std::size_t end = text.find_first_not_of("-+.0123456789eE", start);
+  if (end == start) return -1.0;
+  return std::stod(text.substr(start, end - start));
 }
 
 class DevfabLayoutCommand : public ::testing::Test {
