@@ -6,4 +6,10 @@ function(fab_set_warnings target)
   if(FAB_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # Under -fsanitize GCC's flow analysis reports maybe-uninitialized inside library headers
+  # the toolkit only instantiates (std::regex's automaton, boost::optional in CGAL's
+  # point-in-mesh test); the warning stays on in every other build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
