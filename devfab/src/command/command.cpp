@@ -54,6 +54,30 @@ struct FieldArguments {
   FieldOptions field;
 };
 
+// The options devfab field and devfab layout share (preparation, field, --quiet): true when
+// the current argument was one of them.
+bool read_field_option(fabcore::CommandLine& line, PrepareOptions& prepare, FieldOptions& field, bool& quiet) {
+  if (line.is("--alignment")) {
+    field.alignment_weight = line.number();
+    if (field.alignment_weight < 0) line.fail("--alignment must be >= 0");
+  } else if (line.is("--smoothing-length")) {
+    field.smoothing_length = line.number();
+    if (!(field.smoothing_length > 0)) line.fail("--smoothing-length must be > 0");
+  } else if (line.is("--target-edge")) {
+    prepare.target_edge_fraction = line.number();
+    if (!(prepare.target_edge_fraction > 0)) line.fail("--target-edge must be > 0");
+  } else if (line.is("--remesh")) {
+    prepare.force_remesh = true;
+  } else if (line.is("--no-remesh")) {
+    prepare.allow_remesh = false;
+  } else if (line.is("--quiet")) {
+    quiet = true;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 FieldArguments parse_field(const std::vector<std::string>& arguments) {
   FieldArguments parsed;
   bool paths_given = false;
@@ -66,21 +90,7 @@ FieldArguments parse_field(const std::vector<std::string>& arguments) {
       if (count < 0) line.fail("--paths must be >= 0");
       parsed.paths = static_cast<std::size_t>(count);
       paths_given = true;
-    } else if (line.is("--alignment")) {
-      parsed.field.alignment_weight = line.number();
-      if (parsed.field.alignment_weight < 0) line.fail("--alignment must be >= 0");
-    } else if (line.is("--smoothing-length")) {
-      parsed.field.smoothing_length = line.number();
-      if (!(parsed.field.smoothing_length > 0)) line.fail("--smoothing-length must be > 0");
-    } else if (line.is("--target-edge")) {
-      parsed.prepare.target_edge_fraction = line.number();
-      if (!(parsed.prepare.target_edge_fraction > 0)) line.fail("--target-edge must be > 0");
-    } else if (line.is("--remesh")) {
-      parsed.prepare.force_remesh = true;
-    } else if (line.is("--no-remesh")) {
-      parsed.prepare.allow_remesh = false;
-    } else if (line.is("--quiet")) {
-      parsed.quiet = true;
+    } else if (read_field_option(line, parsed.prepare, parsed.field, parsed.quiet)) {
     } else if (line.is("--bench")) {
       parsed.bench = true;
     } else if (line.is("--sizes")) {
@@ -189,21 +199,7 @@ LayoutArguments parse_layout(const std::vector<std::string>& arguments) {
       parsed.threads = static_cast<int>(line.integer(1, 1024));
     } else if (line.is("--paths")) {
       parsed.paths = static_cast<std::size_t>(line.integer(1, 1000000));
-    } else if (line.is("--alignment")) {
-      parsed.field.alignment_weight = line.number();
-      if (parsed.field.alignment_weight < 0) line.fail("--alignment must be >= 0");
-    } else if (line.is("--smoothing-length")) {
-      parsed.field.smoothing_length = line.number();
-      if (!(parsed.field.smoothing_length > 0)) line.fail("--smoothing-length must be > 0");
-    } else if (line.is("--target-edge")) {
-      parsed.prepare.target_edge_fraction = line.number();
-      if (!(parsed.prepare.target_edge_fraction > 0)) line.fail("--target-edge must be > 0");
-    } else if (line.is("--remesh")) {
-      parsed.prepare.force_remesh = true;
-    } else if (line.is("--no-remesh")) {
-      parsed.prepare.allow_remesh = false;
-    } else if (line.is("--quiet")) {
-      parsed.quiet = true;
+    } else if (read_field_option(line, parsed.prepare, parsed.field, parsed.quiet)) {
     } else if (line.is_option()) {
       line.unknown_option("devfab layout");
     } else if (parsed.mesh.empty()) {
