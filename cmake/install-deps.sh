@@ -12,7 +12,8 @@ base=(build-essential cmake ninja-build pkg-config dpkg-dev file
       libopenblas0-serial)  # optimised single-threaded BLAS for CHOLMOD's supernodal factorisation
 tests=(libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev
        help2man    # manual pages of the installed commands, made from their --help
-       lintian)    # the packaging test checks every .deb with it
+       lintian     # the packaging test checks every .deb with it
+       librsvg2-bin)  # rsvg-convert: the devfab tests render the blueprints they write
 biofab=(nlohmann-json3-dev)
 devfab=(libcgal-dev libgmp-dev libmpfr-dev)
 

@@ -5,6 +5,7 @@
 // Text is built here; the command writes it atomically.
 #pragma once
 
+#include "devfab/fabrication.h"
 #include "devfab/field.h"
 #include "devfab/layout.h"
 #include "devfab/paths.h"
@@ -59,5 +60,23 @@ struct LayoutSummary {
   std::vector<std::pair<std::string, double>> stages;
 };
 std::string layout_json(const LayoutSummary& summary, const Layout& layout);
+
+// The strips, one `o patch_<k>` each with its own vertices, `vt` the flattened coordinates in
+// the units of the mesh (the UV map is the blueprint), faces `f v/vt`.
+std::string patches_obj(const StripSet& strips);
+// The strips in 3D, coloured by strip.
+std::string strips_preview_svg(const StripSet& strips, const PictureOptions& options = {});
+
+struct FabricationSummary {
+  LayoutSummary layout;
+  StripChecks checks;
+  SurfaceDistance distance;  // fractions of the diagonal
+  double layout_emax = 0.0;  // the share of emax the layout's morph was held within
+  std::size_t refinements = 0;
+  std::size_t pages = 0;
+  double scale = 0.0;  // millimetres per mesh unit on the blueprint
+};
+// DIR/report.json of devfab run.
+std::string fabrication_json(const FabricationSummary& summary, const Layout& layout, const StripSet& strips);
 
 }  // namespace devfab

@@ -93,6 +93,8 @@ struct PrepareOptions {
   // Several connected components are processed together (each gets its own field); with
   // false they are refused with their count.
   bool allow_components = true;
+  // Keep the repaired input (before any remeshing) in the report, for the final distances.
+  bool keep_repaired = false;
 };
 
 struct PrepareReport {
@@ -108,6 +110,9 @@ struct PrepareReport {
   // when it was not remeshed.
   double distance = 0.0;
   std::vector<std::string> repairs;  // one line per repair made
+  // The input as repaired, before remeshing, when options.keep_repaired.
+  std::vector<Eigen::Vector3d> repaired_positions;
+  std::vector<std::array<Index, 3>> repaired_triangles;
   std::string summary() const;
 };
 

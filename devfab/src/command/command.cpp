@@ -2,6 +2,8 @@
 // called in pipeline order, the four outputs written atomically once all are built.
 #include "devfab/command.h"
 
+#include "devfab/blueprint.h"
+#include "devfab/fabrication.h"
 #include "devfab/field.h"
 #include "devfab/layout.h"
 #include "devfab/output.h"
@@ -18,6 +20,8 @@
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <omp.h>
 #include <ostream>
 #include <string>
@@ -172,13 +176,42 @@ struct LayoutArguments {
   PrepareOptions prepare;
   FieldOptions field;
   LayoutOptions layout;
+  // devfab run only.
+  BlueprintOptions blueprint;
+  std::size_t refinements = 4;
 };
 
-LayoutArguments parse_layout(const std::vector<std::string>& arguments) {
+// `devfab layout` (run false) or `devfab run` (run true: the mesh may be left out, emax has
+// a default, and the blueprint's options are read).
+LayoutArguments parse_layout(const std::vector<std::string>& arguments, bool run) {
   LayoutArguments parsed;
   bool emax_given = false;
+  const std::string command = run ? "devfab run" : "devfab layout";
+  if (run) parsed.layout.emax = 0.02;
   fabcore::CommandLine line(arguments, help, 1);
   while (line.next()) {
+    if (run && line.is("--page")) {
+      parsed.blueprint.page = parse_page_size(line.value());
+      continue;
+    }
+    if (run && line.is("--size")) {
+      parsed.blueprint.size_mm = line.number();
+      if (!(parsed.blueprint.size_mm > 0)) line.fail("--size must be > 0 (millimetres: the real object's largest extent)");
+      continue;
+    }
+    if (run && line.is("--scale")) {
+      parsed.blueprint.scale = line.number();
+      if (!(parsed.blueprint.scale > 0)) line.fail("--scale must be > 0 (millimetres per unit of the mesh)");
+      continue;
+    }
+    if (run && line.is("--tabs")) {
+      parsed.blueprint.tabs = true;
+      continue;
+    }
+    if (run && line.is("--refinements")) {
+      parsed.refinements = static_cast<std::size_t>(line.integer(0, 20));
+      continue;
+    }
     if (line.is("--out")) {
       parsed.out = line.value();
     } else if (line.is("--emax")) {
@@ -201,50 +234,74 @@ LayoutArguments parse_layout(const std::vector<std::string>& arguments) {
       parsed.paths = static_cast<std::size_t>(line.integer(1, 1000000));
     } else if (read_field_option(line, parsed.prepare, parsed.field, parsed.quiet)) {
     } else if (line.is_option()) {
-      line.unknown_option("devfab layout");
+      line.unknown_option(command);
     } else if (parsed.mesh.empty()) {
       parsed.mesh = line.current();
     } else {
       line.fail("more than one mesh given: " + line.current());
     }
   }
-  if (parsed.mesh.empty()) line.fail("devfab layout needs a MESH");
-  if (!emax_given) line.fail("devfab layout needs --emax E (a fraction of the bounding-box diagonal, e.g. 0.01)");
-  if (parsed.out.empty()) line.fail("devfab layout needs --out DIR");
+  if (!run && parsed.mesh.empty()) line.fail("devfab layout needs a MESH");
+  if (!run && !emax_given) line.fail("devfab layout needs --emax E (a fraction of the bounding-box diagonal, e.g. 0.01)");
+  if (parsed.out.empty()) line.fail(command + " needs --out DIR");
   return parsed;
 }
 
-int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
-  const fabcore::Clock::time_point start = fabcore::Clock::now();
+// Everything `devfab layout` computes, which `devfab run` continues from.
+struct LayoutRun {
+  fabcore::Clock::time_point start;
+  fabcore::StageSeconds stages;
+  fabcore::MeshData data;
+  PrepareReport report;
+  TriangleSurface surface;
+  double data_diagonal = 0.0;
+  int axis = -1;
+  double centre = 0.0;
+  std::size_t singularities = 0;
+  std::string singularity_text;
+  std::size_t candidates = 0;
+  LayoutOptions options;
+  Layout layout;
+  MirroredLayout mirrored;
+};
+
+// The built-in example (the shipped examples/meshes/ellipsoid.obj) for a run with no mesh.
+const char* const example_name = "ellipsoid (built-in example)";
+
+LayoutRun compute_layout(const LayoutArguments& arguments, std::ostream& err, bool keep_repaired) {
+  LayoutRun run;
+  run.start = fabcore::Clock::now();
   if (arguments.threads > 0) omp_set_num_threads(arguments.threads);
   const bool show_progress = !arguments.quiet && isatty(2) != 0;
-  fabcore::StageSeconds stages;
-  const fabcore::MeshData data = [&] {
+  auto& stages = run.stages;
+  run.data = [&] {
     const fabcore::StageTimer timer(stages.slot("read"));
+    if (arguments.mesh.empty()) return make_ellipsoid(1.5, 1.0, 0.7, 4);
     return fabcore::read_mesh(arguments.mesh);
   }();
-  PrepareReport report;
+  const std::string source = arguments.mesh.empty() ? example_name : arguments.mesh;
   PrepareOptions prepare = arguments.prepare;
   prepare.error_bound = arguments.layout.emax;
-  const TriangleSurface surface = [&] {
+  prepare.keep_repaired = keep_repaired;
+  run.surface = [&] {
     const fabcore::StageTimer timer(stages.slot("prepare"));
-    return prepare_surface(data, arguments.mesh, prepare, &report);
+    return prepare_surface(run.data, source, prepare, &run.report);
   }();
+  const TriangleSurface& surface = run.surface;
   const double diagonal = surface.bounding_box_diagonal();
   // emax is a fraction of the input's diagonal (the prepared surface's differs by the
   // remeshing, which moved no vertex farther than report.distance).
-  double data_diagonal = 0.0;
   {
-    Eigen::Vector3d low = data.positions.front(), high = low;
-    for (const auto& p : data.positions) {
+    Eigen::Vector3d low = run.data.positions.front(), high = low;
+    for (const auto& p : run.data.positions) {
       low = low.cwiseMin(p);
       high = high.cwiseMax(p);
     }
-    data_diagonal = (high - low).norm();
+    run.data_diagonal = (high - low).norm();
   }
   // With symmetry, everything up to the layout works on one half.
-  const int axis = arguments.symmetry.empty() ? -1 : arguments.symmetry[0] - 'x';
-  double centre = 0.0;
+  run.axis = arguments.symmetry.empty() ? -1 : arguments.symmetry[0] - 'x';
+  const int axis = run.axis;
   TriangleSurface half;
   if (axis >= 0) {
     const fabcore::StageTimer timer(stages.slot("clip"));
@@ -253,8 +310,8 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
       low = std::min(low, p[axis]);
       high = std::max(high, p[axis]);
     }
-    centre = 0.5 * (low + high);
-    half = clip_surface(surface, axis, centre, arguments.mesh);
+    run.centre = 0.5 * (low + high);
+    half = clip_surface(surface, axis, run.centre, source);
   }
   const TriangleSurface& working = axis >= 0 ? half : surface;
   const Curvature curvature = [&] {
@@ -265,6 +322,11 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
     const fabcore::StageTimer timer(stages.slot("field"));
     return compute_cross_field(working, curvature, arguments.field);
   }();
+  run.singularities = field.singularities.size();
+  run.singularity_text = std::to_string(field.singularities.size()) + " singularities (" +
+                         std::to_string(field.initial_singularities) + " before; " +
+                         std::to_string(field.released_pairs) + " close pairs released, " +
+                         std::to_string(field.merged_pairs) + " merged)";
   std::vector<TracedPath> candidates;
   const FieldGraph graph = [&] {
     const fabcore::StageTimer timer(stages.slot("graph"));
@@ -274,73 +336,108 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
     const fabcore::StageTimer timer(stages.slot("trace"));
     candidates = filter_candidates(graph, trace_candidates(graph, arguments.paths, 4.0 * diagonal));
   }
-  LayoutOptions options = arguments.layout;
-  options.diagonal = data_diagonal;
+  run.candidates = candidates.size();
+  LayoutOptions& options = run.options;
+  options = arguments.layout;
+  options.diagonal = run.data_diagonal;
   {
     const fabcore::StageTimer timer(stages.slot("features"));
     // A remeshed surface has feature lines only where the preparation kept sharp edges (it
     // takes those of a noisy scan for noise); one as it came has its creases unless more
     // than the noisy share of its edges lies on them.
-    if (!report.remeshed || report.sharp_edges > 0) options.features = feature_lines(working, prepare);
+    if (!run.report.remeshed || run.report.sharp_edges > 0) options.features = feature_lines(working, prepare);
     std::size_t feature_edges = 0;
     for (const auto& chain : options.features) feature_edges += chain.size() - 1;
-    if (!report.remeshed &&
+    if (!run.report.remeshed &&
         static_cast<double>(feature_edges) > prepare.noisy_sharp_fraction * static_cast<double>(working.num_edges()))
       options.features.clear();
   }
   if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
-  Layout layout = [&] {
+  run.layout = [&] {
     const fabcore::StageTimer timer(stages.slot("layout"));
     return build_layout(working, curvature, graph, candidates, options);
   }();
-  MirroredLayout mirrored;
   if (axis >= 0) {
     const fabcore::StageTimer timer(stages.slot("mirror"));
-    mirrored = mirror_layout(half, curvature, layout, axis, centre, options);
-    layout = std::move(mirrored.layout);
+    run.mirrored = mirror_layout(half, curvature, run.layout, axis, run.centre, options);
+    run.layout = std::move(run.mirrored.layout);
   }
+  options.progress = nullptr;
+  return run;
+}
 
+LayoutSummary summarise(const LayoutArguments& arguments, const LayoutRun& run) {
   LayoutSummary summary;
-  summary.mesh = arguments.mesh;
-  summary.emax = options.emax;
-  summary.diagonal = data_diagonal;
-  summary.prepare_distance = report.distance / data_diagonal;
-  summary.candidates = layout.candidates;
+  summary.mesh = arguments.mesh.empty() ? example_name : arguments.mesh;
+  summary.emax = run.options.emax;
+  summary.diagonal = run.data_diagonal;
+  summary.prepare_distance = run.report.distance / run.data_diagonal;
+  summary.candidates = run.layout.candidates;
   summary.threads = static_cast<std::size_t>(omp_get_max_threads());
   summary.symmetry = arguments.symmetry;
-  summary.plane_arcs = mirrored.plane_arcs;
-  summary.merged = mirrored.merged;
-  summary.tjunctions = options.tjunctions;
-  summary.max_arcs = options.max_arcs;
-  // Everything is built before the first file is written.
-  const std::string prepared_text = [&] {
-    const fabcore::MeshData prepared = to_mesh_data(surface);
-    std::string text = "# the prepared surface\n";
-    char buffer[40];
-    for (const auto& p : prepared.positions) {
-      text += "v";
-      for (int c = 0; c < 3; ++c) {
-        std::snprintf(buffer, sizeof buffer, " %.12g", p[c]);
-        text += buffer;
-      }
-      text += "\n";
+  summary.plane_arcs = run.mirrored.plane_arcs;
+  summary.merged = run.mirrored.merged;
+  summary.tjunctions = run.options.tjunctions;
+  summary.max_arcs = run.options.max_arcs;
+  summary.stages = run.stages.list();
+  for (const auto& [name, seconds] : run.layout.seconds.list()) summary.stages.emplace_back("layout." + name, seconds);
+  return summary;
+}
+
+void print_layout(const LayoutArguments& arguments, const LayoutRun& run, std::ostream& out) {
+  const Layout& layout = run.layout;
+  out << (arguments.mesh.empty() ? example_name : arguments.mesh) << ": " << run.report.summary() << "\n";
+  out << "prepared " << run.surface.num_vertices() << " vertices, " << run.surface.num_faces() << " faces; "
+      << run.singularity_text << "; " << run.candidates << " candidate paths\n";
+  out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths";
+  if (layout.features > 0) out << " and " << layout.features << " feature lines";
+  out << " (" << layout.insertions << " inserted, " << layout.removed.size() << " removed";
+  if (run.options.tjunctions) out << ", " << layout.removed_arcs << " arcs removed";
+  if (run.axis >= 0)
+    out << "; mirrored at " << arguments.symmetry << " = " << format("%.6g", run.centre) << ", " << run.mirrored.merged
+        << " of " << run.mirrored.plane_arcs << " arcs on the plane merged";
+  out << "), " << layout.evaluations << " evaluations; largest displacement "
+      << format("%.4g", layout.result.max_displacement) << " of the diagonal (emax " << format("%.4g", run.options.emax)
+      << "); " << format("%.2f", fabcore::seconds_since(run.start)) << " s\n";
+}
+
+std::string prepared_obj(const TriangleSurface& surface) {
+  const fabcore::MeshData prepared = to_mesh_data(surface);
+  std::string text = "# the prepared surface\n";
+  char buffer[40];
+  for (const auto& p : prepared.positions) {
+    text += "v";
+    for (int c = 0; c < 3; ++c) {
+      std::snprintf(buffer, sizeof buffer, " %.12g", p[c]);
+      text += buffer;
     }
-    for (const auto& t : surface.triangles)
-      text += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-    return text;
-  }();
+    text += "\n";
+  }
+  for (const auto& t : surface.triangles)
+    text += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+  return text;
+}
+
+void create_folder(const std::string& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw fabcore::InputError(folder + ": cannot create the output folder (" + error.message() + ")");
+}
+
+int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
+  LayoutRun run = compute_layout(arguments, err, false);
+  const Layout& layout = run.layout;
+  LayoutSummary summary = summarise(arguments, run);
+  // Everything is built before the first file is written.
+  const std::string prepared_text = prepared_obj(run.surface);
   const std::string paths_text = arcs_obj(layout.result.embedding);
   const std::string layout_text = layout_obj(layout.result);
   const std::string morphed_text = morphed_obj(layout.result);
   const std::string rulings_text = rulings_obj(layout.result);
-  summary.seconds = fabcore::seconds_since(start);
-  summary.stages = stages.list();
-  for (const auto& [name, seconds] : layout.seconds.list()) summary.stages.emplace_back("layout." + name, seconds);
+  summary.seconds = fabcore::seconds_since(run.start);
   const std::string json = layout_json(summary, layout);
 
-  std::error_code error;
-  std::filesystem::create_directories(arguments.out, error);
-  if (error) throw fabcore::InputError(arguments.out + ": cannot create the output folder (" + error.message() + ")");
+  create_folder(arguments.out);
   const std::filesystem::path folder(arguments.out);
   fabcore::write_file_atomic((folder / "prepared.obj").string(), prepared_text);
   fabcore::write_file_atomic((folder / "paths.obj").string(), paths_text);
@@ -349,22 +446,213 @@ int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream
   fabcore::write_file_atomic((folder / "rulings.obj").string(), rulings_text);
   fabcore::write_file_atomic((folder / "layout.json").string(), json);
   if (!arguments.quiet) {
-    out << arguments.mesh << ": " << report.summary() << "\n";
-    out << "prepared " << surface.num_vertices() << " vertices, " << surface.num_faces() << " faces; "
-        << field.singularities.size() << " singularities (" << field.initial_singularities << " before; "
-        << field.released_pairs << " close pairs released, " << field.merged_pairs << " merged); "
-        << candidates.size() << " candidate paths\n";
-    out << layout.result.reports.size() << " patches from " << layout.inserted.size() << " paths";
-    if (layout.features > 0) out << " and " << layout.features << " feature lines";
-    out << " ("
-        << layout.insertions << " inserted, " << layout.removed.size() << " removed";
-    if (options.tjunctions) out << ", " << layout.removed_arcs << " arcs removed";
-    if (axis >= 0) out << "; mirrored at " << arguments.symmetry << " = " << format("%.6g", centre) << ", " << mirrored.merged
-                       << " of " << mirrored.plane_arcs << " arcs on the plane merged";
-    out << "), " << layout.evaluations << " evaluations; largest displacement "
-        << format("%.4g", layout.result.max_displacement) << " of the diagonal (emax " << format("%.4g", options.emax)
-        << "); " << format("%.2f", fabcore::seconds_since(start)) << " s\n";
+    print_layout(arguments, run, out);
     out << "wrote " << arguments.out << "/{prepared.obj,paths.obj,layout.obj,morphed.obj,rulings.obj,layout.json}\n";
+  }
+  return 0;
+}
+
+// Seam labels A, B, ..., Z, AA, AB, ...: letters, so that they do not read as patch numbers.
+std::string seam_label(std::size_t k) {
+  std::string text;
+  for (std::size_t n = k + 1; n > 0; n = (n - 1) / 26) text.insert(text.begin(), static_cast<char>('A' + (n - 1) % 26));
+  return text;
+}
+
+// The pieces of the blueprint: each strip's outline, rulings and seams; the first side of a
+// seam to be reached carries its glue tab.
+std::vector<BlueprintPiece> blueprint_pieces(const StripSet& strips) {
+  std::vector<BlueprintPiece> pieces;
+  std::map<Index, std::size_t> label_of;  // arc -> label number, in order of first use
+  std::set<Index> tabbed;
+  for (std::size_t s = 0; s < strips.strips.size(); ++s) {
+    const Strip& strip = strips.strips[s];
+    BlueprintPiece piece;
+    piece.id = s;
+    for (Index v : strip.outline) piece.outline.push_back(strip.flat[v]);
+    for (const auto& r : strip.rulings) piece.scores.push_back({strip.flat[r[0]], strip.flat[r[1]]});
+    const std::size_t n = strip.outline.size();
+    // Runs of outline edges on one arc; a run that wraps past the end starts where the arc changes.
+    std::size_t start = 0;
+    while (start < n && strip.outline_arc[start] == strip.outline_arc[(start + n - 1) % n]) ++start;
+    if (start == n) start = 0;
+    for (std::size_t k = 0; k < n;) {
+      const std::size_t first = (start + k) % n;
+      const Index arc = strip.outline_arc[first];
+      std::size_t length = 1;
+      while (k + length < n && strip.outline_arc[(first + length) % n] == arc) ++length;
+      k += length;
+      if (arc == invalid_index) continue;
+      const auto found = label_of.emplace(arc, label_of.size()).first;
+      const bool tab = tabbed.insert(arc).second;
+      piece.seams.push_back({first, (first + length) % n, seam_label(found->second), tab});
+    }
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
+// Replaces `folder` by `staging` (complete), so that a run killed at any moment leaves the
+// previous complete result or none, never a mixture.
+void replace_folder(const std::filesystem::path& staging, const std::filesystem::path& folder) {
+  std::error_code error;
+  const std::filesystem::path old = folder.string() + ".old";
+  std::filesystem::remove_all(old, error);
+  if (std::filesystem::exists(folder)) {
+    std::filesystem::rename(folder, old, error);
+    if (error) throw fabcore::InputError(folder.string() + ": cannot move the previous result aside (" + error.message() + ")");
+  }
+  std::filesystem::rename(staging, folder, error);
+  if (error) throw fabcore::InputError(folder.string() + ": cannot move the finished result in place (" + error.message() + ")");
+  std::filesystem::remove_all(old, error);
+}
+
+int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
+  const fabcore::Clock::time_point start = fabcore::Clock::now();
+  const bool show_progress = !arguments.quiet && isatty(2) != 0;
+  auto progress = [&](const std::string& line) {
+    if (show_progress) err << "devfab run: " << line << "\n" << std::flush;
+  };
+  // The layout's morph gets part of emax and the strips' chords the rest: the layout runs
+  // at layout_share * emax, and again at a smaller share when its strips cannot be refined
+  // to within emax.
+  const double emax = arguments.layout.emax;
+  const double shares[] = {0.8, 0.6, 0.4};
+  LayoutRun run;
+  StripSet strips;
+  SurfaceDistance distance;
+  std::size_t refinements = 0;
+  double diagonal = 0.0, bound = 0.0;
+  for (std::size_t attempt = 0;; ++attempt) {
+    LayoutArguments layout_arguments = arguments;
+    layout_arguments.layout.emax = shares[attempt] * emax;
+    progress("preparing, field, paths and layout (morph within " + format("%.4g", layout_arguments.layout.emax) +
+             " of the diagonal)");
+    run = compute_layout(layout_arguments, err, true);
+    diagonal = run.data_diagonal;
+    bound = emax * diagonal;
+    TriangleSoup input;
+    input.positions = run.report.repaired_positions;
+    input.triangles = run.report.repaired_triangles;
+    const Layout& layout = run.layout;
+
+    // Strips, refined where they are farther from the input than emax.
+    StripOptions strip_options;
+    refinements = 0;
+    std::string failure;
+    for (;;) {
+      progress("strips (" + std::to_string(layout.result.reports.size()) + " patches)" +
+               (refinements > 0 ? ", refinement " + std::to_string(refinements) : ""));
+      {
+        const fabcore::StageTimer timer(run.stages.slot("strips"));
+        strips = build_strips(layout.result, strip_options);
+      }
+      // The distance is measured to within 2 % of the bound, and must stay under the bound
+      // by that much: a delivered result is within emax.
+      const double tolerance = 0.02 * bound;
+      {
+        const fabcore::StageTimer timer(run.stages.slot("distance"));
+        distance = surface_distance(strips_soup(strips), input, tolerance);
+      }
+      if (distance.hausdorff + tolerance <= bound) break;
+      // The patches over the bound: those whose strips are farther than emax from the
+      // input; all of them when it is the input that is farther from the strips.
+      std::vector<TriangleSoup> parts;
+      for (const Strip& strip : strips.strips) {
+        StripSet one;
+        one.points = strips.points;
+        one.strips.push_back(strip);
+        parts.push_back(strips_soup(one));
+      }
+      const std::vector<double> away = one_sided_distances(parts, input, tolerance);
+      std::string failing;
+      std::vector<std::size_t> patches;
+      for (std::size_t s = 0; s < strips.strips.size(); ++s)
+        if (away[s] + tolerance > bound) {
+          patches.push_back(strips.strips[s].patch);
+          if (failing.size() < 200)
+            failing += (failing.empty() ? "" : ", ") + std::to_string(strips.strips[s].patch) + " (" +
+                       format("%.4g", away[s] / diagonal) + ")";
+        }
+      if (patches.empty())
+        for (std::size_t p = 0; p < layout.result.reports.size(); ++p) patches.push_back(p);
+      if (refinements >= arguments.refinements) {
+        failure = "the strips are " + format("%.4g", distance.hausdorff / diagonal) +
+                  " of the diagonal from the input, more than emax " + format("%.4g", emax) + " after " +
+                  std::to_string(refinements) + " refinements, with the layout's morph within " +
+                  format("%.4g", layout_arguments.layout.emax) +
+                  (failing.empty() ? std::string(" (the input is farther from the strips than they are from it)")
+                                   : "; patches over the bound (distance): " + failing);
+        break;
+      }
+      strip_options.refine = patches;
+      ++refinements;
+      strip_options.refine_levels = refinements;
+    }
+    if (failure.empty()) break;
+    if (attempt + 1 == std::size(shares)) throw fabcore::NumericalError(failure + "; try more --refinements or a larger --emax");
+    progress(failure + "; laying out again with a tighter morph");
+  }
+  const Layout& layout = run.layout;
+  const StripChecks checks = check_strips(strips);
+  if (!checks.developable || !checks.bijective || !checks.watertight || checks.isometric_error > 1e-9)
+    throw fabcore::NumericalError(std::string("the strips fail their own checks: ") +
+                                  (checks.developable ? "" : "not all developable; ") +
+                                  (checks.bijective ? "" : "a flattening overlaps; ") +
+                                  (checks.watertight ? "" : "a seam is open; ") + "isometric error " +
+                                  format("%.3g", checks.isometric_error));
+  progress("blueprint (" + std::to_string(strips.strips.size()) + " strips)");
+  BlueprintOptions blueprint_options = arguments.blueprint;
+  {
+    Eigen::Vector3d low = run.data.positions.front(), high = low;
+    for (const auto& p : run.data.positions) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+    blueprint_options.object_extent = (high - low).maxCoeff();
+  }
+  const Blueprint blueprint = [&] {
+    const fabcore::StageTimer timer(run.stages.slot("blueprint"));
+    return make_blueprint(blueprint_pieces(strips), blueprint_options);
+  }();
+
+  FabricationSummary summary;
+  summary.layout = summarise(arguments, run);
+  summary.layout.emax = emax;
+  summary.layout_emax = run.options.emax;
+  summary.checks = checks;
+  summary.distance = {distance.hausdorff / diagonal, distance.mean / diagonal};
+  summary.refinements = refinements;
+  summary.pages = blueprint.pages;
+  summary.scale = blueprint.scale;
+  const std::string patches_text = patches_obj(strips);
+  const std::string layout_text = layout_obj(layout.result);
+  const std::string preview = strips_preview_svg(strips);
+  summary.layout.seconds = fabcore::seconds_since(start);
+  const std::string json = fabrication_json(summary, layout, strips);
+
+  const std::filesystem::path folder(arguments.out);
+  const std::filesystem::path staging = folder.string() + ".tmp";
+  std::error_code error;
+  std::filesystem::remove_all(staging, error);
+  create_folder((staging / "patches").string());
+  fabcore::write_file_atomic((staging / "patches.obj").string(), patches_text);
+  fabcore::write_file_atomic((staging / "layout.obj").string(), layout_text);
+  fabcore::write_file_atomic((staging / "preview.svg").string(), preview);
+  fabcore::write_file_atomic((staging / "blueprint.svg").string(), blueprint.svg);
+  for (std::size_t k = 0; k < blueprint.pieces.size(); ++k)
+    fabcore::write_file_atomic((staging / "patches" / format("patch_%03zu.svg", k)).string(), blueprint.pieces[k]);
+  fabcore::write_file_atomic((staging / "report.json").string(), json);
+  replace_folder(staging, folder);
+  if (!arguments.quiet) {
+    print_layout(arguments, run, out);
+    out << strips.strips.size() << " strips (" << strips.splits << " split to flatten without overlap, " << refinements
+        << " refinements); Hausdorff distance " << format("%.4g", summary.distance.hausdorff) << " of the diagonal (mean "
+        << format("%.4g", summary.distance.mean) << ", emax " << format("%.4g", arguments.layout.emax)
+        << "); isometric error " << format("%.2g", checks.isometric_error) << "; seams " << format("%.4g", checks.seam_length)
+        << "; blueprint " << blueprint.pages << " page(s) at " << format("%.4g", blueprint.scale) << " mm per unit; "
+        << format("%.2f", summary.layout.seconds) << " s\n";
+    out << "wrote " << arguments.out << "/{patches.obj,layout.obj,preview.svg,blueprint.svg,patches/,report.json}\n";
   }
   return 0;
 }
@@ -455,6 +743,18 @@ std::string usage() {
          "      --threads N         threads (default: all); the result does not depend on it\n"
          "      and --paths (default 200), --alignment, --smoothing-length, --target-edge, --remesh,\n"
          "      --no-remesh, --quiet as for devfab field\n"
+         "  devfab run [MESH] --out DIR [options]   the whole pipeline: the layout, every patch remeshed as a\n"
+         "      strip of flat triangles, unfolded exactly, within emax of the input (Hausdorff, both ways) or\n"
+         "      refused with status 3; with no MESH, the built-in ellipsoid (examples/meshes/ellipsoid.obj).\n"
+         "      Writes DIR/patches.obj (strips, vt = flattening), layout.obj, preview.svg, blueprint.svg,\n"
+         "      patches/patch_NNN.svg and report.json, through DIR.tmp, so that DIR is always whole\n"
+         "      --emax E            fraction of the bounding-box diagonal (default 0.02)\n"
+         "      --page A4|A3|letter|WxHmm   blueprint page (default A4)\n"
+         "      --size MM           the real object's largest extent, in millimetres\n"
+         "      --scale S           or millimetres per unit of the mesh (default: the largest that fits a page)\n"
+         "      --tabs              glue tabs on one side of every seam\n"
+         "      --refinements N     rounds of added rulings where strips exceed emax (default 4)\n"
+         "      and every option of devfab layout\n"
          "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid,\n"
          "      square, saddle, helicoid, capsule\n"
          "  devfab --help | --version\n"
@@ -480,7 +780,8 @@ int devfab_main(const std::vector<std::string>& arguments, std::ostream& out, st
       const FieldArguments parsed = parse_field(arguments);
       return parsed.bench ? run_bench(parsed, out) : run_field(parsed, out);
     }
-    if (command == "layout") return run_layout(parse_layout(arguments), out, err);
+    if (command == "layout") return run_layout(parse_layout(arguments, false), out, err);
+    if (command == "run") return run_fabrication(parse_layout(arguments, true), out, err);
     if (command == "generate") return run_generate(arguments);
     fabcore::CommandLine(arguments, help).fail("unknown command '" + command + "'");
   } catch (const fabcore::Error& error) {

@@ -150,4 +150,68 @@ std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
   return out;
 }
 
+std::string patches_obj(const StripSet& strips) {
+  std::string out = "# the strips, one object per patch; vt: the flattened strip in the units of the mesh\n";
+  std::size_t base = 1;
+  for (std::size_t k = 0; k < strips.strips.size(); ++k) {
+    const Strip& strip = strips.strips[k];
+    out += "o patch_" + std::to_string(k) + "\n";
+    // Seventeen digits: the flattening is isometric to rounding, and so is what a reader gets.
+    char line[96];
+    for (Index v : strip.points) {
+      const Eigen::Vector3d& p = strips.points[v];
+      std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+      out += line;
+    }
+    for (const auto& q : strip.flat) {
+      std::snprintf(line, sizeof line, "vt %.17g %.17g\n", q.x(), q.y());
+      out += line;
+    }
+    for (const auto& t : strip.triangles) {
+      out += "f";
+      for (Index v : t) out += " " + std::to_string(base + v) + "/" + std::to_string(base + v);
+      out += "\n";
+    }
+    base += strip.points.size();
+  }
+  return out;
+}
+
+std::string fabrication_json(const FabricationSummary& summary, const Layout& layout, const StripSet& strips) {
+  const LayoutSummary& s = summary.layout;
+  auto boolean = [](bool b) { return std::string(b ? "true" : "false"); };
+  std::string out = "{\n";
+  out += "  \"mesh\": " + quoted(s.mesh) + ",\n";
+  out += "  \"patches\": " + std::to_string(strips.strips.size()) + ",\n";
+  out += "  \"layout_patches\": " + std::to_string(layout.result.reports.size()) + ",\n";
+  out += "  \"splits\": " + std::to_string(strips.splits) + ",\n";
+  out += "  \"arcs_per_patch\": " + json_list(strips.strips, [&](const Strip& strip) {
+           return std::to_string(layout.result.reports[strip.patch].arcs);
+         }) + ",\n";
+  out += "  \"hausdorff_max\": " + number(summary.distance.hausdorff) + ",\n";
+  out += "  \"hausdorff_mean\": " + number(summary.distance.mean) + ",\n";
+  out += "  \"seam_length\": " + number(summary.checks.seam_length) + ",\n";
+  out += "  \"emax\": " + number(s.emax) + ",\n";
+  out += "  \"diagonal\": " + number(s.diagonal) + ",\n";
+  out += "  \"max_displacement\": " + number(layout.result.max_displacement) + ",\n";
+  out += "  \"layout_emax\": " + number(summary.layout_emax) + ",\n";
+  out += "  \"refinements\": " + std::to_string(summary.refinements) + ",\n";
+  out += "  \"developable\": " + boolean(summary.checks.developable) + ",\n";
+  out += "  \"isometric_error\": " + number(summary.checks.isometric_error) + ",\n";
+  out += "  \"bijective\": " + boolean(summary.checks.bijective) + ",\n";
+  out += "  \"watertight\": " + boolean(summary.checks.watertight) + ",\n";
+  out += "  \"pages\": " + std::to_string(summary.pages) + ",\n";
+  out += "  \"scale_mm_per_unit\": " + number(summary.scale) + ",\n";
+  out += "  \"evaluations\": " + std::to_string(layout.evaluations) + ",\n";
+  out += "  \"tjunctions\": " + boolean(s.tjunctions) + ",\n";
+  out += "  \"symmetry\": " + (s.symmetry.empty() ? std::string("null") : quoted(s.symmetry)) + ",\n";
+  out += "  \"threads\": " + std::to_string(s.threads) + ",\n";
+  out += "  \"seconds\": " + number(s.seconds) + ",\n";
+  out += "  \"stages\": {";
+  for (std::size_t k = 0; k < s.stages.size(); ++k)
+    out += (k > 0 ? ", " : "") + quoted(s.stages[k].first) + ": " + number(s.stages[k].second);
+  out += "}\n}\n";
+  return out;
+}
+
 }  // namespace devfab

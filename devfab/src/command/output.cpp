@@ -197,4 +197,56 @@ std::string field_svg(const TriangleSurface& surface, const CrossField& field, c
   return out.str();
 }
 
+std::string strips_preview_svg(const StripSet& strips, const PictureOptions& options) {
+  std::vector<Eigen::Vector3d> points;
+  for (const Strip& strip : strips.strips)
+    for (Index v : strip.points) points.push_back(strips.points[v]);
+  if (points.empty()) points.push_back(Eigen::Vector3d::Zero());
+  const Camera camera(options.view_direction, points, options.width);
+  std::vector<Item> items;
+  for (std::size_t k = 0; k < strips.strips.size(); ++k) {
+    const Strip& strip = strips.strips[k];
+    // Hues a golden angle apart, so that neighbouring strip numbers differ in colour.
+    const double hue = std::fmod(0.618033988749895 * static_cast<double>(k), 1.0);
+    for (const auto& t : strip.triangles) {
+      const Eigen::Vector3d& a = strips.points[strip.points[t[0]]];
+      const Eigen::Vector3d& b = strips.points[strip.points[t[1]]];
+      const Eigen::Vector3d& c = strips.points[strip.points[t[2]]];
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      if (!(n.norm() > 0.0)) continue;
+      const double light = 0.45 + 0.55 * std::abs(n.normalized().dot(camera.view()));
+      // HSV (hue, 0.55, light) to RGB.
+      const double h = hue * 6.0, f = h - std::floor(h), v = light, p = v * 0.45, q = v * (1.0 - 0.55 * f),
+                   u = v * (1.0 - 0.55 * (1.0 - f));
+      double rgb[3];
+      switch (static_cast<int>(h) % 6) {
+        case 0: rgb[0] = v; rgb[1] = u; rgb[2] = p; break;
+        case 1: rgb[0] = q; rgb[1] = v; rgb[2] = p; break;
+        case 2: rgb[0] = p; rgb[1] = v; rgb[2] = u; break;
+        case 3: rgb[0] = p; rgb[1] = q; rgb[2] = v; break;
+        case 4: rgb[0] = u; rgb[1] = p; rgb[2] = v; break;
+        default: rgb[0] = v; rgb[1] = p; rgb[2] = q; break;
+      }
+      std::string text = "<polygon points=\"";
+      for (const Eigen::Vector3d* corner : {&a, &b, &c}) {
+        const Eigen::Vector2d s = camera.to_pixels(*corner);
+        text += pixel(s.x()) + "," + pixel(s.y()) + (corner != &c ? " " : "");
+      }
+      char fill[96];
+      std::snprintf(fill, sizeof fill, "\" fill=\"rgb(%d,%d,%d)\" stroke=\"#333\" stroke-width=\"0.3\"/>\n",
+                    static_cast<int>(255 * rgb[0]), static_cast<int>(255 * rgb[1]), static_cast<int>(255 * rgb[2]));
+      text += fill;
+      items.push_back({(a + b + c).dot(camera.view()) / 3.0, std::move(text)});
+    }
+  }
+  // Far to near (painter's algorithm).
+  std::stable_sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.depth > y.depth; });
+  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(options.width) +
+                    "\" height=\"" + std::to_string(camera.height()) + "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (const Item& item : items) out += item.text;
+  out += "<text x=\"20\" y=\"" + std::to_string(camera.height() - 15) + "\" font-family=\"sans-serif\" font-size=\"14\">" +
+         std::to_string(strips.strips.size()) + " strips</text>\n</svg>\n";
+  return out;
+}
+
 }  // namespace devfab

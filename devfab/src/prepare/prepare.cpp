@@ -398,6 +398,12 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
     refuse(source, "the mesh has " + std::to_string(report.components) +
                        " connected components; give one component per file");
   }
+  if (options.keep_repaired) {
+    mesh.collect_garbage();
+    const TriangleSurface repaired = export_surface(mesh);
+    report.repaired_positions = repaired.positions;
+    report.repaired_triangles = repaired.triangles;
+  }
   remesh_if_poor(mesh, source, options, report);
   mesh.collect_garbage();
 
