@@ -4,8 +4,9 @@
 #    into out/fusion_pair/ (particle frames as PLY, metrics.csv, report.json);
 #  - devfab: computes the curvature-aligned cross-field and candidate paths of the shipped
 #    mesh (examples/meshes/) into out/field/ (cross_field.csv, singularities.csv, paths.obj, field.svg),
-#    and its ruling patches within 1 % of the diagonal into out/layout/ (layout.obj, morphed.obj,
-#    rulings.obj, layout.json).
+#    and runs the whole pipeline on it within 2 % of the diagonal into out/devfab/: the strips to cut
+#    (patches.obj, flattened in its vt), the blueprint (blueprint.svg, patches/), a 3D preview and
+#    report.json.
 # Installs the Debian packages it needs first (cmake/install-deps.sh, idempotent).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,7 +31,7 @@ fi
 if [[ -x $bin/devfab/devfab ]]; then
   echo "== devfab: curvature-aligned cross-field and candidate paths -> out/field/"
   "$bin/devfab/devfab" field examples/meshes/ellipsoid.obj --out out/field
-  echo "== devfab: ruling patches within 1 % of the diagonal -> out/layout/"
-  "$bin/devfab/devfab" layout examples/meshes/ellipsoid.obj --emax 0.01 --out out/layout
+  echo "== devfab: ruling patches, strips and blueprint within 2 % of the diagonal -> out/devfab/"
+  "$bin/devfab/devfab" run examples/meshes/ellipsoid.obj --emax 0.02 --tabs --out out/devfab
 fi
 echo "== outputs are in out/ (see README.md, 'Where outputs go')"

@@ -9,8 +9,9 @@
 // its twin), so neighbouring strips share their seams exactly and the strips are watertight
 // with no T-junction. The rulings join opposite points; the regions between them are
 // triangulated by the cheapest triangulation of each polygon (dynamic programming over its
-// diagonals: short diagonals along the rulings, no needle). Every vertex lies on the strip's
-// boundary, so a strip has no interior vertex, no angle defect, and is developable by
+// diagonals: each priced by the square of how far it strays from the morphed patch, which on
+// a ruled patch prefers the diagonals along the rulings; no needle). Every vertex lies on the
+// strip's boundary, so a strip has no interior vertex, no angle defect, and is developable by
 // construction.
 //
 // Flattening. Each strip is unfolded triangle by triangle across its tree of triangles,

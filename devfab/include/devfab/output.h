@@ -79,4 +79,18 @@ struct FabricationSummary {
 // DIR/report.json of devfab run.
 std::string fabrication_json(const FabricationSummary& summary, const Layout& layout, const StripSet& strips);
 
+struct SweepRow {
+  double emax = 0.0;
+  std::size_t patches = 0;
+  double hausdorff_max = 0.0, hausdorff_mean = 0.0;  // fractions of the diagonal
+  double seam_length = 0.0;
+  double seconds = 0.0;
+  std::string status;  // "ok", or "refused: " and why
+};
+// emax,patches,hausdorff_max,hausdorff_mean,seam_length,seconds,status (refused rows leave
+// the measures empty).
+std::string sweep_csv(const std::vector<SweepRow>& rows);
+// Two panels against the seconds: the Hausdorff distance (and emax) and the patch count.
+std::string sweep_svg(const std::vector<SweepRow>& rows);
+
 }  // namespace devfab

@@ -485,6 +485,12 @@ std::vector<BlueprintPiece> blueprint_pieces(const StripSet& strips) {
       if (arc == invalid_index) continue;
       const auto found = label_of.emplace(arc, label_of.size()).first;
       const bool tab = tabbed.insert(arc).second;
+      if (length == n) {
+        // One arc all round (a closed seam): two halves with one label, the tab on the first.
+        piece.seams.push_back({first, (first + n / 2) % n, seam_label(found->second), tab});
+        piece.seams.push_back({(first + n / 2) % n, first, seam_label(found->second), false});
+        continue;
+      }
       piece.seams.push_back({first, (first + length) % n, seam_label(found->second), tab});
     }
     pieces.push_back(std::move(piece));
@@ -507,7 +513,18 @@ void replace_folder(const std::filesystem::path& staging, const std::filesystem:
   std::filesystem::remove_all(old, error);
 }
 
-int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
+// Everything devfab run computes before it writes.
+struct Fabrication {
+  fabcore::Clock::time_point start;
+  LayoutRun run;
+  StripSet strips;
+  SurfaceDistance distance;  // in mesh units
+  std::size_t refinements = 0;
+  StripChecks checks;
+  Blueprint blueprint;
+};
+
+Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& err) {
   const fabcore::Clock::time_point start = fabcore::Clock::now();
   const bool show_progress = !arguments.quiet && isatty(2) != 0;
   auto progress = [&](const std::string& line) {
@@ -593,7 +610,6 @@ int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::os
     if (attempt + 1 == std::size(shares)) throw fabcore::NumericalError(failure + "; try more --refinements or a larger --emax");
     progress(failure + "; laying out again with a tighter morph");
   }
-  const Layout& layout = run.layout;
   const StripChecks checks = check_strips(strips);
   if (!checks.developable || !checks.bijective || !checks.watertight || checks.isometric_error > 1e-9)
     throw fabcore::NumericalError(std::string("the strips fail their own checks: ") +
@@ -615,7 +631,28 @@ int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::os
     const fabcore::StageTimer timer(run.stages.slot("blueprint"));
     return make_blueprint(blueprint_pieces(strips), blueprint_options);
   }();
+  Fabrication result;
+  result.start = start;
+  result.run = std::move(run);
+  result.strips = std::move(strips);
+  result.distance = distance;
+  result.refinements = refinements;
+  result.checks = checks;
+  result.blueprint = blueprint;
+  return result;
+}
 
+int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
+  const Fabrication fabrication = compute_fabrication(arguments, err);
+  const LayoutRun& run = fabrication.run;
+  const Layout& layout = run.layout;
+  const StripSet& strips = fabrication.strips;
+  const StripChecks& checks = fabrication.checks;
+  const Blueprint& blueprint = fabrication.blueprint;
+  const double emax = arguments.layout.emax, diagonal = run.data_diagonal;
+  const SurfaceDistance& distance = fabrication.distance;
+  const std::size_t refinements = fabrication.refinements;
+  const fabcore::Clock::time_point start = fabrication.start;
   FabricationSummary summary;
   summary.layout = summarise(arguments, run);
   summary.layout.emax = emax;
@@ -654,6 +691,62 @@ int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::os
         << format("%.2f", summary.layout.seconds) << " s\n";
     out << "wrote " << arguments.out << "/{patches.obj,layout.obj,preview.svg,blueprint.svg,patches/,report.json}\n";
   }
+  return 0;
+}
+
+// devfab sweep: devfab run at each emax of a list, the error and patch count against the
+// seconds each took (thesis figure 3.1's trade-off).
+int run_sweep(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> rest;
+  std::vector<double> bounds;
+  for (std::size_t k = 0; k < arguments.size(); ++k) {
+    if (arguments[k] == "--emax" && k + 1 < arguments.size()) {
+      fabcore::CommandLine line({"sweep", "--emax", arguments[k + 1]}, help, 1);
+      line.next();
+      for (double e : line.numbers()) {
+        if (!(e > 0 && e < 1)) line.fail("--emax entries must be fractions in (0, 1) of the bounding-box diagonal");
+        bounds.push_back(e);
+      }
+      ++k;
+      continue;
+    }
+    rest.push_back(arguments[k]);
+  }
+  if (bounds.empty()) bounds = {0.005, 0.01, 0.02, 0.05};
+  LayoutArguments parsed = parse_layout(rest, true);
+  const bool quiet = parsed.quiet;
+  parsed.quiet = true;
+  std::vector<SweepRow> rows;
+  for (double e : bounds) {
+    parsed.layout.emax = e;
+    SweepRow row;
+    row.emax = e;
+    const fabcore::Clock::time_point start = fabcore::Clock::now();
+    try {
+      const Fabrication f = compute_fabrication(parsed, err);
+      row.patches = f.strips.strips.size();
+      row.hausdorff_max = f.distance.hausdorff / f.run.data_diagonal;
+      row.hausdorff_mean = f.distance.mean / f.run.data_diagonal;
+      row.seam_length = f.checks.seam_length;
+      row.status = "ok";
+    } catch (const fabcore::NumericalError& error) {
+      row.status = std::string("refused: ") + error.what();
+    }
+    row.seconds = fabcore::seconds_since(start);
+    if (!quiet)
+      out << "emax " << format("%.4g", e) << ": "
+          << (row.status == "ok" ? std::to_string(row.patches) + " patches, Hausdorff " + format("%.4g", row.hausdorff_max) +
+                                       " (mean " + format("%.4g", row.hausdorff_mean) + ")"
+                                 : row.status)
+          << ", " << format("%.2f", row.seconds) << " s\n" << std::flush;
+    rows.push_back(row);
+  }
+  const std::string csv = sweep_csv(rows), svg = sweep_svg(rows);
+  create_folder(parsed.out);
+  const std::filesystem::path folder(parsed.out);
+  fabcore::write_file_atomic((folder / "sweep.csv").string(), csv);
+  fabcore::write_file_atomic((folder / "sweep.svg").string(), svg);
+  if (!quiet) out << "wrote " << parsed.out << "/{sweep.csv,sweep.svg}\n";
   return 0;
 }
 
@@ -755,6 +848,9 @@ std::string usage() {
          "      --tabs              glue tabs on one side of every seam\n"
          "      --refinements N     rounds of added rulings where strips exceed emax (default 4)\n"
          "      and every option of devfab layout\n"
+         "  devfab sweep [MESH] --out DIR [--emax E,E,...] [options of devfab run]   devfab run at each\n"
+         "      emax (default 0.005,0.01,0.02,0.05): DIR/sweep.csv (emax,patches,hausdorff_max,hausdorff_mean,\n"
+         "      seam_length,seconds,status) and DIR/sweep.svg, the error and patches against the seconds\n"
          "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid,\n"
          "      square, saddle, helicoid, capsule\n"
          "  devfab --help | --version\n"
@@ -782,6 +878,7 @@ int devfab_main(const std::vector<std::string>& arguments, std::ostream& out, st
     }
     if (command == "layout") return run_layout(parse_layout(arguments, false), out, err);
     if (command == "run") return run_fabrication(parse_layout(arguments, true), out, err);
+    if (command == "sweep") return run_sweep(arguments, out, err);
     if (command == "generate") return run_generate(arguments);
     fabcore::CommandLine(arguments, help).fail("unknown command '" + command + "'");
   } catch (const fabcore::Error& error) {

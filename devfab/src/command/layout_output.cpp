@@ -214,4 +214,18 @@ std::string fabrication_json(const FabricationSummary& summary, const Layout& la
   return out;
 }
 
+std::string sweep_csv(const std::vector<SweepRow>& rows) {
+  std::string out = "emax,patches,hausdorff_max,hausdorff_mean,seam_length,seconds,status\n";
+  for (const SweepRow& row : rows) {
+    std::string status = row.status;
+    for (char& c : status)
+      if (c == '"') c = '\'';
+    const bool ok = row.status == "ok";
+    out += number(row.emax) + "," + (ok ? std::to_string(row.patches) : "") + "," + (ok ? number(row.hausdorff_max) : "") +
+           "," + (ok ? number(row.hausdorff_mean) : "") + "," + (ok ? number(row.seam_length) : "") + "," +
+           number(row.seconds) + ",\"" + status + "\"\n";
+  }
+  return out;
+}
+
 }  // namespace devfab

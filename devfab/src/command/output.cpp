@@ -249,4 +249,60 @@ std::string strips_preview_svg(const StripSet& strips, const PictureOptions& opt
   return out;
 }
 
+std::string sweep_svg(const std::vector<SweepRow>& rows) {
+  const double width = 700.0, panel = 260.0, left = 70.0, right = 80.0, top = 30.0, gap = 70.0;
+  double seconds = 0.0, error = 0.0, patches = 0.0;
+  for (const SweepRow& row : rows) {
+    seconds = std::max(seconds, row.seconds);
+    error = std::max({error, row.emax, row.status == "ok" ? row.hausdorff_max : 0.0});
+    if (row.status == "ok") patches = std::max(patches, static_cast<double>(row.patches));
+  }
+  seconds = seconds > 0.0 ? 1.1 * seconds : 1.0;
+  error = error > 0.0 ? 1.1 * error : 1.0;
+  patches = patches > 0.0 ? 1.1 * patches : 1.0;
+  const double height = top + 2.0 * panel + gap + 50.0;
+  auto x = [&](double s) { return left + (width - left - right) * s / seconds; };
+  auto text = [](double px, double py, const std::string& body, const char* anchor = "start") {
+    return "<text x=\"" + pixel(px) + "\" y=\"" + pixel(py) + "\" font-family=\"sans-serif\" font-size=\"12\" text-anchor=\"" +
+           anchor + "\">" + body + "</text>\n";
+  };
+  auto format_number = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3g", v);
+    return std::string(buffer);
+  };
+  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + pixel(width) + "\" height=\"" + pixel(height) +
+                    "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (int p = 0; p < 2; ++p) {
+    const double y0 = top + p * (panel + gap), y1 = y0 + panel;
+    const double range = p == 0 ? error : patches;
+    auto y = [&](double v) { return y1 - panel * v / range; };
+    out += "<rect x=\"" + pixel(left) + "\" y=\"" + pixel(y0) + "\" width=\"" + pixel(width - left - right) + "\" height=\"" +
+           pixel(panel) + "\" fill=\"none\" stroke=\"black\"/>\n";
+    for (int k = 0; k <= 4; ++k) {
+      const double v = range * k / 4.0, s = seconds * k / 4.0;
+      out += text(left - 6, y(v) + 4, format_number(v), "end");
+      out += text(x(s), y1 + 16, format_number(s), "middle");
+    }
+    out += text(left, y0 - 8, p == 0 ? "Hausdorff distance (fraction of the diagonal; open: emax)" : "patches");
+    out += text(0.5 * (left + width - right), y1 + 34, "seconds", "middle");
+    std::string line;
+    for (const SweepRow& row : rows) {
+      if (row.status != "ok") {
+        out += text(x(row.seconds), y1 - 6, "refused at emax " + format_number(row.emax), "middle");
+        continue;
+      }
+      const double v = p == 0 ? row.hausdorff_max : static_cast<double>(row.patches);
+      line += (line.empty() ? "M" : " L") + pixel(x(row.seconds)) + " " + pixel(y(v));
+      out += "<circle cx=\"" + pixel(x(row.seconds)) + "\" cy=\"" + pixel(y(v)) + "\" r=\"4\" fill=\"#1f5fd1\"/>\n";
+      if (p == 0)
+        out += "<circle cx=\"" + pixel(x(row.seconds)) + "\" cy=\"" + pixel(y(row.emax)) +
+               "\" r=\"4\" fill=\"none\" stroke=\"#c03030\"/>\n";
+      out += text(x(row.seconds) + 7, y(v) - 6, "emax " + format_number(row.emax));
+    }
+    if (!line.empty()) out += "<path d=\"" + line + "\" fill=\"none\" stroke=\"#1f5fd1\"/>\n";
+  }
+  return out + "</svg>\n";
+}
+
 }  // namespace devfab

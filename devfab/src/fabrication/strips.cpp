@@ -227,6 +227,8 @@ std::vector<std::array<std::size_t, 3>> clip_ears(std::size_t m, Cost cost, Shap
   return out;
 }
 
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
 double triangle_quality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double squares = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
   if (!(squares > 0.0)) return 0.0;
@@ -244,7 +246,67 @@ Eigen::Vector2d place(const Eigen::Vector2d& p, const Eigen::Vector2d& q, double
   return p + x * e + y * Eigen::Vector2d(-e.y(), e.x());
 }
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+// The morphed patch as a function of its parametrisation: the triangle holding a uv point,
+// found through a uniform grid of the triangles' boxes, gives the morphed 3D point there.
+class MorphedSurface {
+public:
+  MorphedSurface(const PatchModel& model, const std::vector<Eigen::Vector3d>& x) : model_(model), x_(x) {
+    low_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d high = -low_;
+    for (const auto& q : model.uv) {
+      low_ = low_.cwiseMin(q);
+      high = high.cwiseMax(q);
+    }
+    const double extent = std::max((high - low_).maxCoeff(), 1e-300);
+    side_ = static_cast<int>(std::clamp(std::sqrt(static_cast<double>(model.triangles.size())), 1.0, 512.0));
+    cell_ = extent / side_ * (1.0 + 1e-9);
+    cells_.resize(static_cast<std::size_t>(side_) * side_);
+    for (Index t = 0; t < model.triangles.size(); ++t) {
+      Eigen::Vector2d a = model.uv[model.triangles[t][0]], b = a;
+      for (Index v : model.triangles[t]) {
+        a = a.cwiseMin(model.uv[v]);
+        b = b.cwiseMax(model.uv[v]);
+      }
+      const auto [i0, j0] = cell_of(a);
+      const auto [i1, j1] = cell_of(b);
+      for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) cells_[static_cast<std::size_t>(i) * side_ + j].push_back(t);
+    }
+  }
+
+  // False when uv lies outside the patch's parametrisation.
+  bool at(const Eigen::Vector2d& uv, Eigen::Vector3d& point) const {
+    const auto [i, j] = cell_of(uv);
+    for (Index t : cells_[static_cast<std::size_t>(i) * side_ + j]) {
+      const auto& tri = model_.triangles[t];
+      const Eigen::Vector2d& a = model_.uv[tri[0]];
+      const Eigen::Vector2d& b = model_.uv[tri[1]];
+      const Eigen::Vector2d& c = model_.uv[tri[2]];
+      const double area = cross2(b - a, c - a);
+      if (area == 0.0) continue;
+      const double u = cross2(b - uv, c - uv) / area, v = cross2(c - uv, a - uv) / area, w = 1.0 - u - v;
+      const double slack = -1e-9;
+      if (u < slack || v < slack || w < slack) continue;
+      point = u * x_[tri[0]] + v * x_[tri[1]] + w * x_[tri[2]];
+      return true;
+    }
+    return false;
+  }
+
+private:
+  std::pair<int, int> cell_of(const Eigen::Vector2d& q) const {
+    const int i = static_cast<int>(std::floor((q.x() - low_.x()) / cell_));
+    const int j = static_cast<int>(std::floor((q.y() - low_.y()) / cell_));
+    return {std::clamp(i, 0, side_ - 1), std::clamp(j, 0, side_ - 1)};
+  }
+
+  const PatchModel& model_;
+  const std::vector<Eigen::Vector3d>& x_;
+  Eigen::Vector2d low_;
+  double cell_ = 1.0;
+  int side_ = 1;
+  std::vector<std::vector<Index>> cells_;
+};
 
 // Unfolds the strip's triangles (over strip vertices with 3D positions `x`) across its tree
 // of triangles. False when a triangle's neighbours do not form a tree from the first.
@@ -449,9 +511,9 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
     const PatchCycle& cycle = cycles[p];
     const std::size_t m = cycle.points.size();
     auto position = [&](std::size_t k) -> const Eigen::Vector3d& { return result.points[cycle.points[k].point]; };
+    const MorphedSurface morphed(*layout.models[p], layout.morph.positions[p]);
     // Regions between the rulings: each ruling splits the region holding both its ends.
     std::vector<std::vector<std::size_t>> regions(1);
-    std::vector<std::vector<Eigen::Vector2d>> region_directions(1);
     for (std::size_t k = 0; k < m; ++k) regions[0].push_back(k);
     for (std::size_t c = 0; c < cycle.chords.size(); ++c) {
       const auto [i, j] = cycle.chords[c];
@@ -462,12 +524,8 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
         if (a > b) std::swap(a, b);
         std::vector<std::size_t> inner(a, b + 1), outer(b, region.end());
         outer.insert(outer.end(), region.begin(), a + 1);
-        std::vector<Eigen::Vector2d> directions = region_directions[r];
-        directions.push_back(cycle.chord_direction[c]);
         region = std::move(outer);
-        region_directions[r] = directions;
         regions.push_back(std::move(inner));
-        region_directions.push_back(std::move(directions));
         break;
       }
     }
@@ -478,17 +536,24 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
     whole.cut_arc.assign(m, none);
     for (std::size_t r = 0; r < regions.size(); ++r) {
       const auto& region = regions[r];
-      Eigen::Vector2d direction = Eigen::Vector2d::Zero();
-      for (const auto& d : region_directions[r]) direction += direction.dot(d) < 0.0 ? Eigen::Vector2d(-d) : d;
-      if (direction.squaredNorm() > 0.0) direction.normalize();
+      // A diagonal costs the square of how far it strays from the morphed patch (at a
+      // quarter, a half and three quarters of its length, where its parametrisation puts
+      // it; a diagonal that leaves the patch costs as if it strayed by its own length),
+      // and a millionth of its squared length to choose among those that lie on it: on a
+      // ruled patch the diagonals along the rulings.
       auto cost = [&](std::size_t i, std::size_t j) {
-        const Eigen::Vector3d& a = position(region[i]);
-        const Eigen::Vector3d& b = position(region[j]);
-        double factor = 1.0;
-        Eigen::Vector2d d = cycle.points[region[j]].uv - cycle.points[region[i]].uv;
-        if (direction.squaredNorm() > 0.0 && d.squaredNorm() > 0.0)
-          factor += 2.0 * (1.0 - std::abs(direction.dot(d.normalized())));
-        return factor * (a - b).norm();
+        const CyclePoint& a = cycle.points[region[i]];
+        const CyclePoint& b = cycle.points[region[j]];
+        const Eigen::Vector3d& pa = position(region[i]);
+        const Eigen::Vector3d& pb = position(region[j]);
+        const double length2 = (pb - pa).squaredNorm();
+        double stray = 0.0;
+        for (double f : {0.25, 0.5, 0.75}) {
+          Eigen::Vector3d on;
+          if (!morphed.at(a.uv + f * (b.uv - a.uv), on)) return 1e3 * length2;
+          stray = std::max(stray, (pa + f * (pb - pa) - on).squaredNorm());
+        }
+        return stray + 1e-6 * length2;
       };
       auto shape = [&](std::size_t i, std::size_t k, std::size_t j) {
         const Eigen::Vector3d& a = position(region[i]);
