@@ -3,6 +3,7 @@
 #include "devfab/command.h"
 
 #include "devfab/blueprint.h"
+#include "devfab/compare.h"
 #include "devfab/fabrication.h"
 #include "devfab/field.h"
 #include "devfab/layout.h"
@@ -750,6 +751,75 @@ int run_sweep(const std::vector<std::string>& arguments, std::ostream& out, std:
   return 0;
 }
 
+// devfab compare: devfab run beside CGAL's Variational Shape Approximation with as many
+// proxies as devfab has strips (thesis figures 7.6 and 7.7).
+int run_compare(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
+  LayoutArguments parsed = parse_layout(arguments, true);
+  const Fabrication f = compute_fabrication(parsed, err);
+  const double diagonal = f.run.data_diagonal;
+  TriangleSoup input;
+  input.positions = f.run.report.repaired_positions;
+  input.triangles = f.run.report.repaired_triangles;
+  const fabcore::Clock::time_point vsa_start = fabcore::Clock::now();
+  const VsaResult vsa = approximate_vsa(f.run.surface, f.strips.strips.size());
+  const SurfaceDistance vsa_distance = surface_distance(vsa.approximation, input, 1e-3 * diagonal);
+  const double vsa_seconds = fabcore::seconds_since(vsa_start);
+  std::size_t disks = 0, simple = 0;
+  double strain_max = 0.0, strain_total = 0.0;
+  std::size_t faces = 0;
+  for (const VsaRegion& r : vsa.regions) {
+    disks += r.disk ? 1 : 0;
+    simple += r.simple ? 1 : 0;
+    if (!r.disk) continue;
+    strain_max = std::max(strain_max, r.strain_max);
+    strain_total += r.strain_mean * static_cast<double>(r.faces);
+    faces += r.faces;
+  }
+  const double strain_mean = faces > 0 ? strain_total / static_cast<double>(faces) : 0.0;
+  const double ours_seconds = fabcore::seconds_since(f.start) - vsa_seconds;
+  std::string csv = "method,patches,hausdorff_max,hausdorff_mean,strain_max,strain_mean,disks,simple,seconds\n";
+  csv += format("devfab,%zu,%.6g,%.6g,%.3g,%.3g,%zu,%zu,%.3f\n", f.strips.strips.size(), f.distance.hausdorff / diagonal,
+                f.distance.mean / diagonal, f.checks.isometric_error, f.checks.isometric_error, f.strips.strips.size(),
+                f.strips.strips.size(), ours_seconds);
+  csv += format("vsa,%zu,%.6g,%.6g,%.6g,%.6g,%zu,%zu,%.3f\n", vsa.regions.size(), vsa_distance.hausdorff / diagonal,
+                vsa_distance.mean / diagonal, strain_max, strain_mean, disks, simple, vsa_seconds);
+  // The prepared surface grouped by VSA region, to look at beside layout.obj.
+  std::string regions = "# the prepared surface, one group per region of the shape approximation\n";
+  char line[96];
+  for (const auto& p : f.run.surface.positions) {
+    std::snprintf(line, sizeof line, "v %.12g %.12g %.12g\n", p.x(), p.y(), p.z());
+    regions += line;
+  }
+  for (std::size_t r = 0; r < vsa.regions.size(); ++r) {
+    regions += "g region_" + std::to_string(r) + "\n";
+    for (Index face = 0; face < vsa.face_proxy.size(); ++face)
+      if (vsa.face_proxy[face] == r) {
+        const auto& t = f.run.surface.triangles[face];
+        regions += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+      }
+  }
+  create_folder(parsed.out);
+  const std::filesystem::path folder(parsed.out);
+  fabcore::write_file_atomic((folder / "compare.csv").string(), csv);
+  fabcore::write_file_atomic((folder / "vsa_regions.obj").string(), regions);
+  if (!parsed.quiet) {
+    out << format("%-8s %8s %14s %14s %12s %12s %12s %10s\n", "method", "patches", "hausdorff_max", "hausdorff_mean",
+                  "strain_max", "strain_mean", "disks", "seconds");
+    out << format("%-8s %8zu %14.4g %14.4g %12.2g %12.2g %12s %10.2f\n", "devfab", f.strips.strips.size(),
+                  f.distance.hausdorff / diagonal, f.distance.mean / diagonal, f.checks.isometric_error,
+                  f.checks.isometric_error, "all", ours_seconds);
+    out << format("%-8s %8zu %14.4g %14.4g %12.4g %12.4g %12s %10.2f\n", "vsa", vsa.regions.size(),
+                  vsa_distance.hausdorff / diagonal, vsa_distance.mean / diagonal, strain_max, strain_mean,
+                  (std::to_string(disks) + " of " + std::to_string(vsa.regions.size())).c_str(), vsa_seconds);
+    if (disks < vsa.regions.size())
+      out << (vsa.regions.size() - disks) << " VSA regions are not disks and cannot be flattened as one piece\n";
+    out << "(Hausdorff distances are fractions of the diagonal, from the repaired input; strain is the relative change of\n"
+           " an edge's length when flattened: devfab's strips unfold exactly, VSA's regions are curved)\n";
+    out << "wrote " << parsed.out << "/{compare.csv,vsa_regions.obj}\n";
+  }
+  return 0;
+}
+
 // The result of `stage`, with the seconds it took added to `seconds`.
 template <class Stage>
 auto timed(double& seconds, Stage stage) {
@@ -851,6 +921,9 @@ std::string usage() {
          "  devfab sweep [MESH] --out DIR [--emax E,E,...] [options of devfab run]   devfab run at each\n"
          "      emax (default 0.005,0.01,0.02,0.05): DIR/sweep.csv (emax,patches,hausdorff_max,hausdorff_mean,\n"
          "      seam_length,seconds,status) and DIR/sweep.svg, the error and patches against the seconds\n"
+         "  devfab compare [MESH] --out DIR [options of devfab run]   devfab run beside CGAL's Variational\n"
+         "      Shape Approximation with as many proxies as devfab has strips: Hausdorff error, flattening\n"
+         "      strain of each region, seconds; DIR/compare.csv and DIR/vsa_regions.obj\n"
          "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid,\n"
          "      square, saddle, helicoid, capsule\n"
          "  devfab --help | --version\n"
@@ -879,6 +952,7 @@ int devfab_main(const std::vector<std::string>& arguments, std::ostream& out, st
     if (command == "layout") return run_layout(parse_layout(arguments, false), out, err);
     if (command == "run") return run_fabrication(parse_layout(arguments, true), out, err);
     if (command == "sweep") return run_sweep(arguments, out, err);
+    if (command == "compare") return run_compare(arguments, out, err);
     if (command == "generate") return run_generate(arguments);
     fabcore::CommandLine(arguments, help).fail("unknown command '" + command + "'");
   } catch (const fabcore::Error& error) {

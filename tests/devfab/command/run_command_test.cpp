@@ -291,4 +291,88 @@ TEST_F(DevfabRunCommand, RefusalsLeaveThePreviousResultOrNone) {
   EXPECT_EQ(read(fs::path(out) / "report.json"), before);
 }
 
+TEST_F(DevfabRunCommand, SweepWritesErrorAndPatchesAgainstSeconds) {
+  const std::string mesh = generated("cylinder");
+  const std::string out = path("sweep");
+  const Result result = run({"sweep", mesh, "--emax", "0.02,0.05", "--out", out});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::istringstream csv(read(fs::path(out) / "sweep.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "emax,patches,hausdorff_max,hausdorff_mean,seam_length,seconds,status");
+  const double bounds[] = {0.02, 0.05};
+  std::size_t rows = 0;
+  for (; std::getline(csv, line); ++rows) {
+    ASSERT_LT(rows, 2u) << line;
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 7u) << line;
+    EXPECT_EQ(std::stod(cells[0]), bounds[rows]);
+    EXPECT_EQ(cells[6], "\"ok\"");
+    EXPECT_GE(std::stod(cells[1]), 1.0);
+    EXPECT_LE(std::stod(cells[2]), bounds[rows]);  // every delivered result within its emax
+    EXPECT_LE(std::stod(cells[3]), std::stod(cells[2]));
+    EXPECT_GT(std::stod(cells[5]), 0.0);
+  }
+  EXPECT_EQ(rows, 2u);
+  // Two panels: per row a point of the error, an open circle of its emax, a point of the count.
+  const std::string svg = read(fs::path(out) / "sweep.svg");
+  std::size_t circles = 0;
+  for (std::size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles, 6u);
+}
+
+// Extreme cases end with a checked result within emax or a one-line refusal.
+TEST_F(DevfabRunCommand, ExtremeCasesEndCheckedOrRefused) {
+  // A flat square: one strip, on the plane.
+  const std::string square = generated("square");
+  ASSERT_EQ(run({"run", square, "--out", path("square"), "--quiet"}).status, 0);
+  std::vector<std::string> failures;
+  check_result(square, path("square"), 0.02, failures);
+  EXPECT_EQ(json_number(read(path("square") + "/report.json"), "patches"), 1.0);
+  // A very loose bound on a closed surface of positive curvature everywhere.
+  const std::string ellipsoid = generated("ellipsoid");
+  ASSERT_EQ(run({"run", ellipsoid, "--emax", "0.5", "--out", path("loose"), "--quiet"}).status, 0);
+  check_result(ellipsoid, path("loose"), 0.5, failures);
+  for (const auto& failure : failures) ADD_FAILURE() << failure;
+  // A bound tighter than the chords of the input's own boundary circles can meet with one
+  // refinement: status 3 naming the patches and their distances, nothing written.
+  const std::string cylinder = generated("cylinder");
+  const Result tight = run({"run", cylinder, "--emax", "0.001", "--refinements", "1", "--out", path("tight")});
+  expect_one_line_error(tight, 3, "patches over the bound");
+  EXPECT_FALSE(fs::exists(path("tight")));
+  EXPECT_FALSE(fs::exists(path("tight") + ".tmp"));
+}
+
+// The baseline beside devfab: VSA with as many regions as devfab has strips. On a surface
+// of positive curvature everywhere no region flattens without strain (Gauss), while devfab's
+// strips unfold exactly.
+TEST_F(DevfabRunCommand, CompareRunsTheShapeApproximationBeside) {
+  const std::string mesh = generated("ellipsoid");
+  const std::string out = path("compare");
+  const Result result = run({"compare", mesh, "--out", out});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::istringstream csv(read(fs::path(out) / "compare.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "method,patches,hausdorff_max,hausdorff_mean,strain_max,strain_mean,disks,simple,seconds");
+  std::map<std::string, std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::istringstream fields(line);
+    std::string method, cell;
+    std::getline(fields, method, ',');
+    while (std::getline(fields, cell, ',')) rows[method].push_back(std::stod(cell));
+  }
+  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(rows["devfab"].size(), 8u);
+  ASSERT_EQ(rows["vsa"].size(), 8u);
+  EXPECT_EQ(rows["vsa"][0], rows["devfab"][0]);  // as many regions as strips
+  EXPECT_LE(rows["devfab"][1], 0.02);
+  EXPECT_LE(rows["devfab"][3], 1e-9);  // devfab's strain: none
+  EXPECT_GT(rows["vsa"][1], 0.0);
+  EXPECT_GT(rows["vsa"][3], 1e-2);  // a curved region stretches when flattened
+  EXPECT_EQ(count_lines_starting(read(fs::path(out) / "vsa_regions.obj"), "g region_"), static_cast<std::size_t>(rows["vsa"][0]));
+}
+
 }  // namespace
