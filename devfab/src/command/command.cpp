@@ -857,14 +857,21 @@ int run_bench(const FieldArguments& arguments, std::ostream& out) {
 int run_generate(const std::vector<std::string>& arguments) {
   fabcore::CommandLine line(arguments, help, 1);
   std::vector<std::string> operands;
+  std::size_t faces = 0;
   while (line.next()) {
+    if (line.is("--faces")) {
+      faces = static_cast<std::size_t>(line.integer(100, 100000000));
+      continue;
+    }
     if (line.is_option()) line.unknown_option("devfab generate");
     operands.push_back(line.current());
   }
   if (operands.size() != 2) line.fail("devfab generate needs SHAPE and FILE");
   const std::string& shape = operands[0];
+  if (faces > 0 && shape != "torus") line.fail("--faces is for the torus only");
   fabcore::MeshData mesh;
-  if (shape == "cylinder") mesh = make_cylinder(1.0, 3.0, 48, 28);
+  if (faces > 0) mesh = make_torus_with_faces(faces);
+  else if (shape == "cylinder") mesh = make_cylinder(1.0, 3.0, 48, 28);
   else if (shape == "cone") mesh = make_cone(1.5, 0.5, 3.0, 48, 30);
   else if (shape == "torus") mesh = make_torus(3.0, 1.0, 96, 32);
   else if (shape == "disk") mesh = make_disk(1.0, 20);
@@ -924,8 +931,8 @@ std::string usage() {
          "  devfab compare [MESH] --out DIR [options of devfab run]   devfab run beside CGAL's Variational\n"
          "      Shape Approximation with as many proxies as devfab has strips: Hausdorff error, flattening\n"
          "      strain of each region, seconds; DIR/compare.csv and DIR/vsa_regions.obj\n"
-         "  devfab generate SHAPE FILE   write a procedural surface: cylinder, cone, torus, disk, ellipsoid,\n"
-         "      square, saddle, helicoid, capsule\n"
+         "  devfab generate SHAPE FILE [--faces N]   write a procedural surface: cylinder, cone, torus, disk,\n"
+         "      ellipsoid, square, saddle, helicoid, capsule (--faces: a torus of about N faces, for benchmarks)\n"
          "  devfab --help | --version\n"
          "exit status: 0 success, 2 bad input or arguments, 3 numerical failure\n";
 }

@@ -357,8 +357,11 @@ void remesh_if_poor(Mesh& mesh, const std::string& source, const PrepareOptions&
     mesh.remove_property_map(constrained);
     mesh.collect_garbage();
     report.remeshed = true;
+    // To a tenth of the edge: the remeshed surface lies on the input almost everywhere, where
+    // the bounded-error search cannot prune, and a finer bound made this measure most of the
+    // preparation's time on planar inputs (39 of 45 s for CGAL's cube).
     report.distance = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
-        mesh, original, 1e-2 * report.target_edge_length);
+        mesh, original, 0.1 * report.target_edge_length);
   } else if (needles > 0) {
     refuse(source, std::to_string(needles) + " needle triangle(s) with an angle under " +
                        std::to_string(options.needle_angle_degrees) +

@@ -375,4 +375,16 @@ TEST_F(DevfabRunCommand, CompareRunsTheShapeApproximationBeside) {
   EXPECT_EQ(count_lines_starting(read(fs::path(out) / "vsa_regions.obj"), "g region_"), static_cast<std::size_t>(rows["vsa"][0]));
 }
 
+// The same mesh gives the same strips and blueprint, byte for byte, on one thread and on two.
+TEST_F(DevfabRunCommand, ResultDoesNotDependOnTheThreadCount) {
+  const std::string mesh = generated("ellipsoid");
+  ASSERT_EQ(run({"run", mesh, "--out", path("one"), "--threads", "1", "--quiet"}).status, 0);
+  ASSERT_EQ(run({"run", mesh, "--out", path("two"), "--threads", "2", "--quiet"}).status, 0);
+  for (const char* file : {"patches.obj", "layout.obj", "blueprint.svg", "preview.svg"}) {
+    const std::string one = read(fs::path(path("one")) / file);
+    EXPECT_FALSE(one.empty()) << file;
+    EXPECT_EQ(one, read(fs::path(path("two")) / file)) << file;
+  }
+}
+
 }  // namespace
