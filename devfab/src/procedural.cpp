@@ -162,15 +162,16 @@ fabcore::MeshData make_ellipsoid(double a, double b, double c, int subdivisions)
 
 namespace {
 
-// A grid of (cells + 1)^2 vertices at point(i, j), cells split by alternating diagonals.
+// A grid of (columns + 1) x (rows + 1) vertices at point(i, j), row by row, its cells split
+// by alternating diagonals.
 template <class Point>
-fabcore::MeshData grid(int cells, Point point) {
+fabcore::MeshData grid(int columns, int rows, Point point) {
   fabcore::MeshData mesh;
-  for (int j = 0; j <= cells; ++j)
-    for (int i = 0; i <= cells; ++i) mesh.positions.push_back(point(i, j));
-  auto id = [cells](int i, int j) { return static_cast<Index>(j * (cells + 1) + i); };
-  for (int j = 0; j < cells; ++j)
-    for (int i = 0; i < cells; ++i) {
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i <= columns; ++i) mesh.positions.push_back(point(i, j));
+  auto id = [columns](int i, int j) { return static_cast<Index>(j * (columns + 1) + i); };
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) {
       const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
       if ((i + j) % 2 == 0) {
         mesh.add_face({a, b, c});
@@ -209,12 +210,12 @@ void join_rings(fabcore::MeshData& mesh, Index first_inner, int count_inner, dou
 
 fabcore::MeshData make_square(double side, int cells) {
   require(side > 0 && cells >= 1, "square: need a positive side and at least one cell");
-  return grid(cells, [&](int i, int j) { return Eigen::Vector3d(side * i / cells, side * j / cells, 0.0); });
+  return grid(cells, cells, [&](int i, int j) { return Eigen::Vector3d(side * i / cells, side * j / cells, 0.0); });
 }
 
 fabcore::MeshData make_saddle(double side, double curvature, int cells) {
   require(side > 0 && cells >= 1, "saddle: need a positive side and at least one cell");
-  return grid(cells, [&](int i, int j) {
+  return grid(cells, cells, [&](int i, int j) {
     const double x = side * (static_cast<double>(i) / cells - 0.5), y = side * (static_cast<double>(j) / cells - 0.5);
     return Eigen::Vector3d(x, y, 0.5 * curvature * (x * x - y * y));
   });
@@ -223,28 +224,12 @@ fabcore::MeshData make_saddle(double side, double curvature, int cells) {
 fabcore::MeshData make_helicoid_band(double inner, double outer, double pitch, double turns, int across, int along) {
   require(outer > inner && inner >= 0 && turns > 0 && across >= 2 && along >= 2,
           "helicoid band: need outer > inner >= 0, turns > 0 and at least 2 vertices each way");
-  fabcore::MeshData mesh;
   const double rise = pitch / (2.0 * pi);
-  for (int j = 0; j < along; ++j) {
-    for (int i = 0; i < across; ++i) {
-      const double u = inner + (outer - inner) * i / (across - 1);
-      const double v = 2.0 * pi * turns * j / (along - 1);
-      mesh.positions.emplace_back(u * std::cos(v), u * std::sin(v), rise * v);
-    }
-  }
-  auto id = [across](int i, int j) { return static_cast<Index>(j * across + i); };
-  for (int j = 0; j + 1 < along; ++j)
-    for (int i = 0; i + 1 < across; ++i) {
-      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
-      if ((i + j) % 2 == 0) {
-        mesh.add_face({a, b, c});
-        mesh.add_face({a, c, d});
-      } else {
-        mesh.add_face({a, b, d});
-        mesh.add_face({b, c, d});
-      }
-    }
-  return mesh;
+  return grid(across - 1, along - 1, [&](int i, int j) {
+    const double u = inner + (outer - inner) * i / (across - 1);
+    const double v = 2.0 * pi * turns * j / (along - 1);
+    return Eigen::Vector3d(u * std::cos(v), u * std::sin(v), rise * v);
+  });
 }
 
 fabcore::MeshData make_capsule(double radius, double length, double spacing) {

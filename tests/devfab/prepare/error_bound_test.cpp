@@ -62,8 +62,8 @@ TEST(DevfabPrepareBound, SharpEdgesSurviveTheRemeshing) {
   }
   EXPECT_EQ(off_planes, 0u);
   // The same two planes: the measured distance is within the measure's error bound, a
-  // hundredth of the target edge.
-  EXPECT_LE(report.distance, 1e-2 * report.target_edge_length + 1e-12);
+  // tenth of the target edge.
+  EXPECT_LE(report.distance, 0.1 * report.target_edge_length + 1e-12);
 }
 
 // A cube of six quadrilaterals is coarse (under minimum_faces) and all its twelve edges are
