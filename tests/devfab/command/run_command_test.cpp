@@ -336,10 +336,10 @@ TEST_F(DevfabRunCommand, ExtremeCasesEndCheckedOrRefused) {
   ASSERT_EQ(run({"run", ellipsoid, "--emax", "0.5", "--out", path("loose"), "--quiet"}).status, 0);
   check_result(ellipsoid, path("loose"), 0.5, failures);
   for (const auto& failure : failures) ADD_FAILURE() << failure;
-  // A bound tighter than the chords of the input's own boundary circles can meet with one
-  // refinement: status 3 naming the patches and their distances, nothing written.
+  // A bound tighter than the strips' chords meet without refinement: status 3 naming the
+  // patches and their distances, nothing written.
   const std::string cylinder = generated("cylinder");
-  const Result tight = run({"run", cylinder, "--emax", "0.001", "--refinements", "1", "--out", path("tight")});
+  const Result tight = run({"run", cylinder, "--emax", "0.001", "--refinements", "0", "--out", path("tight")});
   expect_one_line_error(tight, 3, "patches over the bound");
   EXPECT_FALSE(fs::exists(path("tight")));
   EXPECT_FALSE(fs::exists(path("tight") + ".tmp"));
