@@ -32,6 +32,14 @@ std::string quoted(const std::string& text) {
   return out + "\"";
 }
 
+// "stages": {"name": seconds, ...}
+std::string stages_json(const std::vector<std::pair<std::string, double>>& stages) {
+  std::string out = "\"stages\": {";
+  for (std::size_t k = 0; k < stages.size(); ++k)
+    out += (k > 0 ? ", " : "") + quoted(stages[k].first) + ": " + number(stages[k].second);
+  return out + "}";
+}
+
 template <class List, class Write>
 std::string json_list(const List& list, Write write) {
   std::string out = "[";
@@ -134,10 +142,7 @@ std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
   out += "  \"patch_models\": " + std::to_string(layout.models_made) + ",\n";
   out += "  \"threads\": " + std::to_string(summary.threads) + ",\n";
   out += "  \"seconds\": " + number(summary.seconds) + ",\n";
-  out += "  \"stages\": {";
-  for (std::size_t k = 0; k < summary.stages.size(); ++k)
-    out += (k > 0 ? ", " : "") + quoted(summary.stages[k].first) + ": " + number(summary.stages[k].second);
-  out += "},\n";
+  out += "  " + stages_json(summary.stages) + ",\n";
   out += "  \"per_patch\": [\n";
   for (std::size_t p = 0; p < result.reports.size(); ++p) {
     const PatchReport& r = result.reports[p];
@@ -207,10 +212,7 @@ std::string fabrication_json(const FabricationSummary& summary, const Layout& la
   out += "  \"symmetry\": " + (s.symmetry.empty() ? std::string("null") : quoted(s.symmetry)) + ",\n";
   out += "  \"threads\": " + std::to_string(s.threads) + ",\n";
   out += "  \"seconds\": " + number(s.seconds) + ",\n";
-  out += "  \"stages\": {";
-  for (std::size_t k = 0; k < s.stages.size(); ++k)
-    out += (k > 0 ? ", " : "") + quoted(s.stages[k].first) + ": " + number(s.stages[k].second);
-  out += "}\n}\n";
+  out += "  " + stages_json(s.stages) + "\n}\n";
   return out;
 }
 

@@ -1,6 +1,7 @@
 // The devfab command driven in-process as a user drives it: help and version, exit
 // statuses and one-line messages for bad arguments and input, the four field outputs with
 // their values, byte-identical on a second run, the benchmark table and `generate`.
+#include "command_test_support.h"
 #include "devfab/command.h"
 #include "devfab/field.h"
 #include "devfab/output.h"
@@ -27,12 +28,7 @@ namespace fs = std::filesystem;
 
 const char* const output_files[] = {"cross_field.csv", "singularities.csv", "paths.obj", "field.svg"};
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using devfab_test::read;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -49,29 +45,9 @@ std::vector<double> cells_of(const std::string& line, char separator) {
   return values;
 }
 
-// A fresh scratch folder per test, removed afterwards.
-class DevfabCommand : public ::testing::Test {
+// A fresh scratch folder per test (command_test_support.h).
+class DevfabCommand : public devfab_test::CommandTest {
 protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() / ("devfab_command_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
-  std::string path(const std::string& name) const { return (folder_ / name).string(); }
-
-  struct Result {
-    int status;
-    std::string out, err;
-  };
-  static Result run(const std::vector<std::string>& arguments) {
-    std::ostringstream out, err;
-    const int status = devfab::devfab_main(arguments, out, err);
-    return {status, out.str(), err.str()};
-  }
-
   // The shipped disk (devfab generate disk), written into the scratch folder.
   std::string disk() const {
     const std::string file = path("disk.obj");
@@ -80,17 +56,13 @@ protected:
     return file;
   }
 
-  // A failure is exactly one line on standard error, prefixed with the program's name.
+  // A failure is exactly one line on standard error, prefixed with the program's name, and
+  // nothing on standard output.
   static void expect_one_line_error(const Result& result, int status, const std::string& part) {
-    EXPECT_EQ(result.status, status);
+    CommandTest::expect_one_line_error(result, status, part);
     EXPECT_TRUE(result.out.empty()) << result.out;
-    EXPECT_EQ(result.err.rfind("devfab: ", 0), 0u) << result.err;
-    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
     EXPECT_EQ(result.err.back(), '\n');
-    EXPECT_NE(result.err.find(part), std::string::npos) << result.err;
   }
-
-  fs::path folder_;
 };
 
 TEST_F(DevfabCommand, HelpPrintsTheUsageAndExitsZero) {
