@@ -38,8 +38,10 @@ struct LayoutOptions {
   double diagonal = 0.0;
   std::size_t max_arcs = 6;
   bool tjunctions = false;
-  // The iteration cap: insertions before the loop gives up.
+  // The iteration cap: insertions before the loop gives up; and the time cap in seconds of
+  // the insertions (0: none), so that a large or hard input ends with a reason in bounded time.
   std::size_t max_insertions = 80;
+  double max_seconds = 0.0;
   // Distance between rulings in mean edge lengths of the surface.
   double ruling_spacing = 3.0;
   EmbeddingOptions embedding;

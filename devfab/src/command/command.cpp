@@ -223,6 +223,9 @@ LayoutArguments parse_layout(const std::vector<std::string>& arguments, bool run
       parsed.layout.max_arcs = static_cast<std::size_t>(line.integer(2, 1000));
     } else if (line.is("--max-insertions")) {
       parsed.layout.max_insertions = static_cast<std::size_t>(line.integer(1, 100000));
+    } else if (line.is("--max-seconds")) {
+      parsed.layout.max_seconds = line.number();
+      if (!(parsed.layout.max_seconds > 0)) line.fail("--max-seconds must be > 0");
     } else if (line.is("--tjunctions")) {
       parsed.layout.tjunctions = true;
     } else if (line.is("--symmetry")) {
@@ -541,9 +544,17 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
   SurfaceDistance distance;
   std::size_t refinements = 0;
   double diagonal = 0.0, bound = 0.0;
+  std::string failure_before;  // why the attempt before did not do
   for (std::size_t attempt = 0;; ++attempt) {
     LayoutArguments layout_arguments = arguments;
     layout_arguments.layout.emax = shares[attempt] * emax;
+    if (arguments.layout.max_seconds > 0.0) {
+      const double left = arguments.layout.max_seconds - fabcore::seconds_since(start);
+      if (left <= 0.0)
+        throw fabcore::NumericalError(failure_before + "; the time cap of " + format("%.4g", arguments.layout.max_seconds) +
+                                      " s is reached");
+      layout_arguments.layout.max_seconds = left;
+    }
     progress("preparing, field, paths and layout (morph within " + format("%.4g", layout_arguments.layout.emax) +
              " of the diagonal)");
     run = compute_layout(layout_arguments, err, true);
@@ -609,6 +620,7 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
     }
     if (failure.empty()) break;
     if (attempt + 1 == std::size(shares)) throw fabcore::NumericalError(failure + "; try more --refinements or a larger --emax");
+    failure_before = failure;
     progress(failure + "; laying out again with a tighter morph");
   }
   const StripChecks checks = check_strips(strips);
@@ -910,6 +922,7 @@ std::string usage() {
          "      --tjunctions        then remove single arcs where the layout stays viable (T-junctions)\n"
          "      --symmetry x|y|z    lay out one half of a mirror-symmetric mesh and mirror it\n"
          "      --max-insertions N  the iteration cap (default 80)\n"
+         "      --max-seconds S     the time cap of the insertions (default none); reaching a cap is status 3\n"
          "      --threads N         threads (default: all); the result does not depend on it\n"
          "      and --paths (default 200), --alignment, --smoothing-length, --target-edge, --remesh,\n"
          "      --no-remesh, --quiet as for devfab field\n"

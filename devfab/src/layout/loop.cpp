@@ -240,6 +240,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
 
   Layout layout;
   double choice_seconds = 0.0;
+  const fabcore::Clock::time_point start = fabcore::Clock::now();
   LayoutEvaluation current = evaluator.evaluate(features);
   tell(std::string(features.empty() ? "no path: " : std::to_string(features.size()) + " feature lines: ") +
        summary(current));
@@ -249,6 +250,13 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       throw fabcore::NumericalError("layout: no viable layout within the cap of " +
                                     std::to_string(options.max_insertions) + " path insertions; " +
                                     first_failure(current) + " (raise emax or max-arcs)");
+    if (options.max_seconds > 0.0 && fabcore::seconds_since(start) > options.max_seconds) {
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%.4g", options.max_seconds);
+      throw fabcore::NumericalError("layout: no viable layout within the time cap of " + std::string(limit) + " s (" +
+                                    std::to_string(layout.insertions) + " path insertions); " + first_failure(current) +
+                                    " (raise emax, max-arcs or the time cap)");
+    }
     auto choose = [&]() -> Index {
       const Embedding& embedding = current.embedding;
       const PatchSampler sampler(surface, current);
