@@ -53,10 +53,10 @@ struct StripOptions {
   // Points of one refined edge closer than this fraction of it merge into one (and into an end
   // of the edge), so that no strip has a needle edge.
   double merge = 0.02;
-  // Rulings added between every two of a patch's rulings, for each patch listed (by patch
-  // of the layout; a refinement of patches over the error bound).
+  // Per patch of the layout, the rounds of refinement (none where missing or 0): round k puts
+  // 2^k - 1 points between every two consecutive points of the patch's boundary, which the
+  // triangulation joins across the patch as rulings between its rulings.
   std::vector<std::size_t> refine;
-  std::size_t refine_levels = 0;
 };
 
 // Throws fabcore::NumericalError when a patch of `layout` has no model (a layout that is not

@@ -614,9 +614,10 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
                                    : "; patches over the bound (distance): " + failing);
         break;
       }
-      strip_options.refine = patches;
+      // A patch refined once stays refined: each round refines the failing ones further.
+      strip_options.refine.resize(layout.result.reports.size(), 0);
+      for (std::size_t p : patches) ++strip_options.refine[p];
       ++refinements;
-      strip_options.refine_levels = refinements;
     }
     if (failure.empty()) break;
     if (attempt + 1 == std::size(shares)) throw fabcore::NumericalError(failure + "; try more --refinements or a larger --emax");

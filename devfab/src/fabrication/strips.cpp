@@ -148,8 +148,7 @@ struct PatchCycle {
   std::vector<Eigen::Vector2d> chord_direction;    // in uv
 };
 
-// The points a patch contributes: its corners and the ends of its rulings (with, for a
-// patch refined, points halfway between its ruling ends along the boundary).
+// The points a patch contributes: its corners and the ends of its rulings.
 std::vector<Index> own_points(const PatchModel& model) {
   std::vector<Index> out;
   for (const auto& side : model.sides)
@@ -407,42 +406,41 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
   // Refinement: points between every two consecutive points of a refined patch's boundary,
   // 2^levels - 1 of them at equal lengths of the morphed boundary, which the triangulation
   // joins across the patch as rulings between its rulings.
-  if (options.refine_levels > 0)
-    for (std::size_t p : options.refine) {
-      if (p >= count) continue;
-      const PatchModel& model = *layout.models[p];
-      const auto& x = layout.morph.positions[p];
-      const std::size_t n = model.boundary.size();
-      std::vector<double> along(n + 1, 0.0);  // morphed length from boundary[0]
-      for (std::size_t k = 0; k < n; ++k)
-        along[k + 1] = along[k] + (x[model.boundary[(k + 1) % n]] - x[model.boundary[k]]).norm();
-      std::vector<std::size_t> marks;
-      for (std::size_t k = 0; k < n; ++k)
-        if (registry.find(locations[p][model.boundary[k]]) != none) marks.push_back(k);
-      if (marks.empty()) continue;
-      const std::size_t parts = std::size_t(1) << std::min<std::size_t>(options.refine_levels, 10);
-      std::vector<Location> extra;
-      for (std::size_t m = 0; m < marks.size(); ++m) {
-        const std::size_t from = marks[m], to = m + 1 < marks.size() ? marks[m + 1] : marks[0] + n;
-        auto at = [&](std::size_t i) { return i >= n ? along[n] + along[i - n] : along[i]; };
-        const double start = at(from), end = at(to);
-        for (std::size_t q = 1; q < parts; ++q) {
-          const double target = start + (end - start) * static_cast<double>(q) / static_cast<double>(parts);
-          std::size_t k = from;
-          while (k + 1 < to && at(k + 1) < target) ++k;
-          const Index v = model.boundary[k % n], w = model.boundary[(k + 1) % n];
-          const double span_length = at(k + 1) - at(k);
-          const double s = span_length > 0.0 ? std::clamp((target - at(k)) / span_length, 0.0, 1.0) : 0.0;
-          const EdgeSpan span = span_of(locations[p][v], locations[p][w]);
-          if (span.a == none) continue;
-          const double t = span.tv + s * (span.tw - span.tv);
-          if (t <= options.merge) extra.push_back({span.a, none, 0.0});
-          else if (t >= 1.0 - options.merge) extra.push_back({span.b, none, 0.0});
-          else extra.push_back({span.a, span.b, t});
-        }
+  for (std::size_t p = 0; p < count && p < options.refine.size(); ++p) {
+    if (options.refine[p] == 0) continue;
+    const PatchModel& model = *layout.models[p];
+    const auto& x = layout.morph.positions[p];
+    const std::size_t n = model.boundary.size();
+    std::vector<double> along(n + 1, 0.0);  // morphed length from boundary[0]
+    for (std::size_t k = 0; k < n; ++k)
+      along[k + 1] = along[k] + (x[model.boundary[(k + 1) % n]] - x[model.boundary[k]]).norm();
+    std::vector<std::size_t> marks;
+    for (std::size_t k = 0; k < n; ++k)
+      if (registry.find(locations[p][model.boundary[k]]) != none) marks.push_back(k);
+    if (marks.empty()) continue;
+    const std::size_t parts = std::size_t(1) << std::min<std::size_t>(options.refine[p], 10);
+    std::vector<Location> extra;
+    for (std::size_t m = 0; m < marks.size(); ++m) {
+      const std::size_t from = marks[m], to = m + 1 < marks.size() ? marks[m + 1] : marks[0] + n;
+      auto at = [&](std::size_t i) { return i >= n ? along[n] + along[i - n] : along[i]; };
+      const double start = at(from), end = at(to);
+      for (std::size_t q = 1; q < parts; ++q) {
+        const double target = start + (end - start) * static_cast<double>(q) / static_cast<double>(parts);
+        std::size_t k = from;
+        while (k + 1 < to && at(k + 1) < target) ++k;
+        const Index v = model.boundary[k % n], w = model.boundary[(k + 1) % n];
+        const double span_length = at(k + 1) - at(k);
+        const double s = span_length > 0.0 ? std::clamp((target - at(k)) / span_length, 0.0, 1.0) : 0.0;
+        const EdgeSpan span = span_of(locations[p][v], locations[p][w]);
+        if (span.a == none) continue;
+        const double t = span.tv + s * (span.tw - span.tv);
+        if (t <= options.merge) extra.push_back({span.a, none, 0.0});
+        else if (t >= 1.0 - options.merge) extra.push_back({span.b, none, 0.0});
+        else extra.push_back({span.a, span.b, t});
       }
-      for (const Location& at : extra) registry.add(at);
     }
+    for (const Location& at : extra) registry.add(at);
+  }
 
   // The cycles, and where each patch places each shared point.
   std::vector<PatchCycle> cycles(count);
