@@ -15,7 +15,7 @@
 namespace devfab {
 
 struct VsaRegion {
-  std::size_t faces = 0;
+  std::vector<Index> faces;    // of the surface
   bool disk = false;           // one boundary loop, Euler characteristic 1
   bool simple = false;         // a disk whose flattening's outline is simple
   double strain_max = 0.0;     // largest relative change of an edge's length when flattened
@@ -23,7 +23,6 @@ struct VsaRegion {
 };
 
 struct VsaResult {
-  std::vector<Index> face_proxy;  // per face of the surface
   TriangleSoup approximation;     // VSA's mesh over its anchors
   std::vector<VsaRegion> regions;
   double seconds = 0.0;           // of the approximation and the flattening

@@ -73,15 +73,10 @@ struct StripChecks {
 
 StripChecks check_strips(const StripSet& strips);
 
-// Triangles over positions, with no topology asked of them.
-struct TriangleSoup {
-  std::vector<Eigen::Vector3d> positions;
-  std::vector<std::array<Index, 3>> triangles;
-};
-
 // The triangles of all strips, each strip with its own copy of its points (so that each is
-// a disk, whatever its neighbours).
+// a disk, whatever its neighbours); and those of one strip.
 TriangleSoup strips_soup(const StripSet& strips);
+TriangleSoup strip_soup(const StripSet& strips, const Strip& strip);
 
 struct SurfaceDistance {
   double hausdorff = 0.0;  // symmetric, within `error` (CGAL PMP::bounded_error_symmetric_Hausdorff_distance)

@@ -34,6 +34,10 @@ struct PictureOptions {
 std::string field_svg(const TriangleSurface& surface, const CrossField& field, const std::vector<Polyline>& paths,
                       const PictureOptions& options = {});
 
+// A surface as OBJ after a `# comment` line: its vertices, then its faces, all of them when
+// `groups` is empty, else one `g <prefix><k>` per group of faces.
+std::string surface_obj(const TriangleSurface& surface, const std::string& comment,
+                        const std::vector<std::vector<Index>>& groups = {}, const std::string& prefix = "");
 // The refined surface with one `g patch_<k>` group per patch.
 std::string layout_obj(const LayoutEvaluation& layout);
 // The morphed patches (one `g patch_<k>` each, every patch its own vertices) with their

@@ -61,6 +61,12 @@ struct TriangleSurface {
   long euler_characteristic() const;
 };
 
+// Triangles over positions, with no topology asked of them.
+struct TriangleSoup {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::array<Index, 3>> triangles;
+};
+
 struct PrepareOptions {
   // A triangle is poor when its smallest angle is below poor_angle_degrees; the surface is
   // remeshed when more than poor_fraction of its triangles are poor, or any is a needle.
@@ -111,8 +117,7 @@ struct PrepareReport {
   double distance = 0.0;
   std::vector<std::string> repairs;  // one line per repair made
   // The input as repaired, before remeshing, when options.keep_repaired.
-  std::vector<Eigen::Vector3d> repaired_positions;
-  std::vector<std::array<Index, 3>> repaired_triangles;
+  TriangleSoup repaired;
   std::string summary() const;
 };
 

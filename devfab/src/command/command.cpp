@@ -255,13 +255,11 @@ LayoutArguments parse_layout(const std::vector<std::string>& arguments, bool run
 struct LayoutRun {
   fabcore::Clock::time_point start;
   fabcore::StageSeconds stages;
-  fabcore::MeshData data;
   PrepareReport report;
   TriangleSurface surface;
-  double data_diagonal = 0.0;
+  fabcore::BoundingBox data_box;  // of the input as read: emax is a fraction of its diagonal
   int axis = -1;
   double centre = 0.0;
-  std::size_t singularities = 0;
   std::string singularity_text;
   std::size_t candidates = 0;
   LayoutOptions options;
@@ -272,37 +270,35 @@ struct LayoutRun {
 // The built-in example (the shipped examples/meshes/ellipsoid.obj) for a run with no mesh.
 const char* const example_name = "ellipsoid (built-in example)";
 
-LayoutRun compute_layout(const LayoutArguments& arguments, std::ostream& err, bool keep_repaired) {
+// The mesh of the arguments (the built-in example without one), and the seconds it took.
+fabcore::MeshData read_input(const LayoutArguments& arguments, double& seconds) {
+  const fabcore::StageTimer timer(seconds);
+  if (arguments.mesh.empty()) return make_ellipsoid(1.5, 1.0, 0.7, 4);
+  return fabcore::read_mesh(arguments.mesh);
+}
+
+// Everything up to the layout, from the input `data` (read in `read_seconds`).
+LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshData& data, double read_seconds,
+                         std::ostream& err, bool keep_repaired) {
   LayoutRun run;
   run.start = fabcore::Clock::now();
   if (arguments.threads > 0) omp_set_num_threads(arguments.threads);
   const bool show_progress = !arguments.quiet && isatty(2) != 0;
   auto& stages = run.stages;
-  run.data = [&] {
-    const fabcore::StageTimer timer(stages.slot("read"));
-    if (arguments.mesh.empty()) return make_ellipsoid(1.5, 1.0, 0.7, 4);
-    return fabcore::read_mesh(arguments.mesh);
-  }();
+  stages.add("read", read_seconds);
   const std::string source = arguments.mesh.empty() ? example_name : arguments.mesh;
   PrepareOptions prepare = arguments.prepare;
   prepare.error_bound = arguments.layout.emax;
   prepare.keep_repaired = keep_repaired;
   run.surface = [&] {
     const fabcore::StageTimer timer(stages.slot("prepare"));
-    return prepare_surface(run.data, source, prepare, &run.report);
+    return prepare_surface(data, source, prepare, &run.report);
   }();
   const TriangleSurface& surface = run.surface;
   const double diagonal = surface.bounding_box_diagonal();
   // emax is a fraction of the input's diagonal (the prepared surface's differs by the
   // remeshing, which moved no vertex farther than report.distance).
-  {
-    Eigen::Vector3d low = run.data.positions.front(), high = low;
-    for (const auto& p : run.data.positions) {
-      low = low.cwiseMin(p);
-      high = high.cwiseMax(p);
-    }
-    run.data_diagonal = (high - low).norm();
-  }
+  run.data_box = fabcore::bounding_box(data.positions);
   // With symmetry, everything up to the layout works on one half.
   run.axis = arguments.symmetry.empty() ? -1 : arguments.symmetry[0] - 'x';
   const int axis = run.axis;
@@ -326,7 +322,6 @@ LayoutRun compute_layout(const LayoutArguments& arguments, std::ostream& err, bo
     const fabcore::StageTimer timer(stages.slot("field"));
     return compute_cross_field(working, curvature, arguments.field);
   }();
-  run.singularities = field.singularities.size();
   run.singularity_text = std::to_string(field.singularities.size()) + " singularities (" +
                          std::to_string(field.initial_singularities) + " before; " +
                          std::to_string(field.released_pairs) + " close pairs released, " +
@@ -343,7 +338,7 @@ LayoutRun compute_layout(const LayoutArguments& arguments, std::ostream& err, bo
   run.candidates = candidates.size();
   LayoutOptions& options = run.options;
   options = arguments.layout;
-  options.diagonal = run.data_diagonal;
+  options.diagonal = run.data_box.diagonal();
   {
     const fabcore::StageTimer timer(stages.slot("features"));
     // A remeshed surface has feature lines only where the preparation kept sharp edges (it
@@ -374,8 +369,8 @@ LayoutSummary summarise(const LayoutArguments& arguments, const LayoutRun& run) 
   LayoutSummary summary;
   summary.mesh = arguments.mesh.empty() ? example_name : arguments.mesh;
   summary.emax = run.options.emax;
-  summary.diagonal = run.data_diagonal;
-  summary.prepare_distance = run.report.distance / run.data_diagonal;
+  summary.diagonal = run.data_box.diagonal();
+  summary.prepare_distance = run.report.distance / run.data_box.diagonal();
   summary.candidates = run.layout.candidates;
   summary.threads = static_cast<std::size_t>(omp_get_max_threads());
   summary.symmetry = arguments.symmetry;
@@ -405,23 +400,6 @@ void print_layout(const LayoutArguments& arguments, const LayoutRun& run, std::o
       << "); " << format("%.2f", fabcore::seconds_since(run.start)) << " s\n";
 }
 
-std::string prepared_obj(const TriangleSurface& surface) {
-  const fabcore::MeshData prepared = to_mesh_data(surface);
-  std::string text = "# the prepared surface\n";
-  char buffer[40];
-  for (const auto& p : prepared.positions) {
-    text += "v";
-    for (int c = 0; c < 3; ++c) {
-      std::snprintf(buffer, sizeof buffer, " %.12g", p[c]);
-      text += buffer;
-    }
-    text += "\n";
-  }
-  for (const auto& t : surface.triangles)
-    text += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-  return text;
-}
-
 void create_folder(const std::string& folder) {
   std::error_code error;
   std::filesystem::create_directories(folder, error);
@@ -429,11 +407,13 @@ void create_folder(const std::string& folder) {
 }
 
 int run_layout(const LayoutArguments& arguments, std::ostream& out, std::ostream& err) {
-  LayoutRun run = compute_layout(arguments, err, false);
+  double read_seconds = 0.0;
+  const fabcore::MeshData data = read_input(arguments, read_seconds);
+  LayoutRun run = compute_layout(arguments, data, read_seconds, err, false);
   const Layout& layout = run.layout;
   LayoutSummary summary = summarise(arguments, run);
   // Everything is built before the first file is written.
-  const std::string prepared_text = prepared_obj(run.surface);
+  const std::string prepared_text = surface_obj(run.surface, "the prepared surface");
   const std::string paths_text = arcs_obj(layout.result.embedding);
   const std::string layout_text = layout_obj(layout.result);
   const std::string morphed_text = morphed_obj(layout.result);
@@ -545,6 +525,8 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
   std::size_t refinements = 0;
   double diagonal = 0.0, bound = 0.0;
   std::string failure_before;  // why the attempt before did not do
+  double read_seconds = 0.0;
+  const fabcore::MeshData data = read_input(arguments, read_seconds);
   for (std::size_t attempt = 0;; ++attempt) {
     LayoutArguments layout_arguments = arguments;
     layout_arguments.layout.emax = shares[attempt] * emax;
@@ -557,12 +539,10 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
     }
     progress("preparing, field, paths and layout (morph within " + format("%.4g", layout_arguments.layout.emax) +
              " of the diagonal)");
-    run = compute_layout(layout_arguments, err, true);
-    diagonal = run.data_diagonal;
+    run = compute_layout(layout_arguments, data, attempt == 0 ? read_seconds : 0.0, err, true);
+    diagonal = run.data_box.diagonal();
     bound = emax * diagonal;
-    TriangleSoup input;
-    input.positions = run.report.repaired_positions;
-    input.triangles = run.report.repaired_triangles;
+    const TriangleSoup& input = run.report.repaired;
     const Layout& layout = run.layout;
 
     // Strips, refined where they are farther from the input than emax.
@@ -587,12 +567,7 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
       // The patches over the bound: those whose strips are farther than emax from the
       // input; all of them when it is the input that is farther from the strips.
       std::vector<TriangleSoup> parts;
-      for (const Strip& strip : strips.strips) {
-        StripSet one;
-        one.points = strips.points;
-        one.strips.push_back(strip);
-        parts.push_back(strips_soup(one));
-      }
+      for (const Strip& strip : strips.strips) parts.push_back(strip_soup(strips, strip));
       const std::vector<double> away = one_sided_distances(parts, input, tolerance);
       std::string failing;
       std::vector<std::size_t> patches;
@@ -633,14 +608,7 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
                                   format("%.3g", checks.isometric_error));
   progress("blueprint (" + std::to_string(strips.strips.size()) + " strips)");
   BlueprintOptions blueprint_options = arguments.blueprint;
-  {
-    Eigen::Vector3d low = run.data.positions.front(), high = low;
-    for (const auto& p : run.data.positions) {
-      low = low.cwiseMin(p);
-      high = high.cwiseMax(p);
-    }
-    blueprint_options.object_extent = (high - low).maxCoeff();
-  }
+  blueprint_options.object_extent = run.data_box.extent().maxCoeff();
   const Blueprint blueprint = [&] {
     const fabcore::StageTimer timer(run.stages.slot("blueprint"));
     return make_blueprint(blueprint_pieces(strips), blueprint_options);
@@ -663,7 +631,7 @@ int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::os
   const StripSet& strips = fabrication.strips;
   const StripChecks& checks = fabrication.checks;
   const Blueprint& blueprint = fabrication.blueprint;
-  const double emax = arguments.layout.emax, diagonal = run.data_diagonal;
+  const double emax = arguments.layout.emax, diagonal = run.data_box.diagonal();
   const SurfaceDistance& distance = fabrication.distance;
   const std::size_t refinements = fabrication.refinements;
   const fabcore::Clock::time_point start = fabrication.start;
@@ -739,8 +707,8 @@ int run_sweep(const std::vector<std::string>& arguments, std::ostream& out, std:
     try {
       const Fabrication f = compute_fabrication(parsed, err);
       row.patches = f.strips.strips.size();
-      row.hausdorff_max = f.distance.hausdorff / f.run.data_diagonal;
-      row.hausdorff_mean = f.distance.mean / f.run.data_diagonal;
+      row.hausdorff_max = f.distance.hausdorff / f.run.data_box.diagonal();
+      row.hausdorff_mean = f.distance.mean / f.run.data_box.diagonal();
       row.seam_length = f.checks.seam_length;
       row.status = "ok";
     } catch (const fabcore::NumericalError& error) {
@@ -769,10 +737,8 @@ int run_sweep(const std::vector<std::string>& arguments, std::ostream& out, std:
 int run_compare(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
   LayoutArguments parsed = parse_layout(arguments, true);
   const Fabrication f = compute_fabrication(parsed, err);
-  const double diagonal = f.run.data_diagonal;
-  TriangleSoup input;
-  input.positions = f.run.report.repaired_positions;
-  input.triangles = f.run.report.repaired_triangles;
+  const double diagonal = f.run.data_box.diagonal();
+  const TriangleSoup& input = f.run.report.repaired;
   const fabcore::Clock::time_point vsa_start = fabcore::Clock::now();
   const VsaResult vsa = approximate_vsa(f.run.surface, f.strips.strips.size());
   const SurfaceDistance vsa_distance = surface_distance(vsa.approximation, input, 1e-3 * diagonal);
@@ -785,8 +751,8 @@ int run_compare(const std::vector<std::string>& arguments, std::ostream& out, st
     simple += r.simple ? 1 : 0;
     if (!r.disk) continue;
     strain_max = std::max(strain_max, r.strain_max);
-    strain_total += r.strain_mean * static_cast<double>(r.faces);
-    faces += r.faces;
+    strain_total += r.strain_mean * static_cast<double>(r.faces.size());
+    faces += r.faces.size();
   }
   const double strain_mean = faces > 0 ? strain_total / static_cast<double>(faces) : 0.0;
   const double ours_seconds = fabcore::seconds_since(f.start) - vsa_seconds;
@@ -797,20 +763,10 @@ int run_compare(const std::vector<std::string>& arguments, std::ostream& out, st
   csv += format("vsa,%zu,%.6g,%.6g,%.6g,%.6g,%zu,%zu,%.3f\n", vsa.regions.size(), vsa_distance.hausdorff / diagonal,
                 vsa_distance.mean / diagonal, strain_max, strain_mean, disks, simple, vsa_seconds);
   // The prepared surface grouped by VSA region, to look at beside layout.obj.
-  std::string regions = "# the prepared surface, one group per region of the shape approximation\n";
-  char line[96];
-  for (const auto& p : f.run.surface.positions) {
-    std::snprintf(line, sizeof line, "v %.12g %.12g %.12g\n", p.x(), p.y(), p.z());
-    regions += line;
-  }
-  for (std::size_t r = 0; r < vsa.regions.size(); ++r) {
-    regions += "g region_" + std::to_string(r) + "\n";
-    for (Index face = 0; face < vsa.face_proxy.size(); ++face)
-      if (vsa.face_proxy[face] == r) {
-        const auto& t = f.run.surface.triangles[face];
-        regions += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-      }
-  }
+  std::vector<std::vector<Index>> region_faces;
+  for (const VsaRegion& r : vsa.regions) region_faces.push_back(r.faces);
+  const std::string regions = surface_obj(f.run.surface, "the prepared surface, one group per region of the shape approximation",
+                                          region_faces, "region_");
   create_folder(parsed.out);
   const std::filesystem::path folder(parsed.out);
   fabcore::write_file_atomic((folder / "compare.csv").string(), csv);

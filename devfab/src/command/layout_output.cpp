@@ -49,18 +49,27 @@ std::string json_list(const List& list, Write write) {
 
 }  // namespace
 
-std::string layout_obj(const LayoutEvaluation& layout) {
-  const TriangleSurface& s = layout.embedding.surface;
-  std::string out = "# the refined surface, one group per patch\n";
-  for (const auto& p : s.positions) out += vertex_line(p);
-  for (std::size_t k = 0; k < layout.patches.patches.size(); ++k) {
-    out += "g patch_" + std::to_string(k) + "\n";
-    for (Index f : layout.patches.patches[k].faces) {
-      const auto& t = s.triangles[f];
-      out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-    }
+std::string surface_obj(const TriangleSurface& surface, const std::string& comment,
+                        const std::vector<std::vector<Index>>& groups, const std::string& prefix) {
+  std::string out = "# " + comment + "\n";
+  for (const auto& p : surface.positions) out += vertex_line(p);
+  auto face_line = [&](Index f) {
+    const auto& t = surface.triangles[f];
+    out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+  };
+  if (groups.empty())
+    for (Index f = 0; f < surface.num_faces(); ++f) face_line(f);
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    out += "g " + prefix + std::to_string(k) + "\n";
+    for (Index f : groups[k]) face_line(f);
   }
   return out;
+}
+
+std::string layout_obj(const LayoutEvaluation& layout) {
+  std::vector<std::vector<Index>> groups;
+  for (const Patch& patch : layout.patches.patches) groups.push_back(patch.faces);
+  return surface_obj(layout.embedding.surface, "the refined surface, one group per patch", groups, "patch_");
 }
 
 std::string morphed_obj(const LayoutEvaluation& layout) {

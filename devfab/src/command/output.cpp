@@ -198,11 +198,9 @@ std::string field_svg(const TriangleSurface& surface, const CrossField& field, c
 }
 
 std::string strips_preview_svg(const StripSet& strips, const PictureOptions& options) {
-  std::vector<Eigen::Vector3d> points;
-  for (const Strip& strip : strips.strips)
-    for (Index v : strip.points) points.push_back(strips.points[v]);
-  if (points.empty()) points.push_back(Eigen::Vector3d::Zero());
-  const Camera camera(options.view_direction, points, options.width);
+  const Camera camera(options.view_direction,
+                      strips.points.empty() ? std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()} : strips.points,
+                      options.width);
   std::vector<Item> items;
   for (std::size_t k = 0; k < strips.strips.size(); ++k) {
     const Strip& strip = strips.strips[k];

@@ -25,9 +25,8 @@ using Mesh = CGAL::Surface_mesh<Point>;
 namespace VSA = CGAL::Surface_mesh_approximation;
 
 // One region of faces cut out as its own triangle set, flattened when it is a disk.
-VsaRegion flatten_region(const TriangleSurface& surface, const std::vector<Index>& faces) {
+VsaRegion flatten_region(const TriangleSurface& surface, std::vector<Index> faces) {
   VsaRegion region;
-  region.faces = faces.size();
   std::unordered_map<Index, Index> local;
   std::vector<Eigen::Vector3d> positions;
   std::vector<std::array<Index, 3>> triangles;
@@ -65,6 +64,7 @@ VsaRegion flatten_region(const TriangleSurface& surface, const std::vector<Index
   }
   const long euler =
       static_cast<long>(positions.size()) - static_cast<long>(uses.size()) + static_cast<long>(triangles.size());
+  region.faces = std::move(faces);
   region.disk = loops == 1 && euler == 1;
   if (!region.disk) return region;
   std::vector<Eigen::Vector2d> uv;
@@ -106,10 +106,10 @@ VsaResult approximate_vsa(const TriangleSurface& surface, std::size_t proxies) {
                                            .anchors(std::back_inserter(anchors))
                                            .triangles(std::back_inserter(triangles)));
   VsaResult result;
-  std::size_t count = 0;
+  std::vector<std::vector<Index>> region_faces;
   for (Mesh::Face_index f : mesh.faces()) {
-    result.face_proxy.push_back(static_cast<Index>(proxy[f]));
-    count = std::max(count, proxy[f] + 1);
+    if (proxy[f] >= region_faces.size()) region_faces.resize(proxy[f] + 1);
+    region_faces[proxy[f]].push_back(static_cast<Index>(f.idx()));
   }
   for (const Point& p : anchors) result.approximation.positions.emplace_back(p.x(), p.y(), p.z());
   for (const auto& t : triangles)
@@ -117,9 +117,7 @@ VsaResult approximate_vsa(const TriangleSurface& surface, std::size_t proxies) {
   if (result.approximation.triangles.empty())
     throw fabcore::NumericalError("compare: CGAL's shape approximation gave no mesh with " + std::to_string(proxies) +
                                   " proxies");
-  std::vector<std::vector<Index>> region_faces(count);
-  for (Index f = 0; f < result.face_proxy.size(); ++f) region_faces[result.face_proxy[f]].push_back(f);
-  for (const auto& faces : region_faces) result.regions.push_back(flatten_region(surface, faces));
+  for (auto& faces : region_faces) result.regions.push_back(flatten_region(surface, std::move(faces)));
   result.seconds = fabcore::seconds_since(start);
   return result;
 }

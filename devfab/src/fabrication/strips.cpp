@@ -145,7 +145,6 @@ struct CyclePoint {
 struct PatchCycle {
   std::vector<CyclePoint> points;
   std::vector<std::array<std::size_t, 2>> chords;  // rulings, by cycle position, first < second
-  std::vector<Eigen::Vector2d> chord_direction;    // in uv
 };
 
 // The points a patch contributes: its corners and the ends of its rulings.
@@ -495,9 +494,6 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
       }
       if (crosses) continue;
       cycle.chords.push_back({i, j});
-      Eigen::Vector2d d = model.uv[chain.back()] - model.uv[chain.front()];
-      if (d.squaredNorm() > 0.0) d.normalize();
-      cycle.chord_direction.push_back(d);
     }
   }
   StripSet result;
@@ -536,7 +532,7 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
       const auto& region = regions[r];
       // A diagonal costs the square of how far it strays from the morphed patch (at a
       // quarter, a half and three quarters of its length, where its parametrisation puts
-      // it; a diagonal that leaves the patch costs as if it strayed by its own length),
+      // it; a diagonal that leaves the patch costs a thousand times its squared length),
       // and a millionth of its squared length to choose among those that lie on it: on a
       // ruled patch the diagonals along the rulings.
       auto cost = [&](std::size_t i, std::size_t j) {
@@ -698,13 +694,25 @@ StripChecks check_strips(const StripSet& set) {
   return checks;
 }
 
+namespace {
+
+void append_strip(const StripSet& set, const Strip& strip, TriangleSoup& soup) {
+  const Index base = static_cast<Index>(soup.positions.size());
+  for (Index v : strip.points) soup.positions.push_back(set.points[v]);
+  for (const auto& t : strip.triangles) soup.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+}
+
+}  // namespace
+
 TriangleSoup strips_soup(const StripSet& set) {
   TriangleSoup soup;
-  for (const Strip& strip : set.strips) {
-    const Index base = static_cast<Index>(soup.positions.size());
-    for (Index v : strip.points) soup.positions.push_back(set.points[v]);
-    for (const auto& t : strip.triangles) soup.triangles.push_back({base + t[0], base + t[1], base + t[2]});
-  }
+  for (const Strip& strip : set.strips) append_strip(set, strip, soup);
+  return soup;
+}
+
+TriangleSoup strip_soup(const StripSet& set, const Strip& strip) {
+  TriangleSoup soup;
+  append_strip(set, strip, soup);
   return soup;
 }
 

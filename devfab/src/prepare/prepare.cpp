@@ -402,10 +402,16 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
                        " connected components; give one component per file");
   }
   if (options.keep_repaired) {
+    // The positions and triangles only: the distances need no edges or fans.
     mesh.collect_garbage();
-    const TriangleSurface repaired = export_surface(mesh);
-    report.repaired_positions = repaired.positions;
-    report.repaired_triangles = repaired.triangles;
+    report.repaired.positions.resize(mesh.number_of_vertices());
+    for (VertexHandle v : mesh.vertices()) report.repaired.positions[v.idx()] = to_eigen(mesh.point(v));
+    for (FaceHandle f : mesh.faces()) {
+      std::array<Index, 3> t{};
+      HalfedgeHandle h = mesh.halfedge(f);
+      for (int i = 0; i < 3; ++i, h = mesh.next(h)) t[i] = static_cast<Index>(mesh.source(h).idx());
+      report.repaired.triangles.push_back(t);
+    }
   }
   remesh_if_poor(mesh, source, options, report);
   mesh.collect_garbage();

@@ -258,8 +258,9 @@ TEST_F(DevfabRunCommand, WritesEveryOutputAndTheReportsFields) {
   double area = 0.0;
   for (const auto& patch : obj.patches)
     for (const auto& t : patch.uv_faces) area += 0.5 * cross2(obj.vt[t[1]] - obj.vt[t[0]], obj.vt[t[2]] - obj.vt[t[0]]);
-  // The strip's chords cut the circle short: its area lies below 2 pi r h by the chords'
-  // sagitta, within 1 % for 48 segments.
+  // The flattening has the strip's area, which lies below 2 pi r h because its boundary cuts
+  // each circle in N chords: by 1 - sin(pi/N)/(pi/N), about pi^2/(6 N^2), under 1 % for
+  // N >= 13 (a ruling every 3 of the 48 edges gives N = 16).
   EXPECT_NEAR(area, 2.0 * 3.14159265358979 * 1.0 * 3.0, 0.01 * 6.0 * 3.14159265358979);
   const std::string svg = read(fs::path(out) / "blueprint.svg");
   for (const char* layer : {"inkscape:label=\"cut\"", "inkscape:label=\"score\"", "inkscape:label=\"labels\""})
