@@ -1,5 +1,6 @@
 # biofab: fusion of 3D-bioprinted cell spheroids by smoothed particle hydrodynamics
-# (thesis sections 3.1 and 4.1). Depends on fabcore, OpenMP and (optionally) OpenVDB; never on CGAL.
+# (thesis sections 3.1 and 4.1). Depends on fabcore, OpenMP and (optionally, BIOFAB_WITH_OPENVDB)
+# OpenVDB with TBB; never on CGAL.
 cmake_minimum_required(VERSION 3.22)
 project(biofab VERSION 0.1.0 LANGUAGES CXX)
 
@@ -13,11 +14,35 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Scene files are JSON; nlohmann-json stays private (no public header includes it).
 find_package(nlohmann_json 3 REQUIRED)
 
+# Surfaces of the spheroids (thesis 4.1.1, src/surfaces) need OpenVDB, on TBB; without it
+# biofab builds and runs every scene that does not ask for surfaces, and refuses one that does.
+option(BIOFAB_WITH_OPENVDB "Spheroid surfaces with OpenVDB (libopenvdb-dev, libboost-iostreams-dev)" ON)
+if(BIOFAB_WITH_OPENVDB)
+  # Debian ships OpenVDB's find module (no package config) in its own folder.
+  find_path(BIOFAB_OPENVDB_MODULE_DIR FindOpenVDB.cmake
+    PATHS "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB" /usr/lib/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB
+    NO_DEFAULT_PATH)
+  if(BIOFAB_OPENVDB_MODULE_DIR)
+    list(APPEND CMAKE_MODULE_PATH "${BIOFAB_OPENVDB_MODULE_DIR}")
+    find_package(OpenVDB QUIET)
+  endif()
+  if(NOT OpenVDB_FOUND)
+    message(FATAL_ERROR "biofab's surfaces need OpenVDB: run cmake/install-deps.sh biofab (libopenvdb-dev, "
+                        "libboost-iostreams-dev), or configure with -DBIOFAB_WITH_OPENVDB=OFF to build without surfaces")
+  endif()
+endif()
+
 # One folder per stage of the data flow (src/scene, particles, forces, integrators,
 # morphology, output, verify, command; surfaces and studies as they land), all picked up by
 # one recursive glob; the stages include each other's internal headers from src/.
 file(GLOB_RECURSE biofab_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB biofab_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/biofab/*.h")
+# The surface stage's OpenVDB part, or its stand-in that refuses.
+if(BIOFAB_WITH_OPENVDB)
+  list(REMOVE_ITEM biofab_sources "${CMAKE_CURRENT_SOURCE_DIR}/src/surfaces/level_sets_disabled.cpp")
+else()
+  list(REMOVE_ITEM biofab_sources "${CMAKE_CURRENT_SOURCE_DIR}/src/surfaces/level_sets.cpp")
+endif()
 add_library(biofab ${biofab_sources} ${biofab_headers})
 add_library(biofab::biofab ALIAS biofab)
 target_include_directories(biofab PUBLIC
@@ -25,6 +50,9 @@ target_include_directories(biofab PUBLIC
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_include_directories(biofab PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(biofab PUBLIC fabcore::fabcore PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+if(BIOFAB_WITH_OPENVDB)
+  target_link_libraries(biofab PRIVATE OpenVDB::openvdb)
+endif()
 fab_set_warnings(biofab)
 fab_library_properties(biofab)
 

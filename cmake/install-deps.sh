@@ -14,7 +14,8 @@ tests=(libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev
        help2man    # manual pages of the installed commands, made from their --help
        lintian     # the packaging test checks every .deb with it
        librsvg2-bin)  # rsvg-convert: the devfab tests render the blueprints they write
-biofab=(nlohmann-json3-dev)
+biofab=(nlohmann-json3-dev
+        libopenvdb-dev libboost-iostreams-dev)  # the spheroid surfaces (BIOFAB_WITH_OPENVDB); OpenVDB brings TBB
 devfab=(libcgal-dev libgmp-dev libmpfr-dev)
 
 case "${1:-all}" in

@@ -4,8 +4,10 @@
 #  install.packages     cpack -G DEB, unpack the .deb files, build the downstream project against
 #                       them, run the packaged commands, and lintian on the packages when installed
 #  install.standalone   core, biofab and devfab configured, built and installed one by one,
-#                       biofab without CGAL and devfab without OpenVDB; the installed commands
-#                       run from that prefix and from the prefix moved elsewhere
+#                       biofab without CGAL and OpenVDB, devfab without OpenVDB; the installed
+#                       commands run from that prefix and from the prefix moved elsewhere
+#  install.without_openvdb  biofab's surface, scene and command tests in a build with
+#                       BIOFAB_WITH_OPENVDB=OFF, and its refusal of a scene with surfaces
 set(fab_with_biofab OFF)
 set(fab_with_devfab OFF)
 if(TARGET biofab::biofab)
@@ -31,12 +33,19 @@ set(fab_install_args
   "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
   "-DSHARED_LINKER_FLAGS=${CMAKE_SHARED_LINKER_FLAGS}")
 
-foreach(mode downstream packages standalone)
+set(fab_install_modes downstream packages standalone)
+if(fab_with_biofab)
+  list(APPEND fab_install_modes without_openvdb)
+endif()
+foreach(mode ${fab_install_modes})
   add_test(NAME install.${mode}
     COMMAND ${CMAKE_COMMAND} ${fab_install_args} -DMODE=${mode}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${mode}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 endforeach()
 set_tests_properties(install.standalone PROPERTIES TIMEOUT 1500)
+if(fab_with_biofab)
+  set_tests_properties(install.without_openvdb PROPERTIES TIMEOUT 1500)
+endif()
 # cpack and cmake --install both install from the build tree: keep them from running together.
 set_tests_properties(install.downstream install.packages PROPERTIES RESOURCE_LOCK build_tree_install)

@@ -1,4 +1,4 @@
-# cmake -DMODE=downstream|packages|standalone -DSOURCE_DIR=.. -DBUILD_DIR=.. -DWORK_DIR=..
+# cmake -DMODE=downstream|packages|standalone|without_openvdb -DSOURCE_DIR=.. -DBUILD_DIR=.. -DWORK_DIR=..
 #       -DWITH_BIOFAB=ON|OFF -DWITH_DEVFAB=ON|OFF [-DWITH_MANPAGES=ON|OFF] -P check_install.cmake
 cmake_minimum_required(VERSION 3.22)
 
@@ -96,6 +96,36 @@ function(check_commands prefix)
   endif()
   string(REPLACE ";" " " commands "${commands}")
   message(STATUS "commands start from ${prefix}: ${commands}")
+endfunction()
+
+# A biofab built without OpenVDB: its library needs no OpenVDB or TBB, it runs a scene without
+# surfaces, and refuses one with them (exit status 2, saying how to enable them, nothing written).
+function(check_without_openvdb biofab library_dir)
+  file(GLOB libraries "${library_dir}/libbiofab.so.*.*")
+  foreach(library ${libraries})
+    run(objdump -p "${library}")
+    if(run_output MATCHES "NEEDED +lib(openvdb|tbb)")
+      message(FATAL_ERROR "${library}, built with BIOFAB_WITH_OPENVDB=OFF, still needs ${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  set(plain "${WORK_DIR}/no_surface.json")
+  file(WRITE "${plain}" [=[{"spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 30}], "time": {"frames": 2}}]=])
+  execute_process(COMMAND "${biofab}" run "${plain}" --out "${WORK_DIR}/no_surface" --quiet
+                  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "biofab without OpenVDB did not run a scene without surfaces (status ${status}):\n${out}${err}")
+  endif()
+  set(surface "${WORK_DIR}/surface.json")
+  file(WRITE "${surface}"
+       [=[{"spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 30}], "time": {"frames": 2}, "output": {"surface": true}}]=])
+  file(REMOVE_RECURSE "${WORK_DIR}/surface_out")
+  execute_process(COMMAND "${biofab}" run "${surface}" --out "${WORK_DIR}/surface_out" --quiet
+                  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 2 OR NOT err MATCHES "output.surface: .*BIOFAB_WITH_OPENVDB=ON" OR EXISTS "${WORK_DIR}/surface_out")
+    message(FATAL_ERROR "biofab without OpenVDB did not refuse a scene with surfaces as it should "
+                        "(status ${status}, want 2, and no output):\n${out}${err}")
+  endif()
+  message(STATUS "biofab without OpenVDB runs scenes without surfaces and refuses surfaces: ${err}")
 endfunction()
 
 # A prefix install: every command runs without LD_LIBRARY_PATH, because the commands and
@@ -227,6 +257,21 @@ elseif(MODE STREQUAL "packages")
     message(STATUS "lintian not found: the packages are not checked with it")
   endif()
 
+elseif(MODE STREQUAL "without_openvdb")
+  # The whole biofab test suite's surface, scene and command parts in a build without OpenVDB
+  # (the option only swaps src/surfaces/level_sets.cpp for its refusing stand-in), and that
+  # build's command refusing a scene that asks for surfaces.
+  set(build "${WORK_DIR}/build")
+  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${build}" -G "${GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
+      -DCMAKE_BUILD_TYPE=Release -DFAB_WARNINGS_AS_ERRORS=ON -DFAB_BUILD_DEVFAB=OFF
+      -DBIOFAB_WITH_OPENVDB=OFF -DCMAKE_DISABLE_FIND_PACKAGE_OpenVDB=ON -DBIOFAB_BUILD_BENCHMARK=OFF
+      "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}"
+      "-DCMAKE_SHARED_LINKER_FLAGS=${SHARED_LINKER_FLAGS}")
+  run(${CMAKE_COMMAND} --build "${build}" -j 2 --target biofab-tests biofab-command)
+  run("${build}/tests/biofab-tests" "--gtest_filter=Surfaces*:AppCommand.*:AppScene.*:AppExamples.*")
+  string(REGEX MATCH "\\[  PASSED  \\] [0-9]+ tests" passed "${run_output}")
+  message(STATUS "biofab tests without OpenVDB: ${passed}")
+  check_without_openvdb("${build}/biofab/biofab" "${build}/biofab")
 elseif(MODE STREQUAL "standalone")
   set(prefix "${WORK_DIR}/prefix")
   set(common -G "${GENERATOR}" -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
@@ -238,10 +283,12 @@ elseif(MODE STREQUAL "standalone")
   run(${CMAKE_COMMAND} --build "${WORK_DIR}/core" -j 2)
   run(${CMAKE_COMMAND} --install "${WORK_DIR}/core" --prefix "${prefix}")
   if(WITH_BIOFAB)
+    # The lab that needs no surfaces: biofab without OpenVDB (and never CGAL).
     run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/biofab" -B "${WORK_DIR}/biofab" ${common}
-        -DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON)
+        -DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON -DBIOFAB_WITH_OPENVDB=OFF -DCMAKE_DISABLE_FIND_PACKAGE_OpenVDB=ON)
     run(${CMAKE_COMMAND} --build "${WORK_DIR}/biofab" -j 2)
     run(${CMAKE_COMMAND} --install "${WORK_DIR}/biofab" --prefix "${prefix}")
+    check_without_openvdb("${prefix}/bin/biofab" "${prefix}/lib/x86_64-linux-gnu")
   endif()
   if(WITH_DEVFAB)
     run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/devfab" -B "${WORK_DIR}/devfab" ${common}

@@ -8,6 +8,7 @@
 
 #include "biofab/morphology.h"
 #include "biofab/simulation.h"
+#include "biofab/surfaces.h"
 #include "fabcore/mesh_data.h"
 
 #include <Eigen/Core>
@@ -109,6 +110,7 @@ struct MetricsRow {
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
   bool fluid = false;  // volume_drift is left empty for the fluid model, density_drift for the solid
   std::optional<FrameIndicators> indicators;  // absent (empty columns) with output.accuracy off
+  std::optional<SurfaceMeasures> surface;     // frames with a surface (output.surface, every)
 };
 
 // Columns of metrics.csv. The doublet columns are empty for a single spheroid.
@@ -116,10 +118,17 @@ inline constexpr const char* metrics_header =
     "frame,time,doublet_length,doublet_width,contact_length,sin2theta,mean_density,kinetic_energy,"
     "total_volume,momentum_x,momentum_y,momentum_z,potential_energy,total_energy,energy_change_per_step,"
     "volume_drift,density_drift,momentum_drift,neighbour_change,dt,stable_dt,dt_over_stable";
+// Columns metrics.csv adds with output.surface (surfaces.h, SurfaceMeasures): empty in frames
+// without a surface; the two drift columns are empty in mode "particles".
+inline constexpr const char* surface_metrics_header =
+    ",surface_area,surface_volume,surface_volume_difference,surface_distance_voxels,particles_inside";
 // Columns of pairs.csv (scenes with more than two spheroids): one row per frame and pair.
 inline constexpr const char* pairs_header = "frame,time,first,second,length,width,contact_length,sin2theta";
 
-std::string metrics_csv(const std::vector<MetricsRow>& rows);
+// With `surfaces`, the columns of surface_metrics_header follow.
+std::string metrics_csv(const std::vector<MetricsRow>& rows, bool surfaces = false);
+// DIR/surface/frame_00012.obj for frame 12.
+std::string surface_file_name(int frame);
 std::string pairs_csv(const std::vector<MetricsRow>& rows);
 
 // How far a run is from converged in its resolution: the same scene run beside it with half
@@ -135,6 +144,23 @@ struct ResolutionCheck {
   double contact_difference = 0.0;  // the same for the contact length
   double spacing_ratio = 0.0;       // companion spacing / run spacing
   double estimated_error = 0.0;     // max(differences) / (spacing_ratio - 1), over the mean radius
+};
+
+// The surfaces of a run (output.surface), for report.json.
+struct SurfaceSummary {
+  bool enabled = false;
+  std::string mode;           // "advect" or "particles"
+  double voxel_size = 0.0;
+  int every = 1;
+  int frames = 0;             // surfaces written
+  double first_volume = 0.0;  // of the union at frame 0
+  double largest_volume_change = 0.0;  // largest |volume / first_volume - 1|
+  double final_volume_change = 0.0;
+  bool has_drift = false;     // advect mode: the drift from the particles' own surface
+  double largest_volume_difference = 0.0;  // largest |SurfaceMeasures::volume_difference|
+  double largest_distance_voxels = 0.0;
+  double smallest_inside_share = 1.0;
+  void add(const SurfaceMeasures& measures);
 };
 
 struct RunReport {
@@ -162,6 +188,7 @@ struct RunReport {
   bool has_indicators = false;       // the indicators were measured (output.metrics on)
   RunIndicators indicators;
   ResolutionCheck resolution;        // with output.accuracy and a doublet to measure
+  SurfaceSummary surface;            // with output.surface
 };
 
 std::string report_json(const RunReport& report);

@@ -33,11 +33,16 @@ struct TimeSettings {
   double automatic_frame_time() const { return frame_time > 0.0 ? frame_time : 0.01 * steps_per_frame; }
 };
 
-struct SurfaceSettings {  // "output.surface": false, true or an object
+enum class SurfaceMode { Advect, Particles };
+
+struct SurfaceSettings {  // "output.surface": false, true or an object (surfaces.h)
   bool enabled = false;
-  double voxel_size = 0.0;  // "voxel_size" > 0; 0 = half the particle spacing
-  double half_width = 3.0;  // "half_width" >= 1 voxels
+  SurfaceMode mode = SurfaceMode::Advect;  // "mode": "advect" (thesis 4.1.1) or "particles"
+  double voxel_size = 0.0;  // "voxel_size" > 0; 0 = the smallest spheroid diameter / voxels_per_diameter
+  double voxels_per_diameter = 40.0;  // "voxels_per_diameter" >= 4 (not with voxel_size)
+  double half_width = 3.0;  // "half_width" >= 2 voxels
   double adaptivity = 0.0;  // "adaptivity" in [0, 1]
+  int every = 1;            // "every" >= 1: a surface every that many frames (frame 0 always)
 };
 
 struct OutputSettings {

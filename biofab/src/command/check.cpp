@@ -2,6 +2,7 @@
 // and the scene checks `run` shares (command_internal.h).
 #include "biofab/command.h"
 
+#include "biofab/surfaces.h"
 #include "command/command_internal.h"
 #include "output/text_format.h"
 
@@ -83,6 +84,13 @@ std::string check_scene(const Scene& scene, std::string* refusal) {
     text << "dt: " << format("%g", scene.time.dt) << " (within the stable time step)\n";
   } else {
     text << "dt: " << format("%g", scene.time.dt) << " REFUSED\n";
+  }
+  if (scene.output.surface.enabled) {
+    // Refused here as `run` refuses it (InputError, status 2), before anything is reported as fine.
+    validate_surfaces(scene);
+    text << "surfaces: " << (scene.output.surface.mode == SurfaceMode::Advect ? "advect" : "particles")
+         << ", voxel " << format("%g", surface_voxel_size(scene.output.surface, scene)) << ", every "
+         << scene.output.surface.every << " frame" << (scene.output.surface.every == 1 ? "" : "s") << "\n";
   }
   if (refusal != nullptr) *refusal = detail::time_step_excess(scene, stable);
   return text.str();

@@ -5,6 +5,7 @@
 #include "biofab/morphology.h"
 #include "biofab/output.h"
 #include "biofab/particles.h"
+#include "biofab/surfaces.h"
 
 #include "command/command_internal.h"
 #include "fabcore/error.h"
@@ -76,8 +77,7 @@ void refuse_or_warn(const Scene& scene, const RunOptions& options, RunReport& re
     report.warnings.push_back(excess + " (run with --force)");
   }
   for (const std::string& ignored : detail::ignored_fields(scene)) report.warnings.push_back(ignored);
-  if (scene.output.surface.enabled)
-    report.warnings.push_back("output.surface: surface extraction is not available in this build; no surfaces were written");
+  validate_surfaces(scene);
 }
 
 // One frame of simulated time: sub-steps at the stable limit with "dt": "auto", else
@@ -127,15 +127,15 @@ void require_storable(const Simulation& simulation) {
     }
 }
 
-// What a run keeps of each frame: the particle file, and the metrics row (morphology of the
-// adjacent pairs, the conserved quantities, the accuracy indicators); at the end
-// metrics.csv, pairs.csv and report.json.
+// What a run keeps of each frame: the particle file, the surfaces (output.surface) and the
+// metrics row (morphology of the adjacent pairs, the conserved quantities, the accuracy
+// indicators, what the surfaces measure); at the end metrics.csv, pairs.csv and report.json.
 class FrameRecorder {
 public:
-  FrameRecorder(const Scene& scene, const Simulation& simulation, const std::string& out, StageSeconds& stages,
-                RunReport& report)
+  FrameRecorder(const Scene& scene, const Simulation& simulation, const std::string& out, int threads,
+                StageSeconds& stages, RunReport& report)
       : scene_(scene), simulation_(simulation), out_(out), particle_folder_(join_path(out, "particles")),
-        stages_(stages), report_(report) {
+        surface_folder_(join_path(out, "surface")), stages_(stages), report_(report) {
     // Morphology: pairs fixed by the initial centres; each particle stands for its mass over
     // its material's density, the volume the scene sampled it with.
     std::vector<Eigen::Vector3d> centres;
@@ -149,6 +149,18 @@ public:
     if (scene.output.metrics && scene.output.accuracy) indicators_.emplace(simulation);
     for (double mass : simulation.particles().masses) total_mass_ += mass;
     if (scene.output.particles) detail::make_folder(particle_folder_);
+    if (scene.output.surface.enabled) {
+      // Only a scene that asks for surfaces makes a tracker (and so touches OpenVDB).
+      StageTimer timer(stages_.slot("surface"));
+      surfaces_.emplace(scene, simulation.particles(), threads);
+      surface_time_ = simulation.time();
+      detail::make_folder(surface_folder_);
+      SurfaceSummary& summary = report_.surface;
+      summary.enabled = true;
+      summary.mode = scene.output.surface.mode == SurfaceMode::Advect ? "advect" : "particles";
+      summary.voxel_size = surfaces_->voxel_size();
+      summary.every = scene.output.surface.every;
+    }
   }
 
   const std::vector<MetricsRow>& rows() const { return rows_; }
@@ -164,14 +176,16 @@ public:
       StageTimer timer(stages_.slot("output"));
       write_particle_frame(join_path(particle_folder_, frame_file_name(frame)), simulation_.particles());
     }
-    if (scene_.output.metrics) record_metrics(frame, steps);
+    std::optional<SurfaceMeasures> surface;
+    if (surfaces_) surface = record_surface(frame);
+    if (scene_.output.metrics) record_metrics(frame, steps, surface);
   }
 
   // Writes the tables and the report; completes `report` with the run's totals.
   void finish(Clock::time_point run_start) {
     StageTimer timer(stages_.slot("output"));
     if (scene_.output.metrics) {
-      fabcore::write_file_atomic(join_path(out_, "metrics.csv"), metrics_csv(rows_));
+      fabcore::write_file_atomic(join_path(out_, "metrics.csv"), metrics_csv(rows_, surfaces_.has_value()));
       report_.outputs.push_back("metrics.csv");
       if (scene_.spheroids.size() > 2) {
         fabcore::write_file_atomic(join_path(out_, "pairs.csv"), pairs_csv(rows_));
@@ -179,6 +193,7 @@ public:
       }
     }
     if (scene_.output.particles) report_.outputs.push_back("particles/frame_%05d.ply");
+    if (surfaces_) report_.outputs.push_back("surface/frame_%05d.obj");
     timer.stop();
     report_.steps = simulation_.steps();
     report_.simulated_time = simulation_.time();
@@ -199,7 +214,21 @@ public:
   }
 
 private:
-  void record_metrics(int frame, const FrameSteps& steps) {
+  // Advect mode: the level sets follow the particles every frame; a surface is meshed and
+  // written every `every` frames.
+  std::optional<SurfaceMeasures> record_surface(int frame) {
+    StageTimer timer(stages_.slot("surface"));
+    const ParticleSystem& particles = simulation_.particles();
+    if (frame > 0) surfaces_->advance(particles, simulation_.time() - surface_time_);
+    surface_time_ = simulation_.time();
+    if (frame % scene_.output.surface.every != 0) return std::nullopt;
+    FrameSurface surface = surfaces_->extract(particles);
+    fabcore::write_mesh(join_path(surface_folder_, surface_file_name(frame)), surface.mesh, fabcore::MeshFormat::Obj);
+    report_.surface.add(surface.measures);
+    return surface.measures;
+  }
+
+  void record_metrics(int frame, const FrameSteps& steps, const std::optional<SurfaceMeasures>& surface) {
     const Clock::time_point start = Clock::now();
     const double engine_before = engine_seconds();
     MetricsRow row;
@@ -215,6 +244,7 @@ private:
     row.momentum = measured.momentum;
     row.fluid = report_.fluid;
     if (indicators_) row.indicators = indicators_->measure(simulation_, measured, steps.steps, steps.dt, steps.dt_over_stable);
+    row.surface = surface;
     rows_.push_back(std::move(row));
     // The diagnostics' force evaluations and pair searches show in the engine's stages;
     // the metrics stage keeps the rest, so no second is counted twice.
@@ -229,7 +259,7 @@ private:
 
   const Scene& scene_;
   const Simulation& simulation_;
-  std::string out_, particle_folder_;
+  std::string out_, particle_folder_, surface_folder_;
   StageSeconds& stages_;
   RunReport& report_;
   std::vector<double> volumes_;  // of each particle, for the morphology
@@ -238,6 +268,8 @@ private:
   std::optional<AccuracyIndicators> indicators_;
   double total_mass_ = 0.0;
   std::vector<MetricsRow> rows_;
+  std::optional<SurfaceTracker> surfaces_;
+  double surface_time_ = 0.0;  // the simulated time the level sets stand at
 };
 
 // The run's distance from convergence (output.h, ResolutionCheck): the scene again with half
@@ -320,7 +352,7 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 
   const int frames = options.frames > 0 ? options.frames : scene.time.frames;
   detail::make_folder(options.out_dir);
-  FrameRecorder recorder(scene, simulation, options.out_dir, stages, report);
+  FrameRecorder recorder(scene, simulation, options.out_dir, options.threads, stages, report);
   detail::Progress progress(progress_stream, options.quiet, options.terminal, frames);
   int frame = 0;
   try {

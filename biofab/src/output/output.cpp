@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace biofab {
@@ -51,8 +53,38 @@ void write_particle_frame(const std::string& path, const ParticleSystem& particl
   fabcore::write_mesh(path, particle_cloud(particles), fabcore::MeshFormat::PlyBinary);
 }
 
-std::string metrics_csv(const std::vector<MetricsRow>& rows) {
-  std::string text = std::string(metrics_header) + "\n";
+std::string surface_file_name(int frame) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "frame_%05d.obj", frame);
+  return buffer;
+}
+
+void SurfaceSummary::add(const SurfaceMeasures& m) {
+  if (frames == 0) first_volume = m.volume;
+  ++frames;
+  final_volume_change = first_volume > 0.0 ? m.volume / first_volume - 1.0 : 0.0;
+  largest_volume_change = std::max(largest_volume_change, std::abs(final_volume_change));
+  if (m.has_drift) {
+    has_drift = true;
+    largest_volume_difference = std::max(largest_volume_difference, std::abs(m.volume_difference));
+    largest_distance_voxels = std::max(largest_distance_voxels, m.distance_voxels);
+  }
+  smallest_inside_share = std::min(smallest_inside_share, m.inside_share);
+}
+
+namespace {
+
+std::string surface_columns(const std::optional<SurfaceMeasures>& surface) {
+  if (!surface) return ",,,,,";
+  const SurfaceMeasures& m = *surface;
+  return "," + number(m.area) + "," + number(m.volume) + "," + (m.has_drift ? number(m.volume_difference) : "") + "," +
+         (m.has_drift ? number(m.distance_voxels) : "") + "," + number(m.inside_share);
+}
+
+}  // namespace
+
+std::string metrics_csv(const std::vector<MetricsRow>& rows, bool surfaces) {
+  std::string text = std::string(metrics_header) + (surfaces ? surface_metrics_header : "") + "\n";
   for (const MetricsRow& row : rows) {
     text += std::to_string(row.frame) + "," + number(row.time);
     if (row.pairs.empty()) {
@@ -64,8 +96,9 @@ std::string metrics_csv(const std::vector<MetricsRow>& rows) {
     }
     text += "," + number(row.mean_density) + "," + number(row.kinetic_energy) + "," + number(row.total_volume) +
             "," + number(row.momentum.x()) + "," + number(row.momentum.y()) + "," + number(row.momentum.z());
+    const std::string tail = surfaces ? surface_columns(row.surface) + "\n" : std::string("\n");
     if (!row.indicators) {
-      text += ",,,,,,,,,,\n";
+      text += ",,,,,,,,,," + tail;
       continue;
     }
     const FrameIndicators& a = *row.indicators;
@@ -73,7 +106,7 @@ std::string metrics_csv(const std::vector<MetricsRow>& rows) {
             "," + (row.fluid ? std::string() : number(a.volume_drift)) + "," +
             (row.fluid ? number(a.density_drift) : std::string()) + "," + number(a.momentum_drift) + "," +
             std::to_string(a.neighbour_change) + "," + number(a.dt) + "," + number(a.stable_dt) + "," +
-            number(a.dt_over_stable) + "\n";
+            number(a.dt_over_stable) + tail;
   }
   return text;
 }
@@ -146,6 +179,28 @@ std::string report_json(const RunReport& report) {
     json["resolution"] = resolution;
   } else if (!report.resolution.skipped.empty()) {
     json["resolution"] = {{"skipped", report.resolution.skipped}};
+  }
+  if (report.surface.enabled) {
+    const SurfaceSummary& s = report.surface;
+    nlohmann::ordered_json surface;
+    surface["mode"] = s.mode;
+    surface["voxel_size"] = s.voxel_size;
+    surface["every"] = s.every;
+    surface["frames"] = s.frames;
+    surface["first_volume"] = s.first_volume;
+    surface["largest_volume_change"] = s.largest_volume_change;
+    surface["final_volume_change"] = s.final_volume_change;
+    if (s.has_drift) {
+      surface["largest_volume_difference"] = s.largest_volume_difference;
+      surface["largest_distance_voxels"] = s.largest_distance_voxels;
+    }
+    surface["smallest_particles_inside"] = s.smallest_inside_share;
+    surface["meaning"] =
+        s.has_drift ? "volume change of the advected union from frame 0; its volume difference and distance (voxels) "
+                      "from the surface made directly from the particles; share of particles inside their spheroid's "
+                      "surface"
+                    : "volume change of the union from frame 0; share of particles inside their spheroid's surface";
+    json["surface"] = surface;
   }
   json["wall_seconds"] = report.wall_seconds;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();

@@ -501,18 +501,37 @@ void read_output(const Reader& reader, const Json& root, Scene& scene) {
       if (value.is_boolean()) {
         surface.enabled = value.get<bool>();
       } else if (value.is_object()) {
-        reader.check_keys(value, "output.surface", {"voxel_size", "half_width", "adaptivity"});
+        reader.check_keys(value, "output.surface",
+                          {"mode", "voxel_size", "voxels_per_diameter", "half_width", "adaptivity", "every"});
         surface.enabled = true;
+        if (value.contains("mode")) {
+          const Json& mode = value["mode"];
+          if (mode == "advect") surface.mode = SurfaceMode::Advect;
+          else if (mode == "particles") surface.mode = SurfaceMode::Particles;
+          else reader.fail("output.surface.mode", mode, "must be \"advect\" (the thesis) or \"particles\"");
+        }
+        if (value.contains("voxel_size") && value.contains("voxels_per_diameter"))
+          reader.fail("output.surface.voxels_per_diameter", value["voxels_per_diameter"],
+                      "cannot be given with voxel_size: give one of the two");
         if (value.contains("voxel_size")) surface.voxel_size = reader.positive(value["voxel_size"], "output.surface.voxel_size");
+        if (value.contains("voxels_per_diameter")) {
+          surface.voxels_per_diameter =
+              reader.in_closed(value["voxels_per_diameter"], "output.surface.voxels_per_diameter", 4.0, 1000.0);
+        }
         if (value.contains("half_width")) {
-          surface.half_width = reader.number(value["half_width"], "output.surface.half_width");
-          if (!(surface.half_width >= 1.0))
-            reader.fail("output.surface.half_width", value["half_width"], "must be a number >= 1 (voxels)");
+          surface.half_width = reader.in_closed(value["half_width"], "output.surface.half_width", 2.0, 100.0);
         }
         if (value.contains("adaptivity"))
           surface.adaptivity = reader.in_closed(value["adaptivity"], "output.surface.adaptivity", 0.0, 1.0);
+        if (value.contains("every")) {
+          const long long every = reader.integer(value["every"], "output.surface.every", 1);
+          if (every > 1000000) reader.fail("output.surface.every", value["every"], "must be an integer in [1, 10^6] (frames)");
+          surface.every = static_cast<int>(every);
+        }
       } else {
-        reader.fail("output.surface", value, "must be true, false or an object {\"voxel_size\", \"half_width\", \"adaptivity\"}");
+        reader.fail("output.surface", value,
+                    "must be true, false or an object {\"mode\", \"voxel_size\" or \"voxels_per_diameter\", "
+                    "\"half_width\", \"adaptivity\", \"every\"}");
       }
     }
   }

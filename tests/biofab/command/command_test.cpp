@@ -179,6 +179,63 @@ TEST_F(AppCommand, SwitchedOffOutputsAreNotWritten) {
   EXPECT_TRUE(fs::exists(out + "/report.json"));
 }
 
+// A scene without output.surface pays nothing for surfaces: no stage, no folder, no columns.
+TEST_F(AppCommand, NoSurfaceStageWithoutOutputSurface) {
+  const std::string out = path("out");
+  ASSERT_EQ(run({"run", write_scene("tiny.json", tiny_scene(2)), "--out", out, "--quiet"}).status, 0);
+  EXPECT_FALSE(fs::exists(out + "/surface"));
+  const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
+  EXPECT_FALSE(report["stages"].contains("surface"));
+  EXPECT_FALSE(report.contains("surface"));
+  EXPECT_EQ(lines(read(out + "/metrics.csv"))[0], biofab::metrics_header);
+}
+
+// output.surface: an OBJ every `every` frames with a group per spheroid and the union, the
+// surface columns of metrics.csv, the surface block and stage of report.json; a build without
+// OpenVDB refuses the scene with status 2 and writes nothing.
+TEST_F(AppCommand, RunWritesSurfacesEveryFewFrames) {
+  const std::string out = path("out");
+  const std::string scene = write_scene(
+      "surface.json", tiny_scene(3, R"({"particles": false, "surface": {"voxels_per_diameter": 16, "every": 2}})"));
+  const Result result = run({"run", scene, "--out", out, "--quiet"});
+  if (!biofab::surfaces_available()) {
+    EXPECT_EQ(result.status, 2);
+    EXPECT_NE(result.err.find("BIOFAB_WITH_OPENVDB=ON"), std::string::npos) << result.err;
+    EXPECT_FALSE(fs::exists(out));
+    return;
+  }
+  ASSERT_EQ(result.status, 0) << result.err;
+  for (int frame : {0, 2}) {
+    const fabcore::MeshData mesh = fabcore::read_mesh(out + "/surface/" + biofab::surface_file_name(frame));
+    EXPECT_EQ(mesh.group_names, (std::vector<std::string>{"spheroid_0", "spheroid_1", "union"}));
+    EXPECT_GT(mesh.num_faces(), 100u);
+  }
+  EXPECT_FALSE(fs::exists(out + "/surface/" + biofab::surface_file_name(1)));
+  const auto metrics = lines(read(out + "/metrics.csv"));
+  ASSERT_EQ(metrics.size(), 5u);
+  EXPECT_EQ(metrics[0], std::string(biofab::metrics_header) + biofab::surface_metrics_header);
+  auto cells = [](const std::string& row) {
+    std::vector<std::string> cells;
+    std::istringstream in(row);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    if (!row.empty() && row.back() == ',') cells.push_back("");
+    return cells;
+  };
+  const std::size_t first_surface_column = cells(biofab::metrics_header).size();
+  const std::vector<std::string> frame0 = cells(metrics[1]), frame1 = cells(metrics[2]);
+  ASSERT_EQ(frame0.size(), first_surface_column + 5);
+  ASSERT_EQ(frame1.size(), first_surface_column + 5);
+  // The union of two unit spheres 2 apart holds 2 x 4/3 pi; 16 voxels per diameter meshes it within 5 %.
+  EXPECT_NEAR(std::stod(frame0[first_surface_column + 1]) / (8.0 / 3.0 * M_PI), 1.0, 0.05);
+  EXPECT_EQ(frame1[first_surface_column + 1], "");  // no surface in frame 1
+  const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
+  EXPECT_TRUE(report["stages"].contains("surface"));
+  EXPECT_EQ(report["surface"]["mode"], "advect");
+  EXPECT_EQ(report["surface"]["frames"], 2);
+  EXPECT_DOUBLE_EQ(report["surface"]["voxel_size"].get<double>(), 2.0 / 16.0);
+  EXPECT_TRUE(report["surface"].contains("largest_distance_voxels"));
+}
+
 TEST_F(AppCommand, SameOutputWithOneAndTwoThreads) {
   const std::string scene = write_scene("tiny.json", tiny_scene(6));
   ASSERT_EQ(run({"run", scene, "--out", path("one"), "--threads", "1", "--quiet"}).status, 0);

@@ -224,6 +224,11 @@ TEST(AppScene, RejectsUnknownKeys) {
   expect_error(with(R"("interactions": {"lennard_jones": {"epsilon": 1, "sigm": 1}})"),
                "interactions.lennard_jones.sigm", "unknown key");
   expect_error(with(R"("output": {"surface": {"voxels": 1}})"), "output.surface.voxels", "voxel_size");
+  expect_error(with(R"("output": {"surface": {"mode": "marching"}})"), "output.surface.mode", "\"particles\"");
+  expect_error(with(R"("output": {"surface": {"voxel_size": 0.1, "voxels_per_diameter": 40}})"),
+               "output.surface.voxels_per_diameter", "one of the two");
+  expect_error(with(R"("output": {"surface": {"every": 0}})"), "output.surface.every", ">= 1");
+  expect_error(with(R"("output": {"surface": {"half_width": 1}})"), "output.surface.half_width", "[2, 100]");
   expect_error(with(R"("time": {"dt": 0.01, "end": 5})"), "time.end", "unknown key");
 }
 
