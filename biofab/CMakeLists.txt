@@ -63,7 +63,8 @@ target_link_libraries(biofab-command PRIVATE biofab)
 fab_set_warnings(biofab-command)
 
 # biofab-bench: Google Benchmark of the implicit integrator against explicit sub-stepping
-# on the thesis fusion scene and a stiff variant; installed with the tools.
+# on the thesis fusion scene and a stiff variant, and of the surface stage beside the engine;
+# installed with the tools.
 find_package(benchmark CONFIG QUIET)
 option(BIOFAB_BUILD_BENCHMARK "Build biofab-bench (needs libbenchmark-dev)" ${benchmark_FOUND})
 if(BIOFAB_BUILD_BENCHMARK)
@@ -72,13 +73,16 @@ if(BIOFAB_BUILD_BENCHMARK)
                         "or configure with -DBIOFAB_BUILD_BENCHMARK=OFF")
   endif()
   file(GLOB biofab_bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
+  if(NOT BIOFAB_WITH_OPENVDB)
+    list(REMOVE_ITEM biofab_bench_sources "${CMAKE_CURRENT_SOURCE_DIR}/bench/surface_bench.cpp")
+  endif()
 endif()
 if(BIOFAB_BUILD_BENCHMARK AND biofab_bench_sources)
   add_executable(biofab-bench ${biofab_bench_sources})
   target_link_libraries(biofab-bench PRIVATE biofab benchmark::benchmark_main)
   fab_set_warnings(biofab-bench)
   fab_install_command(biofab-bench COMPONENT biofab-tools
-    SUMMARY "benchmark of the biofab implicit integrator against explicit sub-stepping")
+    SUMMARY "benchmarks of the biofab implicit integrator and surface stage")
 endif()
 
 # A static libbiofab carries its private dependencies into the package config.

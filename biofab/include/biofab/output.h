@@ -119,14 +119,23 @@ inline constexpr const char* metrics_header =
     "total_volume,momentum_x,momentum_y,momentum_z,potential_energy,total_energy,energy_change_per_step,"
     "volume_drift,density_drift,momentum_drift,neighbour_change,dt,stable_dt,dt_over_stable";
 // Columns metrics.csv adds with output.surface (surfaces.h, SurfaceMeasures): empty in frames
-// without a surface; the two drift columns are empty in mode "particles".
+// without a surface; the two drift columns are empty in mode "particles", the four doublet
+// columns (the morphology of the union's silhouette) for a single spheroid.
 inline constexpr const char* surface_metrics_header =
-    ",surface_area,surface_volume,surface_volume_difference,surface_distance_voxels,particles_inside";
+    ",surface_area,surface_volume,surface_volume_difference,surface_distance_voxels,particles_inside,"
+    "surface_doublet_length,surface_doublet_width,surface_contact_length,surface_sin2theta";
 // Columns of pairs.csv (scenes with more than two spheroids): one row per frame and pair.
 inline constexpr const char* pairs_header = "frame,time,first,second,length,width,contact_length,sin2theta";
 
 // With `surfaces`, the columns of surface_metrics_header follow.
 std::string metrics_csv(const std::vector<MetricsRow>& rows, bool surfaces = false);
+// DIR/plots/metrics.svg: doublet length, width, contact length and sin^2 theta, the volume
+// and (with surfaces) the surface's area against time; the surface's measures dashed beside
+// the particles'. `title` heads the picture.
+std::string metrics_svg(const std::vector<MetricsRow>& rows, const std::string& title);
+// DIR/plots/silhouettes.svg: up to `count` doublet silhouettes of the frames with a surface,
+// evenly spaced over the run, side by side at one scale, with a scale bar in `length_unit`.
+std::string silhouettes_svg(const std::vector<MetricsRow>& rows, std::size_t count, const std::string& length_unit);
 // DIR/surface/frame_00012.obj for frame 12.
 std::string surface_file_name(int frame);
 std::string pairs_csv(const std::vector<MetricsRow>& rows);

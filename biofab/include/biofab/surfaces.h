@@ -10,6 +10,7 @@
 // SurfaceTracker that refuses to be made.
 #pragma once
 
+#include "biofab/morphology.h"
 #include "biofab/particles.h"
 #include "biofab/scene.h"
 #include "fabcore/mesh_data.h"
@@ -45,6 +46,14 @@ struct SurfaceMeasures {
   double distance_voxels = 0.0;
   // Share of the particles inside their own spheroid's surface (both modes).
   double inside_share = 1.0;
+  // Scenes of two or more spheroids: the first adjacent pair's morphology measured on the
+  // union's silhouette (surface_doublet), beside the particles' own (morphology.h).
+  bool has_doublet = false;
+  DoubletMorphology doublet;
+  // The union's silhouette behind it: per column along the axis (from the midpoint of the two
+  // centroids), the column's centre and the lowest and highest point across the axis; first
+  // and last the two tips.
+  std::vector<Eigen::Vector3d> silhouette;
 };
 
 struct FrameSurface {
@@ -53,9 +62,22 @@ struct FrameSurface {
   SurfaceMeasures measures;
 };
 
+// Doublet length, width and contact length of the silhouette of group `union` of a frame's
+// mesh, seen as morphology.h sees the particles: the axis through the volume centroids of the
+// groups `spheroid_<first>` and `spheroid_<second>`, the viewing direction the part of `view`
+// perpendicular to it. The union's vertices are projected on the image plane and binned in
+// columns of width `column` along the axis: the length is their extent along the axis, the
+// width the widest column; the contact length is the narrowest cross-section between the two
+// centroids, the mesh cut by planes across the axis (0 where a plane cuts nothing: the
+// silhouette is split); sin^2 theta with the lobe radius
+// of the union's volume (truncated_sphere_radius). InputError when a group is missing.
+// `silhouette`, when given, receives the columns (SurfaceMeasures::silhouette).
+DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t first, std::uint32_t second,
+                                  const Eigen::Vector3d& view, double column,
+                                  std::vector<Eigen::Vector3d>* silhouette = nullptr);
+
 // Refuses (fabcore::InputError naming the scene and the field) surfaces this build or this
-// machine cannot make: a build without OpenVDB, a voxel finer than 2 000 across a spheroid or
-// coarser than a particle spacing.
+// machine cannot make: a build without OpenVDB, or a voxel finer than 2 000 across a spheroid.
 void validate_surfaces(const Scene& scene);
 
 class SurfaceTracker {

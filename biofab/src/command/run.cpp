@@ -191,6 +191,20 @@ public:
         fabcore::write_file_atomic(join_path(out_, "pairs.csv"), pairs_csv(rows_));
         report_.outputs.push_back("pairs.csv");
       }
+      const std::string plots = join_path(out_, "plots");
+      detail::make_folder(plots);
+      std::string title = scene_.description.empty() ? scene_.source : scene_.description;
+      if (title.size() > 100) {  // cut on a character boundary of the UTF-8 text
+        std::size_t cut = 96;
+        while (cut > 0 && (static_cast<unsigned char>(title[cut]) & 0xC0) == 0x80) --cut;
+        title = title.substr(0, cut) + "...";
+      }
+      fabcore::write_file_atomic(join_path(plots, "metrics.svg"), metrics_svg(rows_, title));
+      report_.outputs.push_back("plots/metrics.svg");
+      if (surfaces_) {
+        fabcore::write_file_atomic(join_path(plots, "silhouettes.svg"), silhouettes_svg(rows_, 8, scene_.length_unit));
+        report_.outputs.push_back("plots/silhouettes.svg");
+      }
     }
     if (scene_.output.particles) report_.outputs.push_back("particles/frame_%05d.ply");
     if (surfaces_) report_.outputs.push_back("surface/frame_%05d.obj");

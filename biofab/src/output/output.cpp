@@ -75,10 +75,14 @@ void SurfaceSummary::add(const SurfaceMeasures& m) {
 namespace {
 
 std::string surface_columns(const std::optional<SurfaceMeasures>& surface) {
-  if (!surface) return ",,,,,";
+  if (!surface) return ",,,,,,,,,";
   const SurfaceMeasures& m = *surface;
+  const DoubletMorphology& d = m.doublet;
   return "," + number(m.area) + "," + number(m.volume) + "," + (m.has_drift ? number(m.volume_difference) : "") + "," +
-         (m.has_drift ? number(m.distance_voxels) : "") + "," + number(m.inside_share);
+         (m.has_drift ? number(m.distance_voxels) : "") + "," + number(m.inside_share) +
+         (m.has_doublet ? "," + number(d.length) + "," + number(d.width) + "," + number(d.contact_length) + "," +
+                              number(d.sin2theta)
+                        : std::string(",,,,"));
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ private:
 };
 
 // A level set of the particles: each a ball of one spacing (which closes the gaps between
-// neighbours), then eroded until it holds the particles' own volume `volume` (two Newton steps
+// neighbours; at least 1.5 voxels), then eroded until it holds the particles' own volume `volume` (two Newton steps
 // on the volume as a function of the offset, whose derivative is the area).
 FloatGrid::Ptr particle_level_set(const std::vector<Eigen::Vector3d>& positions, std::vector<std::size_t> members,
                                   double spacing, double volume, const openvdb::math::Transform& transform,
@@ -84,7 +84,8 @@ FloatGrid::Ptr particle_level_set(const std::vector<Eigen::Vector3d>& positions,
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
   openvdb::tools::ParticlesToLevelSet<FloatGrid> raster(*grid);
   raster.setRmin(0.0);
-  raster.rasterizeSpheres(ParticleBalls(positions, std::move(members), spacing));
+  // Balls of at least 1.5 voxels (ParticlesToLevelSet's smallest resolved radius).
+  raster.rasterizeSpheres(ParticleBalls(positions, std::move(members), std::max(spacing, 1.5 * voxel)));
   raster.finalize(true);
   // First-order upwind renormalisation between the erosion's half-voxel steps (OpenVDB's
   // default, fifth-order WENO with second-order Runge-Kutta, took twice as long; the volume is
@@ -184,6 +185,8 @@ std::vector<Eigen::Vector3d> group_vertices(const fabcore::MeshData& mesh, const
 struct SurfaceTracker::Impl {
   SurfaceSettings settings;
   int threads = 0;
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> doublet;  // the first adjacent pair
+  Eigen::Vector3d view = Eigen::Vector3d::UnitZ();
   double voxel = 0.0;
   openvdb::math::Transform::Ptr transform;
   std::vector<double> spacings;               // particle spacing per spheroid
@@ -266,6 +269,11 @@ SurfaceTracker::SurfaceTracker(const Scene& scene, const ParticleSystem& particl
   for (const SpheroidSpec& spec : scene.spheroids)
     s.spacings.push_back(std::cbrt(4.0 / 3.0 * M_PI * std::pow(spec.radius, 3) / static_cast<double>(spec.particles)));
   s.previous = particles.positions;
+  std::vector<Eigen::Vector3d> centres;
+  for (const SpheroidSpec& spec : scene.spheroids) centres.push_back(spec.center);
+  const auto pairs = adjacent_pairs(centres);
+  if (!pairs.empty()) s.doublet = pairs.front();
+  s.view = scene.output.view;
   const ThreadLimit limit(threads);
   if (s.settings.mode == SurfaceMode::Advect)
     for (const SpheroidSpec& spec : scene.spheroids) {
@@ -322,6 +330,10 @@ FrameSurface SurfaceTracker::extract(const ParticleSystem& particles) const {
     const Eigen::Vector3d& p = particles.positions[i];
     if (openvdb::tools::BoxSampler::sample(grid.getConstAccessor(), grid.transform().worldToIndex(openvdb::Vec3R(p.x(), p.y(), p.z()))) < 0.0f)
       ++inside;
+  }
+  if (s.doublet) {
+    m.has_doublet = true;
+    m.doublet = surface_doublet(frame.mesh, s.doublet->first, s.doublet->second, s.view, s.voxel, &m.silhouette);
   }
   m.inside_share = particles.size() > 0 ? static_cast<double>(inside) / static_cast<double>(particles.size()) : 1.0;
 

@@ -26,17 +26,150 @@ void validate_surfaces(const Scene& scene) {
   for (std::size_t k = 0; k < scene.spheroids.size(); ++k) {
     const SpheroidSpec& spec = scene.spheroids[k];
     const double across = 2.0 * spec.radius / voxel;
-    const double spacing = std::cbrt(4.0 / 3.0 * M_PI * std::pow(spec.radius, 3) / static_cast<double>(spec.particles));
     const std::string where = scene.source + ": output.surface.voxel_size: " + detail::format("%g", voxel) + " gives ";
     if (across > 2000.0)
       throw fabcore::InputError(where + detail::format("%.0f", across) + " voxels across spheroid " + std::to_string(k) +
                                 ", more than 2000 (the grids would not fit in memory); use a larger voxel_size or fewer "
                                 "voxels_per_diameter");
-    if (voxel > spacing)
-      throw fabcore::InputError(where + "voxels larger than the particle spacing " + detail::format("%g", spacing) +
-                                " of spheroid " + std::to_string(k) +
-                                " (its particles would not show); use a voxel_size at most the spacing");
   }
+}
+
+namespace {
+
+struct GroupSolid {
+  double volume = 0.0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+
+fabcore::Index group_index(const fabcore::MeshData& mesh, const std::string& group) {
+  const auto found = std::find(mesh.group_names.begin(), mesh.group_names.end(), group);
+  if (found == mesh.group_names.end())
+    throw fabcore::InputError("surface_doublet: the surface mesh has no group " + group);
+  return static_cast<fabcore::Index>(found - mesh.group_names.begin());
+}
+
+// Volume and volume centroid of the closed surface `group` (faces fanned from their first vertex).
+GroupSolid group_solid(const fabcore::MeshData& mesh, fabcore::Index group) {
+  GroupSolid solid;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    if (mesh.face_groups[f] != group) continue;
+    const Eigen::Vector3d& a = mesh.positions[mesh.face_vertices[mesh.face_offsets[f]]];
+    for (fabcore::Index c = mesh.face_offsets[f] + 1; c + 1 < mesh.face_offsets[f + 1]; ++c) {
+      const Eigen::Vector3d& b = mesh.positions[mesh.face_vertices[c]];
+      const Eigen::Vector3d& d = mesh.positions[mesh.face_vertices[c + 1]];
+      const double v = a.dot(b.cross(d)) / 6.0;
+      solid.volume += v;
+      moment += v * (a + b + d) / 4.0;
+    }
+  }
+  if (solid.volume != 0.0) solid.centroid = moment / solid.volume;
+  return solid;
+}
+
+}  // namespace
+
+DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t first, std::uint32_t second,
+                                  const Eigen::Vector3d& view_direction, double column,
+                                  std::vector<Eigen::Vector3d>* silhouette) {
+  DoubletMorphology result;
+  result.first = first;
+  result.second = second;
+  const GroupSolid a = group_solid(mesh, group_index(mesh, "spheroid_" + std::to_string(first)));
+  const GroupSolid b = group_solid(mesh, group_index(mesh, "spheroid_" + std::to_string(second)));
+  const fabcore::Index whole = group_index(mesh, "union");
+  const GroupSolid both = group_solid(mesh, whole);
+  const Eigen::Vector3d separation = b.centroid - a.centroid;
+  if (!(separation.norm() > 0.0)) return result;
+  const Eigen::Vector3d axis = separation.normalized();
+  // The image plane as morphology.h chooses it.
+  Eigen::Vector3d view = view_direction - view_direction.dot(axis) * axis;
+  if (view.norm() < 1e-6 * view_direction.norm()) view = Eigen::Vector3d::UnitY() - axis.y() * axis;
+  if (view.norm() < 1e-6) view = Eigen::Vector3d::UnitX() - axis.x() * axis;
+  view.normalize();
+  const Eigen::Vector3d across = view.cross(axis).normalized();
+
+  std::vector<char> used(mesh.positions.size(), 0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    if (mesh.face_groups[f] == whole)
+      for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) used[mesh.face_vertices[c]] = 1;
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      low = std::min(low, mesh.positions[v].dot(axis));
+      high = std::max(high, mesh.positions[v].dot(axis));
+    }
+  if (!(high > low)) return result;
+  result.length = high - low;
+  const std::size_t columns = static_cast<std::size_t>(std::ceil(result.length / column)) + 1;
+  std::vector<double> bottom(columns, std::numeric_limits<double>::infinity()), top(columns, -std::numeric_limits<double>::infinity());
+  auto column_of = [&](double along) {
+    return std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, std::floor((along - low) / column))));
+  };
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      const std::size_t c = column_of(mesh.positions[v].dot(axis));
+      const double u = mesh.positions[v].dot(across);
+      bottom[c] = std::min(bottom[c], u);
+      top[c] = std::max(top[c], u);
+    }
+  auto width = [&](std::size_t c) { return top[c] >= bottom[c] ? top[c] - bottom[c] : 0.0; };
+  for (std::size_t c = 0; c < columns; ++c) result.width = std::max(result.width, width(c));
+  if (silhouette != nullptr) {
+    silhouette->clear();
+    const double middle = 0.5 * (a.centroid + b.centroid).dot(axis), middle_across = 0.5 * (a.centroid + b.centroid).dot(across);
+    for (std::size_t c = 0; c < columns; ++c)
+      if (top[c] >= bottom[c])
+        silhouette->emplace_back(low + (static_cast<double>(c) + 0.5) * column - middle, bottom[c] - middle_across,
+                                 top[c] - middle_across);
+    // The two tips, at the middle of the end columns.
+    if (!silhouette->empty()) {
+      const Eigen::Vector3d first_column = silhouette->front(), last_column = silhouette->back();
+      const double first_mid = 0.5 * (first_column.y() + first_column.z()), last_mid = 0.5 * (last_column.y() + last_column.z());
+      silhouette->insert(silhouette->begin(), Eigen::Vector3d(low - middle, first_mid, first_mid));
+      silhouette->emplace_back(high - middle, last_mid, last_mid);
+    }
+  }
+  // The neck: the narrowest cross-section between the centroids, the mesh cut exactly by planes
+  // across the axis (a column's extent would take the widest point of its slab, too wide at a
+  // neck, where the width rises steeply on both sides). Planes every half column, then every
+  // twentieth around the narrowest; a plane that cuts nothing splits the silhouette (0).
+  auto cross_section = [&](double along) {
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      if (mesh.face_groups[f] != whole) continue;
+      for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+        const fabcore::Index next = c + 1 < mesh.face_offsets[f + 1] ? c + 1 : mesh.face_offsets[f];
+        const Eigen::Vector3d& p = mesh.positions[mesh.face_vertices[c]];
+        const Eigen::Vector3d& q = mesh.positions[mesh.face_vertices[next]];
+        const double tp = p.dot(axis) - along, tq = q.dot(axis) - along;
+        if ((tp < 0.0) == (tq < 0.0)) continue;
+        const double u = (p + tp / (tp - tq) * (q - p)).dot(across);
+        lowest = std::min(lowest, u);
+        highest = std::max(highest, u);
+      }
+    }
+    return highest >= lowest ? highest - lowest : 0.0;
+  };
+  const double start = std::min(a.centroid.dot(axis), b.centroid.dot(axis));
+  const double end = std::max(a.centroid.dot(axis), b.centroid.dot(axis));
+  double neck = std::numeric_limits<double>::infinity(), neck_at = start;
+  for (double along = start; along <= end; along += 0.5 * column) {
+    const double w = cross_section(along);
+    if (w < neck) {
+      neck = w;
+      neck_at = along;
+    }
+  }
+  for (int k = -10; k <= 10 && neck > 0.0; ++k) {
+    const double along = neck_at + 0.05 * column * k;
+    if (along >= start && along <= end) neck = std::min(neck, cross_section(along));
+  }
+  result.contact_length = std::isfinite(neck) ? neck : 0.0;
+  const double neck_radius = 0.5 * result.contact_length;
+  result.lobe_radius = truncated_sphere_radius(both.volume, neck_radius);
+  result.sin2theta = std::min(1.0, (neck_radius / result.lobe_radius) * (neck_radius / result.lobe_radius));
+  return result;
 }
 
 namespace detail {

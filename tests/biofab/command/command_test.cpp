@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -102,6 +103,8 @@ TEST_F(AppCommand, RunWritesFramesMetricsAndReport) {
   EXPECT_EQ(metrics[1].rfind("0,0,", 0), 0u);
   EXPECT_EQ(metrics[5].rfind("4,0.04,", 0), 0u);
   EXPECT_FALSE(fs::exists(out + "/pairs.csv"));  // two spheroids: metrics.csv only
+  EXPECT_NE(read(out + "/plots/metrics.svg").find("doublet length"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out + "/plots/silhouettes.svg"));  // no surfaces
 
   const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
   EXPECT_EQ(report["status"], "completed");
@@ -223,11 +226,28 @@ TEST_F(AppCommand, RunWritesSurfacesEveryFewFrames) {
   };
   const std::size_t first_surface_column = cells(biofab::metrics_header).size();
   const std::vector<std::string> frame0 = cells(metrics[1]), frame1 = cells(metrics[2]);
-  ASSERT_EQ(frame0.size(), first_surface_column + 5);
-  ASSERT_EQ(frame1.size(), first_surface_column + 5);
+  ASSERT_EQ(frame0.size(), first_surface_column + 9);
+  ASSERT_EQ(frame1.size(), first_surface_column + 9);
   // The union of two unit spheres 2 apart holds 2 x 4/3 pi; 16 voxels per diameter meshes it within 5 %.
   EXPECT_NEAR(std::stod(frame0[first_surface_column + 1]) / (8.0 / 3.0 * M_PI), 1.0, 0.05);
   EXPECT_EQ(frame1[first_surface_column + 1], "");  // no surface in frame 1
+  // The silhouette of the two spheres 2 apart at frame 0: 4 long, 2 wide, within a voxel of 1/8.
+  EXPECT_NEAR(std::stod(frame0[first_surface_column + 5]), 4.0, 0.125);
+  EXPECT_NEAR(std::stod(frame0[first_surface_column + 6]), 2.0, 0.125);
+  // The pictures: metrics with the surface's measures dashed, and one silhouette per surface frame.
+  const std::string plot = read(out + "/plots/metrics.svg"), strip = read(out + "/plots/silhouettes.svg");
+  EXPECT_NE(plot.find("length (surface)"), std::string::npos);
+  EXPECT_NE(plot.find("stroke-dasharray"), std::string::npos);
+  std::size_t silhouettes = 0;
+  for (std::size_t at = strip.find("<path"); at != std::string::npos; at = strip.find("<path", at + 1)) ++silhouettes;
+  EXPECT_EQ(silhouettes, 2u);
+  if (std::system("command -v rsvg-convert >/dev/null 2>&1") == 0) {
+    for (const char* name : {"metrics", "silhouettes"}) {
+      const std::string png = path(std::string(name) + ".png");
+      EXPECT_EQ(std::system(("rsvg-convert -o '" + png + "' '" + out + "/plots/" + name + ".svg'").c_str()), 0) << name;
+      EXPECT_GT(fs::file_size(png), 1000u) << name;
+    }
+  }
   const nlohmann::json report = nlohmann::json::parse(read(out + "/report.json"));
   EXPECT_TRUE(report["stages"].contains("surface"));
   EXPECT_EQ(report["surface"]["mode"], "advect");

@@ -166,6 +166,31 @@ TEST_F(Surfaces, ParticleSurfaceHoldsTheParticlesVolume) {
   }
 }
 
+// The silhouette of a static pair of spheres on the surface: length, width and contact length
+// within a voxel of the exact values, and of what the particle measure (morphology.h) gives.
+TEST_F(Surfaces, SilhouetteOfAStaticPairMatchesTheSpheresAndTheParticles) {
+  for (double half : {0.8, 1.05}) {
+    const biofab::Scene scene = surface_scene({-half, half}, 2000, "advect");
+    const biofab::ParticleSystem particles = biofab::build_particles(scene);
+    const biofab::SurfaceTracker tracker(scene, particles, 0);
+    const biofab::SurfaceMeasures surface = tracker.extract(particles).measures;
+    ASSERT_TRUE(surface.has_doublet);
+    const double voxel = tracker.voxel_size();
+    const double contact = half < 1.0 ? 2.0 * std::sqrt(1.0 - half * half) : 0.0;
+    EXPECT_NEAR(surface.doublet.length, 2.0 + 2.0 * half, voxel) << "centres " << 2.0 * half << " apart";
+    EXPECT_NEAR(surface.doublet.width, 2.0, voxel) << "centres " << 2.0 * half << " apart";
+    EXPECT_NEAR(surface.doublet.contact_length, contact, voxel) << "centres " << 2.0 * half << " apart";
+    std::vector<double> volumes(particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      volumes[i] = particles.masses[i] / particles.materials[particles.spheroid[i]].density;
+    const biofab::DoubletMorphology measured =
+        biofab::measure_pairs(particles.positions, particles.spheroid, volumes, {{0u, 1u}}, {}).front();
+    EXPECT_NEAR(measured.length, surface.doublet.length, voxel) << "centres " << 2.0 * half << " apart";
+    EXPECT_NEAR(measured.width, surface.doublet.width, voxel) << "centres " << 2.0 * half << " apart";
+    EXPECT_NEAR(measured.contact_length, surface.doublet.contact_length, voxel) << "centres " << 2.0 * half << " apart";
+  }
+}
+
 // The same surfaces with one thread and with two.
 TEST_F(Surfaces, ThreadCountChangesNothing) {
   const biofab::Scene scene = surface_scene({-1.05, 1.05}, 100, "advect", 24);
@@ -184,16 +209,16 @@ TEST_F(Surfaces, ThreadCountChangesNothing) {
   EXPECT_EQ(meshes[0].face_vertices, meshes[1].face_vertices);
 }
 
-// A voxel coarser than the particle spacing is refused, naming the field.
-TEST_F(Surfaces, RefusesAVoxelCoarserThanTheSpacing) {
+// A voxel so fine that the grids would not fit is refused, naming the field.
+TEST_F(Surfaces, RefusesAVoxelTooFineForMemory) {
   const biofab::Scene scene = biofab::parse_scene(
-      R"({"spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 100}], "output": {"surface": {"voxel_size": 0.5}}})",
-      "coarse.json");
+      R"({"spheroids": [{"center": [0, 0, 0], "radius": 1, "particles": 100}], "output": {"surface": {"voxel_size": 0.0009}}})",
+      "fine.json");
   try {
     biofab::validate_surfaces(scene);
     FAIL() << "accepted";
   } catch (const fabcore::InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("coarse.json: output.surface.voxel_size"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("fine.json: output.surface.voxel_size"), std::string::npos) << error.what();
   }
 }
 
