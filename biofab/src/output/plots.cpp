@@ -3,6 +3,8 @@
 // browser opens and rsvg-convert renders.
 #include "biofab/output.h"
 
+#include "output/text_format.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,18 +28,6 @@ std::string short_number(double x) {
   return buffer;
 }
 
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
-
 // One series of a panel: a value per row where it has one.
 struct Series {
   std::string label;
@@ -57,7 +47,7 @@ std::string panel(const std::vector<MetricsRow>& rows, const std::string& title,
         v0 = std::min(v0, *v);
         v1 = std::max(v1, *v);
       }
-  std::string svg = "<g>\n<text x=\"" + fixed(x) + "\" y=\"" + fixed(y - 8) + "\" font-size=\"13\">" + escaped(title) +
+  std::string svg = "<g>\n<text x=\"" + fixed(x) + "\" y=\"" + fixed(y - 8) + "\" font-size=\"13\">" + detail::xml_escaped(title) +
                     "</text>\n<rect x=\"" + fixed(x) + "\" y=\"" + fixed(y) + "\" width=\"" + fixed(w) + "\" height=\"" +
                     fixed(h) + "\" fill=\"none\" stroke=\"#888\"/>\n";
   if (!(t1 >= t0) || !(v1 >= v0)) return svg + "<text x=\"" + fixed(x + 10) + "\" y=\"" + fixed(y + h / 2) +
@@ -88,7 +78,7 @@ std::string panel(const std::vector<MetricsRow>& rows, const std::string& title,
     svg += std::string("<polyline fill=\"none\" stroke=\"") + colour + "\" stroke-width=\"1.5\"" +
            (series[k].dashed ? " stroke-dasharray=\"5,3\"" : "") + " points=\"" + points + "\"/>\n";
     svg += std::string("<text x=\"") + fixed(x + w - 4) + "\" y=\"" + fixed(y + 14 + 12.0 * static_cast<double>(k)) +
-           "\" font-size=\"10\" text-anchor=\"end\" fill=\"" + colour + "\">" + escaped(series[k].label) + "</text>\n";
+           "\" font-size=\"10\" text-anchor=\"end\" fill=\"" + colour + "\">" + detail::xml_escaped(series[k].label) + "</text>\n";
   }
   return svg + "</g>\n";
 }
@@ -135,7 +125,7 @@ std::string metrics_svg(const std::vector<MetricsRow>& rows, const std::string& 
                     "width=\"" + fixed(width, 0) + "\" height=\"" + fixed(height, 0) + "\" viewBox=\"0 0 " +
                     fixed(width, 0) + " " + fixed(height, 0) + "\" font-family=\"sans-serif\">\n"
                     "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"" + fixed(left) +
-                    "\" y=\"24\" font-size=\"15\">" + escaped(title) + "</text>\n";
+                    "\" y=\"24\" font-size=\"15\">" + detail::xml_escaped(title) + "</text>\n";
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const double x = left + static_cast<double>(k % per_row) * (w + gap_x);
     const double y = top + static_cast<double>(k / per_row) * (h + gap_y);
@@ -184,7 +174,7 @@ std::string silhouettes_svg(const std::vector<MetricsRow>& rows, std::size_t cou
     double bar = std::pow(10.0, std::floor(std::log10(reach)));
     svg += "<line x1=\"10\" y1=\"" + fixed(height - 12) + "\" x2=\"" + fixed(10 + scale * bar) + "\" y2=\"" +
            fixed(height - 12) + "\" stroke=\"black\" stroke-width=\"2\"/>\n<text x=\"" + fixed(14 + scale * bar) +
-           "\" y=\"" + fixed(height - 8) + "\" font-size=\"11\">" + short_number(bar) + " " + escaped(length_unit) +
+           "\" y=\"" + fixed(height - 8) + "\" font-size=\"11\">" + short_number(bar) + " " + detail::xml_escaped(length_unit) +
            "</text>\n";
   }
   return svg + "</svg>\n";

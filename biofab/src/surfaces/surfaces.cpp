@@ -36,35 +36,11 @@ void validate_surfaces(const Scene& scene) {
 
 namespace {
 
-struct GroupSolid {
-  double volume = 0.0;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-};
-
 fabcore::Index group_index(const fabcore::MeshData& mesh, const std::string& group) {
   const auto found = std::find(mesh.group_names.begin(), mesh.group_names.end(), group);
   if (found == mesh.group_names.end())
-    throw fabcore::InputError("surface_doublet: the surface mesh has no group " + group);
+    throw fabcore::InputError("the surface mesh has no group " + group);
   return static_cast<fabcore::Index>(found - mesh.group_names.begin());
-}
-
-// Volume and volume centroid of the closed surface `group` (faces fanned from their first vertex).
-GroupSolid group_solid(const fabcore::MeshData& mesh, fabcore::Index group) {
-  GroupSolid solid;
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    if (mesh.face_groups[f] != group) continue;
-    const Eigen::Vector3d& a = mesh.positions[mesh.face_vertices[mesh.face_offsets[f]]];
-    for (fabcore::Index c = mesh.face_offsets[f] + 1; c + 1 < mesh.face_offsets[f + 1]; ++c) {
-      const Eigen::Vector3d& b = mesh.positions[mesh.face_vertices[c]];
-      const Eigen::Vector3d& d = mesh.positions[mesh.face_vertices[c + 1]];
-      const double v = a.dot(b.cross(d)) / 6.0;
-      solid.volume += v;
-      moment += v * (a + b + d) / 4.0;
-    }
-  }
-  if (solid.volume != 0.0) solid.centroid = moment / solid.volume;
-  return solid;
 }
 
 }  // namespace
@@ -75,10 +51,10 @@ DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t f
   DoubletMorphology result;
   result.first = first;
   result.second = second;
-  const GroupSolid a = group_solid(mesh, group_index(mesh, "spheroid_" + std::to_string(first)));
-  const GroupSolid b = group_solid(mesh, group_index(mesh, "spheroid_" + std::to_string(second)));
+  const detail::SoupMeasures a = detail::group_measures(mesh, "spheroid_" + std::to_string(first));
+  const detail::SoupMeasures b = detail::group_measures(mesh, "spheroid_" + std::to_string(second));
+  const detail::SoupMeasures both = detail::group_measures(mesh, "union");
   const fabcore::Index whole = group_index(mesh, "union");
-  const GroupSolid both = group_solid(mesh, whole);
   const Eigen::Vector3d separation = b.centroid - a.centroid;
   if (!(separation.norm() > 0.0)) return result;
   const Eigen::Vector3d axis = separation.normalized();
@@ -176,19 +152,21 @@ namespace detail {
 
 SoupMeasures group_measures(const fabcore::MeshData& mesh, const std::string& group) {
   SoupMeasures measures;
-  const auto found = std::find(mesh.group_names.begin(), mesh.group_names.end(), group);
-  if (found == mesh.group_names.end()) return measures;
-  const fabcore::Index wanted = static_cast<fabcore::Index>(found - mesh.group_names.begin());
+  const fabcore::Index wanted = group_index(mesh, group);
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     if (mesh.face_groups[f] != wanted) continue;
     const Eigen::Vector3d& a = mesh.positions[mesh.face_vertices[mesh.face_offsets[f]]];
     for (fabcore::Index c = mesh.face_offsets[f] + 1; c + 1 < mesh.face_offsets[f + 1]; ++c) {
       const Eigen::Vector3d& b = mesh.positions[mesh.face_vertices[c]];
       const Eigen::Vector3d& d = mesh.positions[mesh.face_vertices[c + 1]];
+      const double v = a.dot(b.cross(d)) / 6.0;
       measures.area += 0.5 * (b - a).cross(d - a).norm();
-      measures.volume += a.dot(b.cross(d)) / 6.0;
+      measures.volume += v;
+      moment += v * (a + b + d) / 4.0;
     }
   }
+  if (measures.volume != 0.0) measures.centroid = moment / measures.volume;
   return measures;
 }
 

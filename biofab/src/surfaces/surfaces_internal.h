@@ -3,6 +3,8 @@
 
 #include "fabcore/mesh_data.h"
 
+#include <Eigen/Core>
+
 #include <string>
 
 namespace biofab::detail {
@@ -10,9 +12,11 @@ namespace biofab::detail {
 struct SoupMeasures {
   double area = 0.0;
   double volume = 0.0;  // signed: positive for outward normals
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the enclosed volume
 };
-// Area and enclosed volume of the faces of group `group` of `mesh` (fanned from their first
-// vertex), the measures of core's HalfedgeMesh without building its topology.
+// Area, enclosed volume and its centroid of the faces of group `group` of `mesh` (fanned from
+// their first vertex), the measures of core's HalfedgeMesh without building its topology.
+// fabcore::InputError when `mesh` has no such group.
 SoupMeasures group_measures(const fabcore::MeshData& mesh, const std::string& group);
 
 }  // namespace biofab::detail

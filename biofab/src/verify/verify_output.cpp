@@ -2,6 +2,8 @@
 // seconds as SVG, and the printed table with the observed order of convergence.
 #include "biofab/verify.h"
 
+#include "output/text_format.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,17 +26,6 @@ std::string fixed(const char* pattern, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, pattern, value);
   return buffer;
-}
-
-std::string escape(const std::string& text) {
-  std::string result;
-  for (char c : text) {
-    if (c == '<') result += "&lt;";
-    else if (c == '>') result += "&gt;";
-    else if (c == '&') result += "&amp;";
-    else result += c;
-  }
-  return result;
 }
 
 // Decades [low, high] covering the positive values, at least one decade wide.
@@ -113,7 +104,7 @@ std::string convergence_svg(const VerifyResult& result) {
       << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect x=\"0\" y=\"0\" width=\"" << width << "\" height=\"" << height << "\" fill=\"white\"/>\n"
       << "<text x=\"" << width / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">biofab verify "
-      << escape(result.problem) << ": error against run time</text>\n";
+      << detail::xml_escaped(result.problem) << ": error against run time</text>\n";
   // Grid, ticks and tick labels at every decade (with 2 and 5 when an axis spans few decades).
   auto minor = [](int low, int high) { return high - low <= 2; };
   for (int e = x_low; e <= x_high; ++e) {
