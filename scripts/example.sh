@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job on the shipped examples: builds the commands in Release, then
 #  - biofab: simulates the fusion of the shipped spheroid pair (examples/scenes/fusion_pair.json)
-#    into out/fusion_pair/ (particle frames as PLY, metrics.csv, report.json);
+#    into out/fusion_pair/ (particle frames as PLY, metrics.csv, plots/metrics.svg, report.json),
+#    and 100 frames of thesis figure 5.4's pair with its surfaces into out/fusion_surfaces/
+#    (surface/frame_%05d.obj, plots/silhouettes.svg);
 #  - devfab: computes the curvature-aligned cross-field and candidate paths of the shipped
 #    mesh (examples/meshes/) into out/field/ (cross_field.csv, singularities.csv, paths.obj, field.svg),
 #    and runs the whole pipeline on it within 2 % of the diagonal into out/devfab/: the strips to cut
@@ -26,6 +28,8 @@ if [[ -x $bin/biofab/biofab ]]; then
   echo "== biofab: fusion of two solid spheroids -> out/fusion_pair/"
   "$bin/biofab/biofab" run examples/scenes/fusion_pair.json --out out/fusion_pair
   tail -n 1 out/fusion_pair/metrics.csv | awk -F, '{printf "final frame %s: doublet length %s, width %s, contact length %s, sin2theta %s\n", $1, $3, $4, $5, $6}'
+  echo "== biofab: the pair of thesis figure 5.4 with its advected surfaces, 100 frames -> out/fusion_surfaces/"
+  "$bin/biofab/biofab" run examples/scenes/figure_5_4_surfaces.json --frames 100 --out out/fusion_surfaces
 fi
 
 if [[ -x $bin/devfab/devfab ]]; then

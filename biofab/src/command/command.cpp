@@ -100,6 +100,16 @@ void print_run_summary(const RunReport& report, const RunOptions& options, std::
         << " R; this run's own error is about " << format("%.3g", r.estimated_error)
         << " R (report.json: resolution)\n";
   }
+  if (report.surface.enabled) {
+    const SurfaceSummary& s = report.surface;
+    out << "surfaces: " << s.frames << " in surface/ (" << s.mode << ", voxel " << format("%g", s.voxel_size)
+        << "), volume change up to " << format("%.3g", 100.0 * s.largest_volume_change) << " %";
+    if (s.has_drift)
+      out << ", drift from the particles' own surface up to " << format("%.3g", 100.0 * s.largest_volume_difference)
+          << " % in volume and " << format("%.3g", s.largest_distance_voxels) << " voxels";
+    out << ", at least " << format("%.3g", 100.0 * s.smallest_inside_share)
+        << " % of the particles inside their surface (report.json: surface)\n";
+  }
   for (const std::string& warning : report.warnings) err << "biofab: warning: " << warning << "\n";
 }
 
