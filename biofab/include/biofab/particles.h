@@ -84,6 +84,10 @@ struct ParticleSystem {
   // material, a mass is not positive or a value is not finite. Fills empty velocities
   // and rest positions.
   void validate_and_complete();
+
+  // The volume of material particle i stands for, m_i / density of its spheroid's material
+  // (its share of the sampled volume), for every particle.
+  std::vector<double> sampled_volumes() const;
 };
 
 // ---------------------------------------------------------------------------------------

@@ -91,5 +91,6 @@ std::size_t total_particles(const Scene& scene);
 ParticleSystem build_particles(const Scene& scene);
 
 const char* model_name(Model model);
+const char* surface_mode_name(SurfaceMode mode);  // "advect" or "particles", as the scene spells it
 
 }  // namespace biofab

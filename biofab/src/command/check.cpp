@@ -88,7 +88,7 @@ std::string check_scene(const Scene& scene, std::string* refusal) {
   if (scene.output.surface.enabled) {
     // Refused here as `run` refuses it (InputError, status 2), before anything is reported as fine.
     validate_surfaces(scene);
-    text << "surfaces: " << (scene.output.surface.mode == SurfaceMode::Advect ? "advect" : "particles")
+    text << "surfaces: " << surface_mode_name(scene.output.surface.mode)
          << ", voxel " << format("%g", surface_voxel_size(scene.output.surface, scene)) << ", every "
          << scene.output.surface.every << " frame" << (scene.output.surface.every == 1 ? "" : "s") << "\n";
   }

@@ -142,8 +142,7 @@ public:
     for (const SpheroidSpec& spec : scene.spheroids) centres.push_back(spec.center);
     pairs_ = adjacent_pairs(centres);
     const ParticleSystem& particles = simulation.particles();
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      volumes_.push_back(particles.masses[i] / particles.materials[particles.spheroid[i]].density);
+    volumes_ = particles.sampled_volumes();
     morphology_.view = scene.output.view;
     // Measured only with metrics.csv and output.accuracy (a run without them pays nothing).
     if (scene.output.metrics && scene.output.accuracy) indicators_.emplace(simulation);
@@ -157,7 +156,7 @@ public:
       detail::make_folder(surface_folder_);
       SurfaceSummary& summary = report_.surface;
       summary.enabled = true;
-      summary.mode = scene.output.surface.mode == SurfaceMode::Advect ? "advect" : "particles";
+      summary.mode = surface_mode_name(scene.output.surface.mode);
       summary.voxel_size = surfaces_->voxel_size();
       summary.every = scene.output.surface.every;
     }
@@ -309,9 +308,7 @@ ResolutionCheck check_resolution(const Scene& scene, const FrameRecorder& record
   }
   try {
     ParticleSystem particles = build_particles(companion);
-    std::vector<double> volumes(particles.size());
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      volumes[i] = particles.masses[i] / particles.materials[particles.spheroid[i]].density;
+    const std::vector<double> volumes = particles.sampled_volumes();
     EngineSettings settings = companion.engine;
     settings.threads = threads;
     Simulation simulation(std::move(particles), settings);

@@ -332,13 +332,9 @@ DoubletMorphology measure_doublet(const std::vector<Eigen::Vector3d>& first, con
                                    ? Eigen::Vector3d(separation.normalized())
                                    : principal_direction(points, middle);
 
-  // The image plane is spanned by the axis and `across`; the viewing direction is the
-  // part of options.view perpendicular to the axis.
-  Eigen::Vector3d view = options.view - options.view.dot(axis) * axis;
-  if (view.norm() < 1e-6 * options.view.norm()) view = Eigen::Vector3d::UnitY() - axis.y() * axis;
-  if (view.norm() < 1e-6) view = Eigen::Vector3d::UnitX() - axis.x() * axis;
-  view.normalize();
-  const Eigen::Vector3d across = view.cross(axis).normalized();
+  const detail::ImagePlane plane = detail::image_plane(axis, options.view);
+  const Eigen::Vector3d& view = plane.view;
+  const Eigen::Vector3d& across = plane.across;
 
   std::vector<FramePoint> frame(points.size());
   double volume = 0.0;
@@ -364,13 +360,29 @@ DoubletMorphology measure_doublet(const std::vector<Eigen::Vector3d>& first, con
   }
   const double half_separation = 0.5 * separation.dot(axis);
   result.contact_length = std::max(0.0, contact_length(frame, silhouette, -half_separation, half_separation));
+  detail::set_contact_angle(result, volume);
+  return result;
+}
+
+namespace detail {
+
+ImagePlane image_plane(const Eigen::Vector3d& axis, const Eigen::Vector3d& view_direction) {
+  Eigen::Vector3d view = view_direction - view_direction.dot(axis) * axis;
+  if (view.norm() < 1e-6 * view_direction.norm()) view = Eigen::Vector3d::UnitY() - axis.y() * axis;
+  if (view.norm() < 1e-6) view = Eigen::Vector3d::UnitX() - axis.x() * axis;
+  view.normalize();
+  return ImagePlane{view, view.cross(axis).normalized()};
+}
+
+void set_contact_angle(DoubletMorphology& result, double volume) {
   // sin^2 theta with the lobes' current radius (Pokluda et al. 1997; Ongenae et al. 2021):
   // 1 at complete fusion into one sphere, whatever the initial radius was.
   const double neck_radius = 0.5 * result.contact_length;
   result.lobe_radius = truncated_sphere_radius(volume, neck_radius);
   result.sin2theta = std::min(1.0, (neck_radius / result.lobe_radius) * (neck_radius / result.lobe_radius));
-  return result;
 }
+
+}  // namespace detail
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> adjacent_pairs(const std::vector<Eigen::Vector3d>& centres) {
   // Prim's algorithm on the complete graph of centre distances; ties go to smaller ids.

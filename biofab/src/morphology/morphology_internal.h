@@ -2,10 +2,25 @@
 // the silhouette of the body they sample, column by column along the doublet axis.
 #pragma once
 
+#include "biofab/morphology.h"
+
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
 namespace biofab::detail {
+
+// The microscope's image plane for a doublet `axis` (unit): the viewing direction is the part
+// of `view` perpendicular to the axis (the y axis, else the x axis, when `view` runs along it);
+// the plane is spanned by the axis and the returned `across` direction, view x axis.
+struct ImagePlane {
+  Eigen::Vector3d view, across;
+};
+ImagePlane image_plane(const Eigen::Vector3d& axis, const Eigen::Vector3d& view);
+
+// Completes `result` from its contact length and the doublet's `volume`: the lobe radius of
+// the truncated spheres (truncated_sphere_radius) and sin^2 theta with it, at most 1.
+void set_contact_angle(DoubletMorphology& result, double volume);
 
 // The cubic B-spline of unit spacing (Schoenberg 1946; the M4 kernel of SPH, Monaghan
 // 2005), support [-2, 2], integral 1. On a lattice of unit spacing its translates sum to

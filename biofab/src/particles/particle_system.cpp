@@ -8,6 +8,12 @@
 
 namespace biofab {
 
+std::vector<double> ParticleSystem::sampled_volumes() const {
+  std::vector<double> volumes(size());
+  for (std::size_t i = 0; i < size(); ++i) volumes[i] = masses[i] / materials[spheroid[i]].density;
+  return volumes;
+}
+
 std::uint32_t ParticleSystem::add_spheroid(const std::vector<Eigen::Vector3d>& points,
                                            const Material& material, double volume) {
   const std::string where = "spheroid " + std::to_string(materials.size());

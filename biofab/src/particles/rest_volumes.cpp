@@ -10,12 +10,9 @@ namespace biofab::detail {
 
 std::vector<double> compute_rest_volumes(const ParticleSystem& particles, const std::vector<double>& support_radii,
                                          const NeighbourTable& neighbours, RestVolumes mode) {
+  if (mode == RestVolumes::Sampled) return particles.sampled_volumes();
   const std::size_t n = particles.size();
   std::vector<double> volumes(n, 0.0);
-  if (mode == RestVolumes::Sampled) {
-    for (std::size_t i = 0; i < n; ++i) volumes[i] = particles.masses[i] / particles.materials[particles.spheroid[i]].density;
-    return volumes;
-  }
   // Kernel density rho_i = sum_j m_j w_ij, the particle itself included.
   for (std::size_t i = 0; i < n; ++i) {
     const double h = support_radii[i];

@@ -506,8 +506,8 @@ void read_output(const Reader& reader, const Json& root, Scene& scene) {
         surface.enabled = true;
         if (value.contains("mode")) {
           const Json& mode = value["mode"];
-          if (mode == "advect") surface.mode = SurfaceMode::Advect;
-          else if (mode == "particles") surface.mode = SurfaceMode::Particles;
+          if (mode == surface_mode_name(SurfaceMode::Advect)) surface.mode = SurfaceMode::Advect;
+          else if (mode == surface_mode_name(SurfaceMode::Particles)) surface.mode = SurfaceMode::Particles;
           else reader.fail("output.surface.mode", mode, "must be \"advect\" (the thesis) or \"particles\"");
         }
         if (value.contains("voxel_size") && value.contains("voxels_per_diameter"))
@@ -554,6 +554,7 @@ void validate_with_engine(const Scene& scene) {
 
 
 const char* model_name(Model model) { return model == Model::Fluid ? "fluid" : "solid"; }
+const char* surface_mode_name(SurfaceMode mode) { return mode == SurfaceMode::Particles ? "particles" : "advect"; }
 
 double particle_spacing(const Scene& scene) {
   double spacing = std::numeric_limits<double>::infinity();

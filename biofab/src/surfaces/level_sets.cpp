@@ -146,7 +146,7 @@ bool has_interior(const FloatGrid& grid) {
   return false;
 }
 
-// Distance from each vertex of group `group` of `mesh` to the zero level of `other`, in
+// Distance from each of `vertices` to the zero level of `other`, in
 // voxels: its level-set value inside the narrow band (less a voxel of margin), and the
 // distance to the nearest of `other_vertices` beyond it.
 double largest_distance(const std::vector<Eigen::Vector3d>& vertices, const FloatGrid& other,
@@ -169,15 +169,12 @@ double largest_distance(const std::vector<Eigen::Vector3d>& vertices, const Floa
   return largest / voxel;
 }
 
-std::vector<Eigen::Vector3d> group_vertices(const fabcore::MeshData& mesh, const std::string& group) {
-  std::vector<char> used(mesh.positions.size(), 0);
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
-    if (mesh.group_names[mesh.face_groups[f]] == group)
-      for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) used[mesh.face_vertices[c]] = 1;
-  std::vector<Eigen::Vector3d> vertices;
-  for (std::size_t v = 0; v < used.size(); ++v)
-    if (used[v]) vertices.push_back(mesh.positions[v]);
-  return vertices;
+// The narrow-band level set of a sphere.
+FloatGrid::Ptr sphere_level_set(double radius, const Eigen::Vector3d& centre, double voxel, double half_width) {
+  return openvdb::tools::createLevelSetSphere<FloatGrid>(
+      static_cast<float>(radius),
+      openvdb::Vec3f(static_cast<float>(centre.x()), static_cast<float>(centre.y()), static_cast<float>(centre.z())),
+      static_cast<float>(voxel), static_cast<float>(half_width));
 }
 
 }  // namespace
@@ -201,9 +198,9 @@ struct SurfaceTracker::Impl {
 
   std::vector<FloatGrid::Ptr> direct(const ParticleSystem& particles) const {
     std::vector<std::vector<std::size_t>> groups = members(particles);
+    const std::vector<double> sampled = particles.sampled_volumes();
     std::vector<double> volumes(groups.size(), 0.0);
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      volumes[particles.spheroid[i]] += particles.masses[i] / particles.materials[particles.spheroid[i]].density;
+    for (std::size_t i = 0; i < particles.size(); ++i) volumes[particles.spheroid[i]] += sampled[i];
     std::vector<FloatGrid::Ptr> grids;
     for (std::size_t k = 0; k < groups.size(); ++k)
       grids.push_back(particle_level_set(particles.positions, std::move(groups[k]), spacings[k], volumes[k],
@@ -229,30 +226,28 @@ struct SurfaceTracker::Impl {
     grid->tree().voxelizeActiveTiles();
     openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid->tree());
     const long count = static_cast<long>(leaves.leafCount());
+    // The Shepard average at one voxel; voxels are independent, so any thread count gives the same grid.
+    auto average = [&](const openvdb::Coord& voxel, std::vector<fabcore::Neighbour>& near) -> std::optional<openvdb::Vec3s> {
+      const openvdb::Vec3d w = transform->indexToWorld(voxel);
+      tree.radius_search(Eigen::Vector3d(w.x(), w.y(), w.z()), h, near);
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double weight = 0.0;
+      for (const fabcore::Neighbour& neighbour : near) {
+        const double q = 1.0 - neighbour.squared_distance / (h * h);
+        sum += q * q * q * velocity[neighbour.index];
+        weight += q * q * q;
+      }
+      if (!(weight > 0.0)) return std::nullopt;
+      const Eigen::Vector3d v = sum / weight;
+      return openvdb::Vec3s(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+    };
 #pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
     {
-    std::vector<fabcore::Neighbour> near;
+      std::vector<fabcore::Neighbour> near;
 #pragma omp for schedule(static)
-    for (long l = 0; l < count; ++l) {
-      openvdb::Vec3STree::LeafNodeType& leaf = leaves.leaf(static_cast<std::size_t>(l));
-      for (auto voxel_it = leaf.beginValueOn(); voxel_it; ++voxel_it) {
-        const openvdb::Vec3d w = transform->indexToWorld(voxel_it.getCoord());
-        const Eigen::Vector3d x(w.x(), w.y(), w.z());
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        double weight = 0.0;
-        tree.radius_search(x, h, near);
-        for (const fabcore::Neighbour& neighbour : near) {
-          const double q = 1.0 - neighbour.squared_distance / (h * h);
-          const double wi = q * q * q;
-          sum += wi * velocity[neighbour.index];
-          weight += wi;
-        }
-        if (weight > 0.0) {
-          const Eigen::Vector3d v = sum / weight;
-          voxel_it.setValue(openvdb::Vec3s(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())));
-        }
-      }
-    }
+      for (long l = 0; l < count; ++l)
+        for (auto voxel = leaves.leaf(static_cast<std::size_t>(l)).beginValueOn(); voxel; ++voxel)
+          if (const std::optional<openvdb::Vec3s> v = average(voxel.getCoord(), near)) voxel.setValue(*v);
     }
     return grid;
   }
@@ -266,8 +261,7 @@ SurfaceTracker::SurfaceTracker(const Scene& scene, const ParticleSystem& particl
   s.threads = threads;
   s.voxel = surface_voxel_size(s.settings, scene);
   s.transform = openvdb::math::Transform::createLinearTransform(s.voxel);
-  for (const SpheroidSpec& spec : scene.spheroids)
-    s.spacings.push_back(std::cbrt(4.0 / 3.0 * M_PI * std::pow(spec.radius, 3) / static_cast<double>(spec.particles)));
+  for (const SpheroidSpec& spec : scene.spheroids) s.spacings.push_back(particle_spacing(spec.radius, spec.particles));
   s.previous = particles.positions;
   std::vector<Eigen::Vector3d> centres;
   for (const SpheroidSpec& spec : scene.spheroids) centres.push_back(spec.center);
@@ -276,13 +270,8 @@ SurfaceTracker::SurfaceTracker(const Scene& scene, const ParticleSystem& particl
   s.view = scene.output.view;
   const ThreadLimit limit(threads);
   if (s.settings.mode == SurfaceMode::Advect)
-    for (const SpheroidSpec& spec : scene.spheroids) {
-      FloatGrid::Ptr sphere = openvdb::tools::createLevelSetSphere<FloatGrid>(
-          static_cast<float>(spec.radius), openvdb::Vec3f(static_cast<float>(spec.center.x()), static_cast<float>(spec.center.y()),
-                                                          static_cast<float>(spec.center.z())),
-          static_cast<float>(s.voxel), static_cast<float>(s.settings.half_width));
-      s.advected.push_back(sphere);
-    }
+    for (const SpheroidSpec& spec : scene.spheroids)
+      s.advected.push_back(sphere_level_set(spec.radius, spec.center, s.voxel, s.settings.half_width));
 }
 
 SurfaceTracker::~SurfaceTracker() = default;
@@ -324,12 +313,13 @@ FrameSurface SurfaceTracker::extract(const ParticleSystem& particles) const {
   m.area = measures.area;
   m.volume = measures.volume;
 
+  std::vector<FloatGrid::ConstAccessor> accessors;
+  for (const FloatGrid::Ptr& grid : own) accessors.push_back(grid->getConstAccessor());
   std::size_t inside = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    const FloatGrid& grid = *own[particles.spheroid[i]];
     const Eigen::Vector3d& p = particles.positions[i];
-    if (openvdb::tools::BoxSampler::sample(grid.getConstAccessor(), grid.transform().worldToIndex(openvdb::Vec3R(p.x(), p.y(), p.z()))) < 0.0f)
-      ++inside;
+    const openvdb::Vec3R index = s.transform->worldToIndex(openvdb::Vec3R(p.x(), p.y(), p.z()));
+    if (openvdb::tools::BoxSampler::sample(accessors[particles.spheroid[i]], index) < 0.0f) ++inside;
   }
   if (s.doublet) {
     m.has_doublet = true;
@@ -344,7 +334,7 @@ FrameSurface SurfaceTracker::extract(const ParticleSystem& particles) const {
     const detail::SoupMeasures direct_measures = detail::group_measures(reference, "union");
     m.has_drift = true;
     m.volume_difference = direct_measures.volume > 0.0 ? m.volume / direct_measures.volume - 1.0 : 0.0;
-    const std::vector<Eigen::Vector3d> ours = group_vertices(frame.mesh, "union");
+    const std::vector<Eigen::Vector3d> ours = detail::group_vertices(frame.mesh, "union");
     const std::vector<Eigen::Vector3d>& theirs = reference.positions;
     m.distance_voxels = std::max(largest_distance(ours, *direct_union, theirs, s.voxel, s.settings.half_width),
                                      largest_distance(theirs, *own_union, ours, s.voxel, s.settings.half_width));
@@ -355,12 +345,8 @@ FrameSurface SurfaceTracker::extract(const ParticleSystem& particles) const {
 fabcore::MeshData sphere_surface(double radius, const Eigen::Vector3d& centre, double voxel_size, double half_width,
                                  double adaptivity) {
   openvdb::initialize();
-  const FloatGrid::Ptr sphere = openvdb::tools::createLevelSetSphere<FloatGrid>(
-      static_cast<float>(radius),
-      openvdb::Vec3f(static_cast<float>(centre.x()), static_cast<float>(centre.y()), static_cast<float>(centre.z())),
-      static_cast<float>(voxel_size), static_cast<float>(half_width));
   fabcore::MeshData mesh;
-  append_mesh(*sphere, adaptivity, "sphere", mesh);
+  append_mesh(*sphere_level_set(radius, centre, voxel_size, half_width), adaptivity, "sphere", mesh);
   return mesh;
 }
 

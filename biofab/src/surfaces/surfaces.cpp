@@ -2,6 +2,7 @@
 #include "biofab/surfaces.h"
 
 #include "fabcore/error.h"
+#include "morphology/morphology_internal.h"
 #include "output/text_format.h"
 #include "surfaces/surfaces_internal.h"
 
@@ -23,27 +24,15 @@ void validate_surfaces(const Scene& scene) {
   if (!scene.output.surface.enabled) return;
   if (!surfaces_available()) throw fabcore::InputError(scene.source + ": output.surface: " + surfaces_unavailable_hint);
   const double voxel = surface_voxel_size(scene.output.surface, scene);
-  for (std::size_t k = 0; k < scene.spheroids.size(); ++k) {
-    const SpheroidSpec& spec = scene.spheroids[k];
-    const double across = 2.0 * spec.radius / voxel;
-    const std::string where = scene.source + ": output.surface.voxel_size: " + detail::format("%g", voxel) + " gives ";
-    if (across > 2000.0)
-      throw fabcore::InputError(where + detail::format("%.0f", across) + " voxels across spheroid " + std::to_string(k) +
-                                ", more than 2000 (the grids would not fit in memory); use a larger voxel_size or fewer "
-                                "voxels_per_diameter");
-  }
+  double largest = 0.0;
+  for (const SpheroidSpec& spec : scene.spheroids) largest = std::max(largest, spec.radius);
+  const double across = 2.0 * largest / voxel;
+  if (across > 2000.0)
+    throw fabcore::InputError(scene.source + ": output.surface.voxel_size: " + detail::format("%g", voxel) + " gives " +
+                              detail::format("%.0f", across) +
+                              " voxels across the largest spheroid, more than 2000 (the grids would not fit in "
+                              "memory); use a larger voxel_size or fewer voxels_per_diameter");
 }
-
-namespace {
-
-fabcore::Index group_index(const fabcore::MeshData& mesh, const std::string& group) {
-  const auto found = std::find(mesh.group_names.begin(), mesh.group_names.end(), group);
-  if (found == mesh.group_names.end())
-    throw fabcore::InputError("the surface mesh has no group " + group);
-  return static_cast<fabcore::Index>(found - mesh.group_names.begin());
-}
-
-}  // namespace
 
 DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t first, std::uint32_t second,
                                   const Eigen::Vector3d& view_direction, double column,
@@ -54,27 +43,17 @@ DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t f
   const detail::SoupMeasures a = detail::group_measures(mesh, "spheroid_" + std::to_string(first));
   const detail::SoupMeasures b = detail::group_measures(mesh, "spheroid_" + std::to_string(second));
   const detail::SoupMeasures both = detail::group_measures(mesh, "union");
-  const fabcore::Index whole = group_index(mesh, "union");
   const Eigen::Vector3d separation = b.centroid - a.centroid;
   if (!(separation.norm() > 0.0)) return result;
   const Eigen::Vector3d axis = separation.normalized();
-  // The image plane as morphology.h chooses it.
-  Eigen::Vector3d view = view_direction - view_direction.dot(axis) * axis;
-  if (view.norm() < 1e-6 * view_direction.norm()) view = Eigen::Vector3d::UnitY() - axis.y() * axis;
-  if (view.norm() < 1e-6) view = Eigen::Vector3d::UnitX() - axis.x() * axis;
-  view.normalize();
-  const Eigen::Vector3d across = view.cross(axis).normalized();
+  const Eigen::Vector3d across = detail::image_plane(axis, view_direction).across;
 
-  std::vector<char> used(mesh.positions.size(), 0);
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
-    if (mesh.face_groups[f] == whole)
-      for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) used[mesh.face_vertices[c]] = 1;
+  const std::vector<Eigen::Vector3d> vertices = detail::group_vertices(mesh, "union");
   double low = std::numeric_limits<double>::infinity(), high = -low;
-  for (std::size_t v = 0; v < used.size(); ++v)
-    if (used[v]) {
-      low = std::min(low, mesh.positions[v].dot(axis));
-      high = std::max(high, mesh.positions[v].dot(axis));
-    }
+  for (const Eigen::Vector3d& p : vertices) {
+    low = std::min(low, p.dot(axis));
+    high = std::max(high, p.dot(axis));
+  }
   if (!(high > low)) return result;
   result.length = high - low;
   const std::size_t columns = static_cast<std::size_t>(std::ceil(result.length / column)) + 1;
@@ -82,13 +61,12 @@ DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t f
   auto column_of = [&](double along) {
     return std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, std::floor((along - low) / column))));
   };
-  for (std::size_t v = 0; v < used.size(); ++v)
-    if (used[v]) {
-      const std::size_t c = column_of(mesh.positions[v].dot(axis));
-      const double u = mesh.positions[v].dot(across);
-      bottom[c] = std::min(bottom[c], u);
-      top[c] = std::max(top[c], u);
-    }
+  for (const Eigen::Vector3d& p : vertices) {
+    const std::size_t c = column_of(p.dot(axis));
+    const double u = p.dot(across);
+    bottom[c] = std::min(bottom[c], u);
+    top[c] = std::max(top[c], u);
+  }
   auto width = [&](std::size_t c) { return top[c] >= bottom[c] ? top[c] - bottom[c] : 0.0; };
   for (std::size_t c = 0; c < columns; ++c) result.width = std::max(result.width, width(c));
   if (silhouette != nullptr) {
@@ -110,20 +88,29 @@ DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t f
   // across the axis (a column's extent would take the widest point of its slab, too wide at a
   // neck, where the width rises steeply on both sides). Planes every half column, then every
   // twentieth around the narrowest; a plane that cuts nothing splits the silhouette (0).
+  // Every edge of the union as (along, across) of its two ends, projected once for all planes.
+  struct Edge {
+    double t0, u0, t1, u1;
+  };
+  std::vector<Edge> edges;
+  const fabcore::Index whole = detail::group_index(mesh, "union");
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    if (mesh.face_groups[f] != whole) continue;
+    for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+      const fabcore::Index next = c + 1 < mesh.face_offsets[f + 1] ? c + 1 : mesh.face_offsets[f];
+      const Eigen::Vector3d& p = mesh.positions[mesh.face_vertices[c]];
+      const Eigen::Vector3d& q = mesh.positions[mesh.face_vertices[next]];
+      edges.push_back(Edge{p.dot(axis), p.dot(across), q.dot(axis), q.dot(across)});
+    }
+  }
   auto cross_section = [&](double along) {
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-      if (mesh.face_groups[f] != whole) continue;
-      for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
-        const fabcore::Index next = c + 1 < mesh.face_offsets[f + 1] ? c + 1 : mesh.face_offsets[f];
-        const Eigen::Vector3d& p = mesh.positions[mesh.face_vertices[c]];
-        const Eigen::Vector3d& q = mesh.positions[mesh.face_vertices[next]];
-        const double tp = p.dot(axis) - along, tq = q.dot(axis) - along;
-        if ((tp < 0.0) == (tq < 0.0)) continue;
-        const double u = (p + tp / (tp - tq) * (q - p)).dot(across);
-        lowest = std::min(lowest, u);
-        highest = std::max(highest, u);
-      }
+    for (const Edge& e : edges) {
+      const double tp = e.t0 - along, tq = e.t1 - along;
+      if ((tp < 0.0) == (tq < 0.0)) continue;
+      const double u = e.u0 + tp / (tp - tq) * (e.u1 - e.u0);
+      lowest = std::min(lowest, u);
+      highest = std::max(highest, u);
     }
     return highest >= lowest ? highest - lowest : 0.0;
   };
@@ -142,13 +129,29 @@ DoubletMorphology surface_doublet(const fabcore::MeshData& mesh, std::uint32_t f
     if (along >= start && along <= end) neck = std::min(neck, cross_section(along));
   }
   result.contact_length = std::isfinite(neck) ? neck : 0.0;
-  const double neck_radius = 0.5 * result.contact_length;
-  result.lobe_radius = truncated_sphere_radius(both.volume, neck_radius);
-  result.sin2theta = std::min(1.0, (neck_radius / result.lobe_radius) * (neck_radius / result.lobe_radius));
+  detail::set_contact_angle(result, both.volume);
   return result;
 }
 
 namespace detail {
+
+fabcore::Index group_index(const fabcore::MeshData& mesh, const std::string& group) {
+  const auto found = std::find(mesh.group_names.begin(), mesh.group_names.end(), group);
+  if (found == mesh.group_names.end()) throw fabcore::InputError("the surface mesh has no group " + group);
+  return static_cast<fabcore::Index>(found - mesh.group_names.begin());
+}
+
+std::vector<Eigen::Vector3d> group_vertices(const fabcore::MeshData& mesh, const std::string& group) {
+  const fabcore::Index wanted = group_index(mesh, group);
+  std::vector<char> used(mesh.positions.size(), 0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    if (mesh.face_groups[f] == wanted)
+      for (fabcore::Index c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) used[mesh.face_vertices[c]] = 1;
+  std::vector<Eigen::Vector3d> vertices;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) vertices.push_back(mesh.positions[v]);
+  return vertices;
+}
 
 SoupMeasures group_measures(const fabcore::MeshData& mesh, const std::string& group) {
   SoupMeasures measures;

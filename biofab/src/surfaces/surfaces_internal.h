@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <vector>
 
 namespace biofab::detail {
 
@@ -18,5 +19,9 @@ struct SoupMeasures {
 // their first vertex), the measures of core's HalfedgeMesh without building its topology.
 // fabcore::InputError when `mesh` has no such group.
 SoupMeasures group_measures(const fabcore::MeshData& mesh, const std::string& group);
+// The index of group `group` of `mesh`; fabcore::InputError when it has none.
+fabcore::Index group_index(const fabcore::MeshData& mesh, const std::string& group);
+// The positions of the vertices the faces of group `group` use, in index order.
+std::vector<Eigen::Vector3d> group_vertices(const fabcore::MeshData& mesh, const std::string& group);
 
 }  // namespace biofab::detail

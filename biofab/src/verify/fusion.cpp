@@ -49,9 +49,7 @@ FusionCurves fusion_curves(std::size_t per_spheroid, int threads) {
   settings.threads = threads;
   const Clock::time_point start = Clock::now();
   ParticleSystem particles = build_particles(scene);
-  std::vector<double> volumes(particles.size());
-  for (std::size_t i = 0; i < particles.size(); ++i)
-    volumes[i] = particles.masses[i] / particles.materials[particles.spheroid[i]].density;
+  const std::vector<double> volumes = particles.sampled_volumes();
   Simulation simulation(std::move(particles), settings);
   FusionCurves curves;
   curves.particles = simulation.particles().size();
