@@ -11,7 +11,11 @@ include(GoogleTest)
 set(FAB_OPEN_TARGETS
   # Surface tension: Laplace pressure 2 sigma / R within 25 % (2.2 times on the 30-neighbour
   # engine; the coefficient is still calibrated, not derived).
-  SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius)
+  SurfaceTension.LaplacePressureFollowsTwiceSigmaOverTheRadius
+  # Surfaces (issue: biofab surfaces, item 4): at the scenes' 100 particles per spheroid the
+  # particle morphology of a static pair reads the width 1.81 against the surface's 2.00 (one
+  # voxel: 0.05); within a voxel only at 2 000 particles.
+  Surfaces.SilhouetteAtTheScenesResolutionMatchesTheParticles)
 list(JOIN FAB_OPEN_TARGETS ":" fab_open_filter)
 # Tests too long for the sanitizer build (over 30 minutes there), under the label `long`,
 # which the asan preset leaves out and the release preset runs.

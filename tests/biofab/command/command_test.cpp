@@ -3,6 +3,7 @@
 #include "biofab_test_support.h"
 #include "biofab/command.h"
 
+#include "fabcore/halfedge_mesh.h"
 #include "fabcore/mesh_io.h"
 
 #include <gtest/gtest.h>
@@ -228,8 +229,18 @@ TEST_F(AppCommand, RunWritesSurfacesEveryFewFrames) {
   const std::vector<std::string> frame0 = cells(metrics[1]), frame1 = cells(metrics[2]);
   ASSERT_EQ(frame0.size(), first_surface_column + 9);
   ASSERT_EQ(frame1.size(), first_surface_column + 9);
-  // The union of two unit spheres 2 apart holds 2 x 4/3 pi; 16 voxels per diameter meshes it within 5 %.
-  EXPECT_NEAR(std::stod(frame0[first_surface_column + 1]) / (8.0 / 3.0 * M_PI), 1.0, 0.05);
+  // surface_volume is the enclosed volume of the written union (to the 12 digits of the table).
+  {
+    const fabcore::MeshData written = fabcore::read_mesh(out + "/surface/" + biofab::surface_file_name(0));
+    fabcore::MeshData whole;
+    for (std::size_t f = 0; f < written.num_faces(); ++f)
+      if (written.group_names[written.face_groups[f]] == "union")
+        whole.add_face(std::vector<fabcore::Index>(written.face_vertices.begin() + written.face_offsets[f],
+                                                   written.face_vertices.begin() + written.face_offsets[f + 1]));
+    whole.positions = written.positions;
+    EXPECT_NEAR(std::stod(frame0[first_surface_column + 1]) /
+                    fabcore::signed_volume(fabcore::HalfedgeMesh::from_data(whole)), 1.0, 1e-10);
+  }
   EXPECT_EQ(frame1[first_surface_column + 1], "");  // no surface in frame 1
   // The silhouette of the two spheres 2 apart at frame 0: 4 long, 2 wide, within a voxel of 1/8.
   EXPECT_NEAR(std::stod(frame0[first_surface_column + 5]), 4.0, 0.125);

@@ -180,11 +180,26 @@ TEST_F(Surfaces, SilhouetteOfAStaticPairMatchesTheSpheresAndTheParticles) {
     EXPECT_NEAR(surface.doublet.length, 2.0 + 2.0 * half, voxel) << "centres " << 2.0 * half << " apart";
     EXPECT_NEAR(surface.doublet.width, 2.0, voxel) << "centres " << 2.0 * half << " apart";
     EXPECT_NEAR(surface.doublet.contact_length, contact, voxel) << "centres " << 2.0 * half << " apart";
-    std::vector<double> volumes(particles.size());
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      volumes[i] = particles.masses[i] / particles.materials[particles.spheroid[i]].density;
     const biofab::DoubletMorphology measured =
-        biofab::measure_pairs(particles.positions, particles.spheroid, volumes, {{0u, 1u}}, {}).front();
+        biofab::measure_pairs(particles.positions, particles.spheroid, particles.sampled_volumes(), {{0u, 1u}}, {}).front();
+    EXPECT_NEAR(measured.length, surface.doublet.length, voxel) << "centres " << 2.0 * half << " apart";
+    EXPECT_NEAR(measured.width, surface.doublet.width, voxel) << "centres " << 2.0 * half << " apart";
+    EXPECT_NEAR(measured.contact_length, surface.doublet.contact_length, voxel) << "centres " << 2.0 * half << " apart";
+  }
+}
+
+// The same at the particle count of the thesis and of the shipped scenes (about 100 per
+// spheroid) with the default 40 voxels per diameter: the particle measures of a static pair
+// within one voxel of the surface's (issue target; the particle measure is the one that misses).
+TEST_F(Surfaces, SilhouetteAtTheScenesResolutionMatchesTheParticles) {
+  for (double half : {0.8, 1.05}) {
+    const biofab::Scene scene = surface_scene({-half, half}, 100, "advect");
+    const biofab::ParticleSystem particles = biofab::build_particles(scene);
+    const biofab::SurfaceTracker tracker(scene, particles, 0);
+    const biofab::SurfaceMeasures surface = tracker.extract(particles).measures;
+    const double voxel = tracker.voxel_size();
+    const biofab::DoubletMorphology measured =
+        biofab::measure_pairs(particles.positions, particles.spheroid, particles.sampled_volumes(), {{0u, 1u}}, {}).front();
     EXPECT_NEAR(measured.length, surface.doublet.length, voxel) << "centres " << 2.0 * half << " apart";
     EXPECT_NEAR(measured.width, surface.doublet.width, voxel) << "centres " << 2.0 * half << " apart";
     EXPECT_NEAR(measured.contact_length, surface.doublet.contact_length, voxel) << "centres " << 2.0 * half << " apart";
