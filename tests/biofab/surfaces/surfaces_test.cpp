@@ -166,44 +166,36 @@ TEST_F(Surfaces, ParticleSurfaceHoldsTheParticlesVolume) {
   }
 }
 
-// The silhouette of a static pair of spheres on the surface: length, width and contact length
-// within a voxel of the exact values, and of what the particle measure (morphology.h) gives.
+// A static pair of unit spheres with centres 2 half apart, `particles` each, at 40 voxels per
+// diameter: the surface's silhouette measures within a voxel of the exact values, and the
+// particle measures (morphology.h) within a voxel of the surface's.
+void expect_static_pair_silhouette(double half, std::size_t particles_per_spheroid) {
+  SCOPED_TRACE("centres " + std::to_string(2.0 * half) + " apart, " + std::to_string(particles_per_spheroid) + " particles");
+  const biofab::Scene scene = surface_scene({-half, half}, particles_per_spheroid, "advect");
+  const biofab::ParticleSystem particles = biofab::build_particles(scene);
+  const biofab::SurfaceTracker tracker(scene, particles, 0);
+  const biofab::SurfaceMeasures surface = tracker.extract(particles).measures;
+  ASSERT_TRUE(surface.has_doublet);
+  const double voxel = tracker.voxel_size();
+  const double contact = half < 1.0 ? 2.0 * std::sqrt(1.0 - half * half) : 0.0;
+  EXPECT_NEAR(surface.doublet.length, 2.0 + 2.0 * half, voxel);
+  EXPECT_NEAR(surface.doublet.width, 2.0, voxel);
+  EXPECT_NEAR(surface.doublet.contact_length, contact, voxel);
+  const biofab::DoubletMorphology measured =
+      biofab::measure_pairs(particles.positions, particles.spheroid, particles.sampled_volumes(), {{0u, 1u}}, {}).front();
+  EXPECT_NEAR(measured.length, surface.doublet.length, voxel);
+  EXPECT_NEAR(measured.width, surface.doublet.width, voxel);
+  EXPECT_NEAR(measured.contact_length, surface.doublet.contact_length, voxel);
+}
+
 TEST_F(Surfaces, SilhouetteOfAStaticPairMatchesTheSpheresAndTheParticles) {
-  for (double half : {0.8, 1.05}) {
-    const biofab::Scene scene = surface_scene({-half, half}, 2000, "advect");
-    const biofab::ParticleSystem particles = biofab::build_particles(scene);
-    const biofab::SurfaceTracker tracker(scene, particles, 0);
-    const biofab::SurfaceMeasures surface = tracker.extract(particles).measures;
-    ASSERT_TRUE(surface.has_doublet);
-    const double voxel = tracker.voxel_size();
-    const double contact = half < 1.0 ? 2.0 * std::sqrt(1.0 - half * half) : 0.0;
-    EXPECT_NEAR(surface.doublet.length, 2.0 + 2.0 * half, voxel) << "centres " << 2.0 * half << " apart";
-    EXPECT_NEAR(surface.doublet.width, 2.0, voxel) << "centres " << 2.0 * half << " apart";
-    EXPECT_NEAR(surface.doublet.contact_length, contact, voxel) << "centres " << 2.0 * half << " apart";
-    const biofab::DoubletMorphology measured =
-        biofab::measure_pairs(particles.positions, particles.spheroid, particles.sampled_volumes(), {{0u, 1u}}, {}).front();
-    EXPECT_NEAR(measured.length, surface.doublet.length, voxel) << "centres " << 2.0 * half << " apart";
-    EXPECT_NEAR(measured.width, surface.doublet.width, voxel) << "centres " << 2.0 * half << " apart";
-    EXPECT_NEAR(measured.contact_length, surface.doublet.contact_length, voxel) << "centres " << 2.0 * half << " apart";
-  }
+  for (double half : {0.8, 1.05}) expect_static_pair_silhouette(half, 2000);
 }
 
 // The same at the particle count of the thesis and of the shipped scenes (about 100 per
-// spheroid) with the default 40 voxels per diameter: the particle measures of a static pair
-// within one voxel of the surface's (issue target; the particle measure is the one that misses).
+// spheroid), an open target: the particle measures miss the surface's by several voxels.
 TEST_F(Surfaces, SilhouetteAtTheScenesResolutionMatchesTheParticles) {
-  for (double half : {0.8, 1.05}) {
-    const biofab::Scene scene = surface_scene({-half, half}, 100, "advect");
-    const biofab::ParticleSystem particles = biofab::build_particles(scene);
-    const biofab::SurfaceTracker tracker(scene, particles, 0);
-    const biofab::SurfaceMeasures surface = tracker.extract(particles).measures;
-    const double voxel = tracker.voxel_size();
-    const biofab::DoubletMorphology measured =
-        biofab::measure_pairs(particles.positions, particles.spheroid, particles.sampled_volumes(), {{0u, 1u}}, {}).front();
-    EXPECT_NEAR(measured.length, surface.doublet.length, voxel) << "centres " << 2.0 * half << " apart";
-    EXPECT_NEAR(measured.width, surface.doublet.width, voxel) << "centres " << 2.0 * half << " apart";
-    EXPECT_NEAR(measured.contact_length, surface.doublet.contact_length, voxel) << "centres " << 2.0 * half << " apart";
-  }
+  for (double half : {0.8, 1.05}) expect_static_pair_silhouette(half, 100);
 }
 
 // The same surfaces with one thread and with two.
