@@ -45,6 +45,10 @@ if(TARGET biofab::biofab)
   fab_add_test_suite(biofab-tests biofab biofab::biofab nlohmann_json::nlohmann_json)
   # Tests of a stage's internals include its src/<stage>/*_internal.h.
   target_include_directories(biofab-tests PRIVATE "${PROJECT_SOURCE_DIR}/biofab/src")
+  # The checkpoint tests kill the command as a process.
+  if(TARGET biofab-command)
+    target_compile_definitions(biofab-tests PRIVATE BIOFAB_EXECUTABLE="$<TARGET_FILE:biofab-command>")
+  endif()
 endif()
 if(TARGET devfab::devfab)
   fab_add_test_suite(devfab-tests devfab devfab::devfab)

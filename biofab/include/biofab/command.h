@@ -18,6 +18,10 @@ struct RunOptions {
   bool quiet = false;                     // --quiet: no progress
   bool force = false;                     // --force: run a fixed dt above the stable time step
   bool terminal = false;                  // progress as a bar (stderr is a terminal) or as lines
+  // --checkpoint-every K: DIR/checkpoint.bin holds the whole state of the run after every K-th
+  // frame and after the last (replaced atomically, so a killed run keeps the one before);
+  // 0 = none.
+  int checkpoint_every = 0;
 };
 
 // Runs a validated scene and writes its outputs under options.out_dir (created here, only
@@ -27,6 +31,15 @@ struct RunOptions {
 // fabcore::NumericalError the frames so far, metrics.csv and report.json (status
 // "numerical failure") are kept and the error is rethrown with the output folder named.
 RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress);
+
+// biofab run --resume DIR: continues the run whose checkpoint is options.out_dir/checkpoint.bin
+// from the frame after it, with the scene, the frame count, --force and --checkpoint-every of
+// the run that wrote it (options.frames, when set, runs a complete run on to more frames;
+// options.checkpoint_every, when set, replaces its K). The frames, metrics.csv and pairs.csv
+// come out bit for bit as those of a run that was never stopped, whatever the thread counts.
+// fabcore::InputError when there is no checkpoint, it is not one of this biofab, or the run
+// already stands at its last frame.
+RunReport resume_run(const RunOptions& options, std::ostream& progress);
 
 // What `biofab check` prints: particles per spheroid and the stable time step against the
 // scene's dt. Builds the particles and the engine but runs no step. `refusal`, when given,

@@ -80,6 +80,10 @@ public:
   FrameIndicators measure(const Simulation& simulation, const StateMeasures& state, std::size_t steps, double dt,
                           double dt_over_stable);
   const RunIndicators& summary() const { return summary_; }
+  // The references and the summary so far, for a checkpoint (biofab run --resume); restore
+  // throws fabcore::InputError naming `source` for bytes that are not such a state.
+  std::string save_state() const;
+  void restore_state(const std::string& bytes, const std::string& source);
 
 private:
   bool fluid_ = false;
@@ -193,6 +197,8 @@ struct RunReport {
   std::vector<std::string> outputs;  // files written, relative to DIR
   std::string status = "completed";  // or "numerical failure"
   std::string error;                 // the failure, when status is not "completed"
+  int resumed_from = -1;  // biofab run --resume: the checkpoint's frame (wall_seconds count from there)
+  int checkpoint_every = 0;  // --checkpoint-every K (0: none)
   bool fluid = false;
   bool has_indicators = false;       // the indicators were measured (output.metrics on)
   RunIndicators indicators;

@@ -57,6 +57,7 @@ struct OutputSettings {
 
 struct Scene {
   std::string source;       // the file the scene came from, for messages
+  std::string text;         // the scene's JSON as read (kept in checkpoints)
   std::string description;  // "description": free text, e.g. the thesis figure it reproduces
   std::vector<SpheroidSpec> spheroids;  // "spheroids", at least one
   Material material;                    // "material": defaults of every spheroid

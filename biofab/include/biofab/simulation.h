@@ -174,6 +174,14 @@ public:
   void set_positions(const std::vector<Eigen::Vector3d>& positions);    // InputError on size
   void set_velocities(const std::vector<Eigen::Vector3d>& velocities);  // InputError on size
 
+  // What the steps change (time, step count, positions, velocities, the last forces and
+  // fluid densities, plastic strains, adhesion links) as bytes, and back: a Simulation made
+  // from the same particles and settings that restores these bytes steps on bit for bit as
+  // the one that saved them (biofab run --checkpoint-every, --resume). restore_state throws
+  // fabcore::InputError naming `source` for bytes that do not fit these particles.
+  std::string save_state() const;
+  void restore_state(const std::string& bytes, const std::string& source);
+
   // Diagnostics for metrics.csv / report.json (fixed-order sums).
   double kinetic_energy() const;
   // Solid: s_k sum v_i |det F_i|, with s_k per spheroid such that the rest shape has the

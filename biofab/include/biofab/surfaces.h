@@ -100,6 +100,12 @@ public:
 
   double voxel_size() const;
 
+  // The level sets and the positions they stand at, for a checkpoint (biofab run --resume):
+  // a tracker of the same scene that restores these bytes advances as the one that saved
+  // them. restore_state throws fabcore::InputError naming `source` for other bytes.
+  std::string save_state() const;
+  void restore_state(const std::string& bytes, const std::string& source);
+
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

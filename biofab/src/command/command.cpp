@@ -23,6 +23,7 @@ struct Invocation {
   std::string command;  // run, check, verify, help or version
   std::string scene;    // run, check: the scene file; empty for run: the built-in scene
   RunOptions run;
+  std::string resume;   // run --resume DIR
   detail::VerifyOptions verify;
 };
 
@@ -62,6 +63,11 @@ Invocation parse_command_line(const std::vector<std::string>& arguments, bool te
       invocation.run.frames = static_cast<int>(line.integer(1));
     } else if (run && line.is("--force")) {
       invocation.run.force = true;
+    } else if (run && line.is("--checkpoint-every")) {
+      invocation.run.checkpoint_every = static_cast<int>(line.integer(1));
+    } else if (run && line.is("--resume")) {
+      invocation.resume = line.value();
+      if (invocation.resume.empty()) line.fail("--resume needs the output folder of the run to continue");
     } else if (run && line.is("--quiet")) {
       invocation.run.quiet = true;
     } else if (line.is_option()) {
@@ -75,6 +81,13 @@ Invocation parse_command_line(const std::vector<std::string>& arguments, bool te
     }
   }
   if (verify && positional.empty()) line.fail("biofab verify needs a problem");
+  if (!invocation.resume.empty()) {
+    if (!positional.empty())
+      line.fail("biofab run --resume takes the scene from the checkpoint; leave out '" + positional + "'");
+    if (line.contains("--out")) line.fail("biofab run --resume DIR writes into DIR; leave out --out");
+    if (line.contains("--force")) line.fail("biofab run --resume keeps the --force of the run it continues; leave it out");
+    invocation.run.out_dir = invocation.resume;
+  }
   if (command == "check" && positional.empty())
     throw fabcore::InputError("biofab check needs a scene file: biofab check SCENE.json");
   return invocation;
@@ -121,9 +134,13 @@ std::string usage() {
          "\n"
          "usage:\n"
          "  biofab run [SCENE.json] [--out DIR] [--threads N] [--frames N] [--force] [--quiet]\n"
+         "             [--checkpoint-every K]\n"
          "      run the scene (without SCENE: the built-in scene of thesis figure 5.4) and write\n"
          "      DIR/particles/frame_%05d.ply, DIR/metrics.csv and DIR/report.json\n"
          "      (DIR defaults to biofab-output)\n"
+         "  biofab run --resume DIR [--threads N] [--frames N] [--quiet] [--checkpoint-every K]\n"
+         "      continue a run that was stopped from its last checkpoint in DIR; its frames and\n"
+         "      tables come out as those of a run that was never stopped\n"
          "  biofab check SCENE.json\n"
          "      validate the scene and print its particles and stable time step, without running;\n"
          "      refuses (exit status 2) a fixed time.dt above the stable time step\n"
@@ -139,7 +156,8 @@ std::string usage() {
          "  --threads N    OpenMP threads (results do not depend on N)\n"
          "  --levels N     verify: number of resolutions, coarsest first\n"
          "  --frames N     run N frames instead of the scene's time.frames\n"
-         "  --force        run a fixed time.dt above the stable time step (refused otherwise)\n"
+         "  --force        run a fixed time.dt above the stable time step (refused otherwise)\n"         "  --checkpoint-every K  run: keep the whole state in DIR/checkpoint.bin every K frames\n"
+         "                 (removed when the run completes), for --resume\n"
          "  --quiet        no progress output\n"
          "\n"
          "exit status: 0 done, 1 a verification target missed (biofab verify), 2 bad input (scene,\n"
@@ -167,6 +185,11 @@ int biofab_main(const std::vector<std::string>& arguments, std::ostream& out, st
       std::string refusal;
       out << check_scene(scene, &refusal);
       if (!refusal.empty()) throw fabcore::InputError(scene.source + ": " + refusal);
+      return 0;
+    }
+    if (!invocation.resume.empty()) {
+      const RunReport report = resume_run(invocation.run, err);
+      if (!invocation.run.quiet) print_run_summary(report, invocation.run, out, err);
       return 0;
     }
     const Scene scene = invocation.scene.empty() ? parse_scene(builtin_scene_text(), builtin_scene_name)

@@ -11,12 +11,17 @@
 #include "fabcore/error.h"
 #include "fabcore/mesh_io.h"
 #include "fabcore/stage_timer.h"
+#include "output/state_io.h"
 #include "output/text_format.h"
+#include "biofab/version.h"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <optional>
 
@@ -168,6 +173,27 @@ public:
 
   // Whether the fixed steps are to be measured against the stable one (for the indicators).
   bool wants_step_ratio() const { return indicators_.has_value(); }
+
+  // The records so far, the accuracy references and the surfaces, for a checkpoint.
+  void save(detail::StateWriter& out) const {
+    out.put(static_cast<std::uint64_t>(rows_.size()));
+    for (const MetricsRow& row : rows_) detail::put_record(out, row);
+    out.put(indicators_ ? indicators_->save_state() : std::string());
+    out.put(surfaces_ ? surfaces_->save_state() : std::string());
+    out.put(surface_time_);
+  }
+  void restore(detail::StateReader& in, const std::string& source) {
+    rows_.resize(in.count(1));
+    for (MetricsRow& row : rows_) detail::get_record(in, row);
+    std::string indicators, surfaces;
+    in.get(indicators);
+    in.get(surfaces);
+    in.get(surface_time_);
+    if (indicators_) indicators_->restore_state(indicators, source);
+    else if (!indicators.empty()) in.fail("accuracy indicators the scene does not ask for");
+    if (surfaces_) surfaces_->restore_state(surfaces, source);
+    else if (!surfaces.empty()) in.fail("surfaces the scene does not ask for");
+  }
 
   void record(int frame, const FrameSteps& steps) {
     require_storable(simulation_);
@@ -352,26 +378,94 @@ ResolutionCheck check_resolution(const Scene& scene, const FrameRecorder& record
 
 }  // namespace
 
-RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress_stream) {
+namespace {
+
+// DIR/checkpoint.bin: a header naming the biofab that wrote it, the scene and what the run was
+// asked for, then the frame it stands at and the whole state after that frame's record.
+constexpr const char* checkpoint_magic = "biofab checkpoint\n";
+constexpr std::uint32_t checkpoint_format = 1;
+std::string checkpoint_path(const std::string& out) { return join_path(out, "checkpoint.bin"); }
+
+struct RunRequest {
+  int frames = 0;
+  bool force = false;
+  int checkpoint_every = 0;
+};
+
+void write_checkpoint(const Scene& scene, const RunRequest& request, int frame, const RunReport& report,
+                      const Simulation& simulation, const FrameRecorder& recorder, const std::string& out) {
+  detail::StateWriter state;
+  state.put(std::string(checkpoint_magic));
+  state.put(checkpoint_format);
+  state.put(version());
+  state.put(scene.source);
+  state.put(scene.text);
+  state.put(request.frames);
+  state.put(request.force);
+  state.put(request.checkpoint_every);
+  state.put(frame);
+  state.put(report.frames);
+  state.put(report.dt_min);
+  state.put(report.dt_max);
+  detail::put_record(state, report.surface);
+  state.put(simulation.save_state());
+  recorder.save(state);
+  fabcore::write_file_atomic(checkpoint_path(out), state.bytes());
+}
+
+// The rest of a checkpoint after its header: the report's running values, the engine's state
+// and the recorder's.
+void restore_checkpoint(detail::StateReader& in, const std::string& source, RunReport& report, Simulation& simulation,
+                        FrameRecorder& recorder) {
+  in.get(report.frames);
+  in.get(report.dt_min);
+  in.get(report.dt_max);
+  detail::get_record(in, report.surface);
+  std::string engine;
+  in.get(engine);
+  simulation.restore_state(engine, source);
+  recorder.restore(in, source);
+  if (!in.at_end()) in.fail("bytes after the run's state");
+}
+
+// The run from frame `first` (0, or the checkpoint's frame when `resume` reads one).
+RunReport run(const Scene& scene, const RunOptions& options, const RunRequest& request, std::ostream& progress_stream,
+              detail::StateReader* resume, int first) {
   const Clock::time_point run_start = Clock::now();
   RunReport report = report_of(scene);
   StageSeconds stages;
   // Everything that can refuse the scene happens before the output folder exists.
   if (options.threads < 0) throw fabcore::InputError("--threads must be >= 0");
   Simulation simulation = set_up(scene, options.threads, stages, report);
-  refuse_or_warn(scene, options, report);
+  RunOptions asked = options;
+  asked.force = request.force;
+  refuse_or_warn(scene, asked, report);
 
-  const int frames = options.frames > 0 ? options.frames : scene.time.frames;
+  const int frames = request.frames;
+  if (resume && frames <= first)
+    throw fabcore::InputError(checkpoint_path(options.out_dir) + ": the run stands at frame " + std::to_string(first) +
+                              (frames == first ? ", its last" : "") + "; give --frames above " +
+                              std::to_string(first) + " to run it on");
   detail::make_folder(options.out_dir);
   FrameRecorder recorder(scene, simulation, options.out_dir, options.threads, stages, report);
+  report.checkpoint_every = request.checkpoint_every;
+  if (resume) {
+    StageTimer timer(stages.slot("checkpoint"));
+    restore_checkpoint(*resume, checkpoint_path(options.out_dir), report, simulation, recorder);
+    report.resumed_from = first;
+  }
   detail::Progress progress(progress_stream, options.quiet, options.terminal, frames);
-  int frame = 0;
+  int frame = first;
   try {
-    recorder.record(0, FrameSteps{});
-    progress.update(0, simulation.time());
-    for (frame = 1; frame <= frames; ++frame) {
+    if (!resume) recorder.record(0, FrameSteps{});
+    progress.update(first, simulation.time());
+    for (frame = first + 1; frame <= frames; ++frame) {
       recorder.record(frame, advance_frame(simulation, scene, recorder.wants_step_ratio(), report));
       report.frames = frame;
+      if (request.checkpoint_every > 0 && (frame % request.checkpoint_every == 0 || frame == frames)) {
+        StageTimer timer(stages.slot("checkpoint"));
+        write_checkpoint(scene, request, frame, report, simulation, recorder, options.out_dir);
+      }
       progress.update(frame, simulation.time());
     }
   } catch (const fabcore::NumericalError& error) {
@@ -389,6 +483,53 @@ RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   }
   recorder.finish(run_start);
   return report;
+}
+
+}  // namespace
+
+RunReport run_scene(const Scene& scene, const RunOptions& options, std::ostream& progress_stream) {
+  if (options.checkpoint_every < 0) throw fabcore::InputError("--checkpoint-every must be >= 1");
+  RunRequest request;
+  request.frames = options.frames > 0 ? options.frames : scene.time.frames;
+  request.force = options.force;
+  request.checkpoint_every = options.checkpoint_every;
+  return run(scene, options, request, progress_stream, nullptr, 0);
+}
+
+RunReport resume_run(const RunOptions& options, std::ostream& progress_stream) {
+  const std::string path = checkpoint_path(options.out_dir);
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw fabcore::InputError(path + ": no checkpoint to resume from (a run keeps one with --checkpoint-every K)");
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  if (!file || file.bad()) throw fabcore::InputError(path + ": cannot read the checkpoint (check its permissions)");
+  const std::string bytes = contents.str();
+  detail::StateReader in(bytes, path);
+  std::string magic, written_by;
+  in.get(magic);
+  if (magic != checkpoint_magic) in.fail("it does not start as one");
+  if (in.get<std::uint32_t>() != checkpoint_format) in.fail("another checkpoint format");
+  in.get(written_by);
+  if (written_by != version())
+    throw fabcore::InputError(path + ": written by biofab " + written_by + ", this is biofab " + version() +
+                              "; resume it with that biofab or start the run again");
+  std::string source, text;
+  in.get(source);
+  in.get(text);
+  RunRequest request;
+  in.get(request.frames);
+  in.get(request.force);
+  in.get(request.checkpoint_every);
+  const int frame = in.get<int>();
+  if (options.frames > 0) request.frames = options.frames;
+  if (options.checkpoint_every > 0) request.checkpoint_every = options.checkpoint_every;
+  const Scene scene = parse_scene(text, source);
+  if (!options.quiet)
+    progress_stream << "resuming " << source << " from frame " << frame << " of " << request.frames << " ("
+                    << path << ")\n" << std::flush;
+  return run(scene, options, request, progress_stream, &in, frame);
 }
 
 }  // namespace biofab

@@ -10,6 +10,7 @@
 #include "particles/neighbours_internal.h"
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace biofab::detail {
@@ -54,6 +55,12 @@ public:
               const NeighbourTable& pairs);
   double add_forces(const Vectors& positions, int threads, Vectors* forces, Energy energy) const;
   std::size_t size() const { return links_.size(); }
+  const std::vector<Link>& links() const { return links_; }
+  // The links of a checkpoint, in the order links() gave them.
+  void restore(std::vector<Link> links, std::size_t particle_count) {
+    links_ = std::move(links);
+    rebuild_table(particle_count);
+  }
   double largest_stiffness() const;
 
 private:

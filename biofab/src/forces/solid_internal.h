@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace biofab::detail {
@@ -59,6 +60,12 @@ public:
   const std::vector<double>& rest_volumes() const { return rest_volumes_; }
   const NeighbourTable& rest_neighbours() const { return neighbours_; }
   const std::vector<Eigen::Matrix3d>& plastic_strains() const { return plastic_strains_; }
+  const std::vector<Eigen::Matrix3d>& inverse_stretches() const { return inverse_stretches_; }
+  // The plastic state of a checkpoint (sizes checked by the caller).
+  void restore_plastic(std::vector<Eigen::Matrix3d> strains, std::vector<Eigen::Matrix3d> inverse_stretches) {
+    plastic_strains_ = std::move(strains);
+    inverse_stretches_ = std::move(inverse_stretches);
+  }
   std::size_t ill_conditioned() const { return ill_conditioned_; }
   // An upper bound on the angular frequency of the hourglass penalty's modes (0 without it),
   // for the explicit time step. Each neighbourhood's penalty is k_n times the complement of a

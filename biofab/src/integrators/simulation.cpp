@@ -8,6 +8,7 @@
 #include "forces/interactions_internal.h"
 #include "forces/solid_internal.h"
 #include "integrators/implicit_internal.h"
+#include "output/state_io.h"
 #include "particles/rest_volumes_internal.h"
 
 #include "fabcore/error.h"
@@ -503,6 +504,71 @@ double Simulation::time() const { return state_->time; }
 std::size_t Simulation::steps() const { return state_->steps; }
 const ParticleSystem& Simulation::particles() const { return state_->particles; }
 const EngineSettings& Simulation::settings() const { return state_->settings; }
+
+std::string Simulation::save_state() const {
+  const State& st = *state_;
+  detail::StateWriter out;
+  out.put(static_cast<std::uint64_t>(st.particles.size()));
+  out.put(st.time);
+  out.put(static_cast<std::uint64_t>(st.steps));
+  out.put(st.largest_acceleration);
+  out.put(st.particles.positions);
+  out.put(st.particles.velocities);
+  out.put(st.forces);
+  out.put(st.fluid_density);
+  out.put(st.solid.plastic_strains());
+  out.put(st.solid.inverse_stretches());
+  const auto& links = st.links.links();
+  out.put(static_cast<std::uint64_t>(links.size()));
+  for (const detail::AdhesionLinks::Link& link : links) {
+    out.put(link.first);
+    out.put(link.second);
+    out.put(link.rest_length);
+    out.put(link.stiffness);
+  }
+  return out.bytes();
+}
+
+void Simulation::restore_state(const std::string& bytes, const std::string& source) {
+  State& st = *state_;
+  detail::StateReader in(bytes, source);
+  const std::size_t n = st.particles.size();
+  if (in.get<std::uint64_t>() != n) in.fail("another particle count than the scene's");
+  const double time = in.get<double>();
+  const auto steps = in.get<std::uint64_t>();
+  const double largest_acceleration = in.get<double>();
+  Vectors positions, velocities, forces;
+  std::vector<double> fluid_density;
+  std::vector<Eigen::Matrix3d> plastic, inverse;
+  in.get(positions);
+  in.get(velocities);
+  in.get(forces);
+  in.get(fluid_density);
+  in.get(plastic);
+  in.get(inverse);
+  if (positions.size() != n || velocities.size() != n || plastic.size() != st.solid.plastic_strains().size() ||
+      inverse.size() != plastic.size() || (forces.size() != n && !forces.empty()) ||
+      (fluid_density.size() != n && !fluid_density.empty()))
+    in.fail("per-particle fields of another size than the scene's");
+  std::vector<detail::AdhesionLinks::Link> links(in.count(2 * sizeof(detail::Index) + 2 * sizeof(double)));
+  for (detail::AdhesionLinks::Link& link : links) {
+    link.first = in.get<detail::Index>();
+    link.second = in.get<detail::Index>();
+    link.rest_length = in.get<double>();
+    link.stiffness = in.get<double>();
+    if (link.first >= n || link.second >= n) in.fail("an adhesion link to a particle the scene does not have");
+  }
+  if (!in.at_end()) in.fail("bytes after the engine's state");
+  st.time = time;
+  st.steps = static_cast<std::size_t>(steps);
+  st.largest_acceleration = largest_acceleration;
+  st.particles.positions = std::move(positions);
+  st.particles.velocities = std::move(velocities);
+  st.forces = std::move(forces);
+  st.fluid_density = std::move(fluid_density);
+  st.solid.restore_plastic(std::move(plastic), std::move(inverse));
+  st.links.restore(std::move(links), n);
+}
 
 void Simulation::set_positions(const std::vector<Eigen::Vector3d>& positions) {
   if (positions.size() != state_->particles.size()) {

@@ -2,6 +2,7 @@
 #include "biofab/output.h"
 
 #include "fabcore/kd_tree.h"
+#include "output/state_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -104,6 +105,36 @@ FrameIndicators AccuracyIndicators::measure(const Simulation& simulation, const 
   s.smallest_stable_dt = std::min(s.smallest_stable_dt, frame.stable_dt);
   first_ = false;
   return frame;
+}
+
+std::string AccuracyIndicators::save_state() const {
+  detail::StateWriter out;
+  out.put(fluid_);
+  out.put(volume0_);
+  out.put(density0_);
+  out.put(energy_);
+  out.put(momentum0_);
+  std::vector<std::uint64_t> counts(rest_counts_.begin(), rest_counts_.end());
+  out.put(counts);
+  detail::put_record(out, summary_);
+  out.put(first_);
+  return out.bytes();
+}
+
+void AccuracyIndicators::restore_state(const std::string& bytes, const std::string& source) {
+  detail::StateReader in(bytes, source);
+  in.get(fluid_);
+  in.get(volume0_);
+  in.get(density0_);
+  in.get(energy_);
+  in.get(momentum0_);
+  std::vector<std::uint64_t> counts;
+  in.get(counts);
+  if (counts.size() != rest_counts_.size()) in.fail("accuracy references of another particle count");
+  rest_counts_.assign(counts.begin(), counts.end());
+  detail::get_record(in, summary_);
+  in.get(first_);
+  if (!in.at_end()) in.fail("bytes after the accuracy references");
 }
 
 }  // namespace biofab

@@ -207,6 +207,8 @@ std::string report_json(const RunReport& report) {
     json["surface"] = surface;
   }
   json["wall_seconds"] = report.wall_seconds;
+  if (report.checkpoint_every > 0) json["checkpoint_every"] = report.checkpoint_every;
+  if (report.resumed_from >= 0) json["resumed_from_frame"] = report.resumed_from;
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const auto& [name, seconds] : report.stages) stages[name] = seconds;
   json["stages"] = stages;

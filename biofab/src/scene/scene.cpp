@@ -582,6 +582,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
                      "units", "seed", "sampling", "neighbours", "gravity", "engine"});
   Scene scene;
   scene.source = source;
+  scene.text = text;
   read_header(reader, root, scene);
   read_sampling(reader, root, scene);
   read_engine(reader, root, scene);

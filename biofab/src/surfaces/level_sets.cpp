@@ -5,8 +5,10 @@
 
 #include "fabcore/error.h"
 #include "fabcore/kd_tree.h"
+#include "output/state_io.h"
 #include "surfaces/surfaces_internal.h"
 
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Composite.h>
 #include <openvdb/tools/Interpolation.h>
@@ -28,6 +30,7 @@
 #include <cstdlib>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 namespace biofab {
 
@@ -277,6 +280,48 @@ SurfaceTracker::SurfaceTracker(const Scene& scene, const ParticleSystem& particl
 SurfaceTracker::~SurfaceTracker() = default;
 
 double SurfaceTracker::voxel_size() const { return impl_->voxel; }
+
+std::string SurfaceTracker::save_state() const {
+  const Impl& s = *impl_;
+  detail::StateWriter out;
+  out.put(s.previous);
+  // The grids in OpenVDB's own lossless stream format (full float values).
+  std::ostringstream grids(std::ios::binary);
+  openvdb::GridPtrVec list(s.advected.begin(), s.advected.end());
+  openvdb::io::Stream(grids).write(list);
+  out.put(static_cast<std::uint64_t>(s.advected.size()));
+  out.put(grids.str());
+  return out.bytes();
+}
+
+void SurfaceTracker::restore_state(const std::string& bytes, const std::string& source) {
+  Impl& s = *impl_;
+  detail::StateReader in(bytes, source);
+  std::vector<Eigen::Vector3d> previous;
+  in.get(previous);
+  const auto count = in.get<std::uint64_t>();
+  std::string grids;
+  in.get(grids);
+  if (!in.at_end()) in.fail("bytes after the surfaces");
+  if (previous.size() != s.previous.size() || count != s.advected.size())
+    in.fail("surfaces of another scene");
+  std::vector<FloatGrid::Ptr> advected;
+  try {
+    std::istringstream stream(grids, std::ios::binary);
+    openvdb::io::Stream reader(stream);
+    const openvdb::GridPtrVecPtr list = reader.getGrids();
+    for (const openvdb::GridBase::Ptr& grid : *list) {
+      FloatGrid::Ptr level_set = openvdb::gridPtrCast<FloatGrid>(grid);
+      if (!level_set) in.fail("a surface grid that is not a level set");
+      advected.push_back(level_set);
+    }
+  } catch (const openvdb::Exception& error) {
+    in.fail(std::string("its surfaces do not read: ") + error.what());
+  }
+  if (advected.size() != count) in.fail("surfaces of another scene");
+  s.previous = std::move(previous);
+  s.advected = std::move(advected);
+}
 
 void SurfaceTracker::advance(const ParticleSystem& particles, double dt) {
   Impl& s = *impl_;
