@@ -6,7 +6,11 @@
 #include "command/command_internal.h"
 #include "output/text_format.h"
 
+#include "fabcore/constants.h"
+#include "fabcore/memory.h"
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -35,12 +39,56 @@ std::vector<std::string> ignored_fields(const Scene& scene) {
   return ignored;
 }
 
+MemoryEstimate expected_memory(const Scene& scene) {
+  using fabcore::pi;
+  MemoryEstimate estimate;
+  const double k = scene.engine.neighbours;
+  const bool fluid = scene.engine.model == Model::Fluid;
+  const Interactions& terms = scene.engine.interactions;
+  const bool several = scene.spheroids.size() > 1;
+  double largest = 0.0;
+  for (const SpheroidSpec& spec : scene.spheroids) {
+    const double count = static_cast<double>(spec.particles);
+    const double density = count / (4.0 / 3.0 * pi * spec.radius * spec.radius * spec.radius);
+    // The support radius holds about k particles.
+    const double support = std::cbrt(3.0 * k / (4.0 * pi * density));
+    double range = 0.0;
+    if (fluid || (several && terms.contact)) range = support;
+    if (several && terms.lennard_jones) range = std::max(range, terms.lennard_jones->cutoff);
+    if (several && (terms.adhesion || terms.elastic_collisions)) range = std::max(range, 2.0 * std::cbrt(1.0 / density));
+    const double pairs = range > 0.0 ? std::max(1.0, density * 4.0 / 3.0 * pi * range * range * range) : 0.0;
+    estimate.particles += count;
+    estimate.engine += count * (1000.0 + 96.0 * k);
+    estimate.pairs += count * pairs * 9.0;
+    if (count > largest) {
+      largest = count;
+      estimate.pairs_per_particle = pairs;
+    }
+  }
+  if (scene.output.metrics && scene.output.accuracy && several)
+    estimate.companion = 0.5 * estimate.engine;  // its pair table fits where the run's was built
+  return estimate;
+}
+
+void require_memory_for(const Scene& scene) {
+  const MemoryEstimate estimate = expected_memory(scene);
+  std::string advice = "use fewer particles per spheroid";
+  if (estimate.pairs > estimate.engine)
+    advice += " or shorter interaction ranges (each particle is paired every step with the " +
+              format("%.0f", estimate.pairs_per_particle) + " particles within the largest, e.g. " +
+              "interactions.lennard_jones.cutoff)";
+  if (estimate.companion > 0.0) advice += ", or \"output\": {\"accuracy\": false} to leave out the half-resolution companion run";
+  fabcore::require_memory(estimate.total(), scene.source + ": a run of " + format("%.4g", estimate.particles) + " particles",
+                          advice);
+}
+
 }  // namespace detail
 
 using detail::format;
 
 std::string check_scene(const Scene& scene, std::string* refusal) {
   std::ostringstream text;
+  detail::require_memory_for(scene);
   ParticleSystem particles = build_particles(scene);
   const std::size_t count = particles.size();
   Simulation simulation(std::move(particles), scene.engine);
@@ -92,6 +140,14 @@ std::string check_scene(const Scene& scene, std::string* refusal) {
          << ", voxel " << format("%g", surface_voxel_size(scene.output.surface, scene)) << ", every "
          << scene.output.surface.every << " frame" << (scene.output.surface.every == 1 ? "" : "s") << "\n";
   }
+  const detail::MemoryEstimate memory = detail::expected_memory(scene);
+  text << "memory: about " << fabcore::memory_text(memory.total()) << " at the peak (engine "
+       << fabcore::memory_text(memory.engine) << ", " << format("%.0f", memory.engine / std::max(1.0, memory.particles))
+       << " bytes a particle; pairs searched every step " << fabcore::memory_text(memory.pairs);
+  if (memory.companion > 0.0) text << "; resolution check " << fabcore::memory_text(memory.companion);
+  const std::uint64_t available = fabcore::available_memory_bytes();
+  text << "); " << (available > 0 ? fabcore::memory_text(static_cast<double>(available)) : std::string("unknown"))
+       << " free\n";
   if (refusal != nullptr) *refusal = detail::time_step_excess(scene, stable);
   return text.str();
 }

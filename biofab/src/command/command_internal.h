@@ -43,6 +43,24 @@ std::string time_step_excess(const Scene& scene, double stable);
 // Fields a scene sets that its model leaves out: they cost nothing, but the user should know.
 std::vector<std::string> ignored_fields(const Scene& scene);
 
+// The memory a run of the scene is expected to take at its peak, from its particle counts
+// alone (before anything is sampled): the engine's per-particle state (about 1000 + 96 k
+// bytes a particle with k rest neighbours, measured), the pair table searched every step
+// (about 9 bytes per pair, each particle paired with those within the largest range among
+// the fluid's support, the contact's and the Lennard-Jones cutoff; measured with its
+// building, 22 GB at 2 x 100 000 particles) and, with the resolution check, the engine of its
+// companion run with half the particles (whose smaller pair table fits where the run's own
+// was built).
+struct MemoryEstimate {
+  double particles = 0.0;
+  double engine = 0.0, pairs = 0.0, companion = 0.0;  // bytes
+  double pairs_per_particle = 0.0;                    // of the largest spheroid
+  double total() const { return engine + pairs + companion; }
+};
+MemoryEstimate expected_memory(const Scene& scene);
+// InputError naming the scene when the estimate exceeds what the machine has free.
+void require_memory_for(const Scene& scene);
+
 // `biofab verify`: runs the problem, writes DIR/convergence.csv and .svg, prints the table;
 // returns 1 when the problem's target is missed at the finest level, else 0.
 struct VerifyOptions {

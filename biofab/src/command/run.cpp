@@ -436,6 +436,7 @@ RunReport run(const Scene& scene, const RunOptions& options, const RunRequest& r
   StageSeconds stages;
   // Everything that can refuse the scene happens before the output folder exists.
   if (options.threads < 0) throw fabcore::InputError("--threads must be >= 0");
+  detail::require_memory_for(scene);
   Simulation simulation = set_up(scene, options.threads, stages, report);
   RunOptions asked = options;
   asked.force = request.force;
