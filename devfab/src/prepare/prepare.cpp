@@ -20,6 +20,7 @@
 #include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
@@ -254,6 +255,34 @@ Mesh repaired_mesh(const std::vector<Eigen::Vector3d>& positions, const std::vec
   return mesh;
 }
 
+// A surface that passes through itself cannot be cut and folded from a sheet: the first
+// pair of intersecting faces found (of the first thousand) is named by their centroids (in
+// the input's coordinates), which a mesh viewer can find.
+void refuse_self_intersections(const Mesh& mesh, const std::string& source) {
+  std::vector<std::pair<FaceHandle, FaceHandle>> pairs;
+  PMP::self_intersections<CGAL::Sequential_tag>(mesh, std::back_inserter(pairs), CGAL::parameters::maximum_number(1000));
+  // Faces that meet only where a non-manifold vertex was split in two (a bow tie) touch at
+  // one point, which a sheet cut in two pieces can do.
+  auto at_split_vertex = [&mesh](const std::pair<FaceHandle, FaceHandle>& pair) {
+    for (VertexHandle u : CGAL::vertices_around_face(mesh.halfedge(pair.first), mesh))
+      for (VertexHandle v : CGAL::vertices_around_face(mesh.halfedge(pair.second), mesh))
+        if (u != v && mesh.point(u) == mesh.point(v)) return true;
+    return false;
+  };
+  pairs.erase(std::remove_if(pairs.begin(), pairs.end(), at_split_vertex), pairs.end());
+  if (pairs.empty()) return;
+  auto centroid = [&mesh](FaceHandle f) {
+    const HalfedgeHandle h = mesh.halfedge(f);
+    return CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)), mesh.point(mesh.target(mesh.next(h))));
+  };
+  const Point a = centroid(pairs.front().first), b = centroid(pairs.front().second);
+  std::ostringstream text;
+  text << "the surface intersects itself (the faces around (" << a.x() << ", " << a.y() << ", " << a.z() << ") and ("
+       << b.x() << ", " << b.y() << ", " << b.z() << ") cross); repair it first (e.g. MeshLab's "
+       << "\"Select Self Intersecting Faces\", or PMP::autorefine), since a sheet cannot pass through itself";
+  refuse(source, text.str());
+}
+
 std::size_t count_components(Mesh& mesh) {
   auto component = mesh.add_property_map<FaceHandle, std::size_t>("f:devfab_component", 0).first;
   const std::size_t count = PMP::connected_components(mesh, component);
@@ -401,6 +430,7 @@ TriangleSurface prepare_surface(const fabcore::MeshData& data, const std::string
     refuse(source, "the mesh has " + std::to_string(report.components) +
                        " connected components; give one component per file");
   }
+  refuse_self_intersections(mesh, source);
   if (options.keep_repaired) {
     // The positions and triangles only: the distances need no edges or fans.
     mesh.collect_garbage();
