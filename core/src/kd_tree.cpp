@@ -298,7 +298,7 @@ inline double gap_bound(const double* gap) {
 
 }  // namespace
 
-KdTree::KdTree(const std::vector<Eigen::Vector3d>& points, int leaf_size) : leaf_size_(leaf_size) {
+KdTree::KdTree(const std::vector<Eigen::Vector3d>& points, int leaf_size) {
   if (leaf_size < 1) {
     throw InputError("KdTree: leaf_size is " + std::to_string(leaf_size) +
                      "; pass a leaf size of at least 1");

@@ -73,7 +73,6 @@ private:
   std::vector<Index> order_;  // original index of the point at each tree position
   std::vector<Node> nodes_;
   std::array<double, 6> bounds_{};  // min x, y, z, max x, y, z of all points
-  int leaf_size_ = 12;
 };
 
 }  // namespace fabcore

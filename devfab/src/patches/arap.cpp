@@ -47,8 +47,8 @@ void as_rigid_as_possible(const std::vector<Eigen::Vector3d>& positions,
     }
   }
   // Vertex 0 is pinned: the energy does not see translations.
-  const Index pinned = 0;
-  auto free_index = [pinned](Index v) { return static_cast<int>(v > pinned ? v - 1 : v); };
+  constexpr Index pinned = 0;
+  auto free_index = [](Index v) { return static_cast<int>(v > pinned ? v - 1 : v); };
   const int free_count = static_cast<int>(vertex_count - 1);
   std::vector<Eigen::Triplet<double, int>> entries;
   for (std::size_t t = 0; t < triangle_count; ++t)
