@@ -13,7 +13,8 @@ base=(build-essential cmake ninja-build pkg-config dpkg-dev file
 tests=(libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev
        help2man    # manual pages of the installed commands, made from their --help
        lintian     # the packaging test checks every .deb with it
-       librsvg2-bin)  # rsvg-convert: the devfab tests render the blueprints they write
+       librsvg2-bin   # rsvg-convert: the devfab tests render the blueprints they write
+       clang libclang-rt-14-dev libomp-dev)  # the fuzz smoke test (libFuzzer, sanitizers) and the tsan preset
 biofab=(nlohmann-json3-dev
         libopenvdb-dev libboost-iostreams-dev)  # the spheroid surfaces (BIOFAB_WITH_OPENVDB); OpenVDB brings TBB
 devfab=(libcgal-dev libgmp-dev libmpfr-dev)

@@ -55,3 +55,4 @@ if(TARGET devfab::devfab)
 endif()
 
 add_subdirectory(install)
+add_subdirectory(fuzz)

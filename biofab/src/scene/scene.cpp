@@ -11,6 +11,8 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
+#include <set>
 #include <sstream>
 
 namespace biofab {
@@ -93,6 +95,15 @@ public:
     }
     if (x < minimum) fail(path, value, "must be an integer >= " + std::to_string(minimum));
     return x;
+  }
+  // integer() for a field held as an int: also at most INT_MAX, beyond which the cast to int
+  // would wrap (time.frames = 2^32 read as 0 frames).
+  int int_integer(const Json& value, const std::string& path, int minimum) const {
+    const long long x = integer(value, path, minimum);
+    constexpr long long largest = std::numeric_limits<int>::max();
+    if (x > largest)
+      fail(path, value, "must be an integer in [" + std::to_string(minimum) + ", " + std::to_string(largest) + "]");
+    return static_cast<int>(x);
   }
   bool boolean(const Json& value, const std::string& path) const {
     if (!value.is_boolean()) fail(path, value, "must be true or false");
@@ -192,16 +203,24 @@ std::string read_text(const std::string& path) {
 }
 
 // Tracks the JSON path during parsing to refuse duplicate keys, which the parser would
-// otherwise resolve silently by keeping the last one.
+// otherwise resolve silently by keeping the last one, and nesting deeper than any scene
+// needs, which the recursive parts of the JSON library (dump(), used by the messages) would
+// follow until the stack runs out.
 class DuplicateKeyCheck {
 public:
   explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+
+  // A scene nests 4 levels (spheroids[i].material.key).
+  static constexpr std::size_t max_depth = 64;
 
   bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
     switch (event) {
       case Json::parse_event_t::object_start:
       case Json::parse_event_t::array_start:
         count_element();
+        if (frames_.size() == max_depth)
+          throw fabcore::InputError(source_ + ": the JSON nests arrays and objects deeper than " +
+                                    std::to_string(max_depth) + " levels (a scene has 4)");
         frames_.push_back({event == Json::parse_event_t::array_start, -1, "", {}});
         break;
       case Json::parse_event_t::object_end:
@@ -211,9 +230,8 @@ public:
       case Json::parse_event_t::key: {
         Frame& frame = frames_.back();
         frame.key = parsed.get<std::string>();
-        if (std::find(frame.seen.begin(), frame.seen.end(), frame.key) != frame.seen.end())
+        if (!frame.seen.insert(frame.key).second)
           throw fabcore::InputError(source_ + ": " + path() + ": duplicate key; give each key once");
-        frame.seen.push_back(frame.key);
         break;
       }
       case Json::parse_event_t::value:
@@ -223,31 +241,37 @@ public:
     return true;
   }
 
+  // The JSON path of the value being read: after its key in an object, the next element in
+  // an array ("scene" at the top).
+  std::string path() const {
+    std::string text;
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      const Frame& frame = frames_[k];
+      const bool innermost = k + 1 == frames_.size();
+      if (frame.array) text += "[" + std::to_string(frame.index + (innermost ? 1 : 0)) + "]";
+      else text += (text.empty() ? "" : ".") + frame.key;
+    }
+    return text.empty() ? "scene" : text;
+  }
+
 private:
   struct Frame {
     bool array;
     long index;
     std::string key;
-    std::vector<std::string> seen;
+    std::set<std::string> seen;  // a set: an object of many keys is checked in n log n
   };
   void count_element() {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
-  }
-  std::string path() const {
-    std::string text;
-    for (const Frame& frame : frames_) {
-      if (frame.array) text += "[" + std::to_string(frame.index) + "]";
-      else text += (text.empty() ? "" : ".") + frame.key;
-    }
-    return text;
   }
   std::string source_;
   std::vector<Frame> frames_;
 };
 
 Json parse_json(const std::string& text, const std::string& source) {
+  DuplicateKeyCheck check(source);
   try {
-    return Json::parse(text, DuplicateKeyCheck(source));
+    return Json::parse(text, std::ref(check));
   } catch (const Json::parse_error& error) {
     // Line and column of the byte where parsing stopped.
     const std::size_t end = std::min<std::size_t>(error.byte == 0 ? 0 : error.byte - 1, text.size());
@@ -265,6 +289,13 @@ Json parse_json(const std::string& text, const std::string& source) {
     if (colon != std::string::npos) message = message.substr(colon + 2);
     throw fabcore::InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
                               ": JSON syntax error: " + message);
+  } catch (const Json::out_of_range& error) {
+    // A number beyond the range of a double, such as 1e400: the parser stops at it, with no
+    // position, so the message names the value's path.
+    std::string message = error.what();
+    const std::size_t bracket = message.find("] ");
+    if (bracket != std::string::npos) message = message.substr(bracket + 2);
+    throw fabcore::InputError(source + ": " + check.path() + ": " + message + ": must be a finite number");
   }
 }
 
@@ -302,7 +333,7 @@ void read_sampling(const Reader& reader, const Json& root, Scene& scene) {
       scene.jitter = reader.in_closed(root["sampling"]["jitter"], "sampling.jitter", 0.0, 0.5);
   }
   if (root.contains("neighbours"))
-    scene.engine.neighbours = static_cast<int>(reader.integer(root["neighbours"], "neighbours", 4));
+    scene.engine.neighbours = reader.int_integer(root["neighbours"], "neighbours", 4);
 }
 
 // "gravity" and "engine": the numerical choices, whose defaults are the thesis' scheme.
@@ -326,7 +357,7 @@ void read_engine(const Reader& reader, const Json& root, Scene& scene) {
       scene.engine.integrator = choice("integrator", {"explicit", "implicit"}) == 0 ? Integrator::Explicit : Integrator::Implicit;
     if (object.contains("newton_iterations"))
       scene.engine.newton_iterations =
-          static_cast<int>(reader.integer(object["newton_iterations"], "engine.newton_iterations", 1));
+          reader.int_integer(object["newton_iterations"], "engine.newton_iterations", 1);
     if (object.contains("hourglass_control"))
       scene.engine.hourglass_control = reader.non_negative(object["hourglass_control"], "engine.hourglass_control");
     if (object.contains("rest_volumes")) {
@@ -465,9 +496,9 @@ void read_time(const Reader& reader, const Json& root, Scene& scene) {
         reader.fail("time.dt", value, "must be a number > 0 or \"auto\"");
       }
     }
-    if (object.contains("frames")) scene.time.frames = static_cast<int>(reader.integer(object["frames"], "time.frames", 1));
+    if (object.contains("frames")) scene.time.frames = reader.int_integer(object["frames"], "time.frames", 1);
     if (object.contains("steps_per_frame"))
-      scene.time.steps_per_frame = static_cast<int>(reader.integer(object["steps_per_frame"], "time.steps_per_frame", 1));
+      scene.time.steps_per_frame = reader.int_integer(object["steps_per_frame"], "time.steps_per_frame", 1);
     if (object.contains("frame_time")) {
       const Json& value = object["frame_time"];
       if (!scene.time.automatic)

@@ -1,5 +1,5 @@
-// The devfab command (see command.h): arguments read by fabcore::CommandLine, the stages
-// called in pipeline order, the four outputs written atomically once all are built.
+// The devfab command (see command.h): arguments read by parse_command (arguments.cpp), the
+// stages called in pipeline order, the four outputs written atomically once all are built.
 #include "devfab/command.h"
 
 #include "devfab/blueprint.h"
@@ -13,7 +13,8 @@
 #include "devfab/procedural.h"
 #include "devfab/version.h"
 
-#include "fabcore/command_line.h"
+#include "command/arguments_internal.h"
+
 #include "fabcore/error.h"
 #include "fabcore/mesh_io.h"
 #include "fabcore/stage_timer.h"
@@ -32,7 +33,10 @@
 namespace devfab {
 namespace {
 
-const char* const help = "see devfab --help";
+using internal::FieldArguments;
+using internal::GenerateArguments;
+using internal::LayoutArguments;
+using internal::SweepArguments;
 
 // printf formatting, so that the report keeps its number formats exactly.
 [[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
@@ -46,79 +50,6 @@ const char* const help = "see devfab --help";
   std::vsnprintf(text.data(), text.size() + 1, pattern, arguments);
   va_end(arguments);
   return text;
-}
-
-struct FieldArguments {
-  std::string mesh;
-  std::string out;
-  std::size_t paths = 200;
-  bool bench = false;
-  bool quiet = false;
-  std::vector<std::size_t> sizes{10000, 50000, 200000};
-  PrepareOptions prepare;
-  FieldOptions field;
-};
-
-// The options devfab field and devfab layout share (preparation, field, --quiet): true when
-// the current argument was one of them.
-bool read_field_option(fabcore::CommandLine& line, PrepareOptions& prepare, FieldOptions& field, bool& quiet) {
-  if (line.is("--alignment")) {
-    field.alignment_weight = line.number();
-    if (field.alignment_weight < 0) line.fail("--alignment must be >= 0");
-  } else if (line.is("--smoothing-length")) {
-    field.smoothing_length = line.number();
-    if (!(field.smoothing_length > 0)) line.fail("--smoothing-length must be > 0");
-  } else if (line.is("--target-edge")) {
-    prepare.target_edge_fraction = line.number();
-    if (!(prepare.target_edge_fraction > 0)) line.fail("--target-edge must be > 0");
-  } else if (line.is("--remesh")) {
-    prepare.force_remesh = true;
-  } else if (line.is("--no-remesh")) {
-    prepare.allow_remesh = false;
-  } else if (line.is("--quiet")) {
-    quiet = true;
-  } else {
-    return false;
-  }
-  return true;
-}
-
-FieldArguments parse_field(const std::vector<std::string>& arguments) {
-  FieldArguments parsed;
-  bool paths_given = false;
-  fabcore::CommandLine line(arguments, help, 1);
-  while (line.next()) {
-    if (line.is("--out")) {
-      parsed.out = line.value();
-    } else if (line.is("--paths")) {
-      const double count = line.number();
-      if (count < 0) line.fail("--paths must be >= 0");
-      parsed.paths = static_cast<std::size_t>(count);
-      paths_given = true;
-    } else if (read_field_option(line, parsed.prepare, parsed.field, parsed.quiet)) {
-    } else if (line.is("--bench")) {
-      parsed.bench = true;
-    } else if (line.is("--sizes")) {
-      parsed.sizes.clear();
-      for (double size : line.numbers()) {
-        if (size < 100) line.fail("--sizes entries must be >= 100");
-        parsed.sizes.push_back(static_cast<std::size_t>(size));
-      }
-    } else if (line.is_option()) {
-      line.unknown_option("devfab field");
-    } else if (parsed.mesh.empty()) {
-      parsed.mesh = line.current();
-    } else {
-      line.fail("more than one mesh given: " + line.current());
-    }
-  }
-  if (parsed.bench) {
-    if (!paths_given) parsed.paths = 1000;
-    return parsed;
-  }
-  if (parsed.mesh.empty()) line.fail("devfab field needs a MESH");
-  if (parsed.out.empty()) line.fail("devfab field needs --out DIR");
-  return parsed;
 }
 
 void write_outputs(const std::string& folder, const std::string& field_text, const std::string& singularity_text,
@@ -166,90 +97,6 @@ int run_field(const FieldArguments& arguments, std::ostream& out) {
   return 0;
 }
 
-
-struct LayoutArguments {
-  std::string mesh;
-  std::string out;
-  std::size_t paths = 200;
-  bool quiet = false;
-  int threads = 0;  // 0: OpenMP's default
-  std::string symmetry;
-  PrepareOptions prepare;
-  FieldOptions field;
-  LayoutOptions layout;
-  // devfab run only.
-  BlueprintOptions blueprint;
-  std::size_t refinements = 4;
-};
-
-// `devfab layout` (run false) or `devfab run` (run true: the mesh may be left out, emax has
-// a default, and the blueprint's options are read).
-LayoutArguments parse_layout(const std::vector<std::string>& arguments, bool run) {
-  LayoutArguments parsed;
-  bool emax_given = false;
-  const std::string command = run ? "devfab run" : "devfab layout";
-  if (run) parsed.layout.emax = 0.02;
-  fabcore::CommandLine line(arguments, help, 1);
-  while (line.next()) {
-    if (run && line.is("--page")) {
-      parsed.blueprint.page = parse_page_size(line.value());
-      continue;
-    }
-    if (run && line.is("--size")) {
-      parsed.blueprint.size_mm = line.number();
-      if (!(parsed.blueprint.size_mm > 0)) line.fail("--size must be > 0 (millimetres: the real object's largest extent)");
-      continue;
-    }
-    if (run && line.is("--scale")) {
-      parsed.blueprint.scale = line.number();
-      if (!(parsed.blueprint.scale > 0)) line.fail("--scale must be > 0 (millimetres per unit of the mesh)");
-      continue;
-    }
-    if (run && line.is("--tabs")) {
-      parsed.blueprint.tabs = true;
-      continue;
-    }
-    if (run && line.is("--refinements")) {
-      parsed.refinements = static_cast<std::size_t>(line.integer(0, 20));
-      continue;
-    }
-    if (line.is("--out")) {
-      parsed.out = line.value();
-    } else if (line.is("--emax")) {
-      parsed.layout.emax = line.number();
-      if (!(parsed.layout.emax > 0 && parsed.layout.emax < 1)) line.fail("--emax must be a fraction in (0, 1) of the bounding-box diagonal");
-      emax_given = true;
-    } else if (line.is("--max-arcs")) {
-      parsed.layout.max_arcs = static_cast<std::size_t>(line.integer(2, 1000));
-    } else if (line.is("--max-insertions")) {
-      parsed.layout.max_insertions = static_cast<std::size_t>(line.integer(1, 100000));
-    } else if (line.is("--max-seconds")) {
-      parsed.layout.max_seconds = line.number();
-      if (!(parsed.layout.max_seconds > 0)) line.fail("--max-seconds must be > 0");
-    } else if (line.is("--tjunctions")) {
-      parsed.layout.tjunctions = true;
-    } else if (line.is("--symmetry")) {
-      parsed.symmetry = line.value();
-      if (parsed.symmetry != "x" && parsed.symmetry != "y" && parsed.symmetry != "z")
-        line.fail("--symmetry must be x, y or z (the normal of the mirror plane through the centre)");
-    } else if (line.is("--threads")) {
-      parsed.threads = static_cast<int>(line.integer(1, 1024));
-    } else if (line.is("--paths")) {
-      parsed.paths = static_cast<std::size_t>(line.integer(1, 1000000));
-    } else if (read_field_option(line, parsed.prepare, parsed.field, parsed.quiet)) {
-    } else if (line.is_option()) {
-      line.unknown_option(command);
-    } else if (parsed.mesh.empty()) {
-      parsed.mesh = line.current();
-    } else {
-      line.fail("more than one mesh given: " + line.current());
-    }
-  }
-  if (!run && parsed.mesh.empty()) line.fail("devfab layout needs a MESH");
-  if (!run && !emax_given) line.fail("devfab layout needs --emax E (a fraction of the bounding-box diagonal, e.g. 0.01)");
-  if (parsed.out.empty()) line.fail(command + " needs --out DIR");
-  return parsed;
-}
 
 // Everything `devfab layout` computes, which `devfab run` continues from.
 struct LayoutRun {
@@ -678,24 +525,9 @@ int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::os
 
 // devfab sweep: devfab run at each emax of a list, the error and patch count against the
 // seconds each took (thesis figure 3.1's trade-off).
-int run_sweep(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
-  std::vector<std::string> rest;
-  std::vector<double> bounds;
-  for (std::size_t k = 0; k < arguments.size(); ++k) {
-    if (arguments[k] == "--emax" && k + 1 < arguments.size()) {
-      fabcore::CommandLine line({"sweep", "--emax", arguments[k + 1]}, help, 1);
-      line.next();
-      for (double e : line.numbers()) {
-        if (!(e > 0 && e < 1)) line.fail("--emax entries must be fractions in (0, 1) of the bounding-box diagonal");
-        bounds.push_back(e);
-      }
-      ++k;
-      continue;
-    }
-    rest.push_back(arguments[k]);
-  }
-  if (bounds.empty()) bounds = {0.005, 0.01, 0.02, 0.05};
-  LayoutArguments parsed = parse_layout(rest, true);
+int run_sweep(const SweepArguments& arguments, std::ostream& out, std::ostream& err) {
+  const std::vector<double>& bounds = arguments.bounds;
+  LayoutArguments parsed = arguments.run;
   const bool quiet = parsed.quiet;
   parsed.quiet = true;
   std::vector<SweepRow> rows;
@@ -734,8 +566,7 @@ int run_sweep(const std::vector<std::string>& arguments, std::ostream& out, std:
 
 // devfab compare: devfab run beside CGAL's Variational Shape Approximation with as many
 // proxies as devfab has strips (thesis figures 7.6 and 7.7).
-int run_compare(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
-  LayoutArguments parsed = parse_layout(arguments, true);
+int run_compare(const LayoutArguments& parsed, std::ostream& out, std::ostream& err) {
   const Fabrication f = compute_fabrication(parsed, err);
   const double diagonal = f.run.data_box.diagonal();
   const TriangleSoup& input = f.run.report.repaired;
@@ -823,21 +654,9 @@ int run_bench(const FieldArguments& arguments, std::ostream& out) {
   return 0;
 }
 
-int run_generate(const std::vector<std::string>& arguments) {
-  fabcore::CommandLine line(arguments, help, 1);
-  std::vector<std::string> operands;
-  std::size_t faces = 0;
-  while (line.next()) {
-    if (line.is("--faces")) {
-      faces = static_cast<std::size_t>(line.integer(100, 100000000));
-      continue;
-    }
-    if (line.is_option()) line.unknown_option("devfab generate");
-    operands.push_back(line.current());
-  }
-  if (operands.size() != 2) line.fail("devfab generate needs SHAPE and FILE");
-  const std::string& shape = operands[0];
-  if (faces > 0 && shape != "torus") line.fail("--faces is for the torus only");
+int run_generate(const GenerateArguments& arguments) {
+  const std::string& shape = arguments.shape;
+  const std::size_t faces = arguments.faces;
   fabcore::MeshData mesh;
   if (faces > 0) mesh = make_torus_with_faces(faces);
   else if (shape == "cylinder") mesh = make_cylinder(1.0, 3.0, 48, 28);
@@ -849,8 +668,8 @@ int run_generate(const std::vector<std::string>& arguments) {
   else if (shape == "saddle") mesh = make_saddle(2.0, 0.5, 40);
   else if (shape == "helicoid") mesh = make_helicoid_band(1.0, 1.6, 2.0, 0.5, 9, 60);
   else if (shape == "capsule") mesh = make_capsule(1.0, 2.0, 0.1);
-  else line.fail("unknown shape '" + shape + "' (cylinder, cone, torus, disk, ellipsoid, square, saddle, helicoid, capsule)");
-  fabcore::write_mesh(operands[1], mesh);
+  else throw fabcore::InputError("unknown shape '" + shape + "' (" + internal::command_help + ")");
+  fabcore::write_mesh(arguments.file, mesh);
   return 0;
 }
 
@@ -909,29 +728,21 @@ std::string usage() {
 
 int devfab_main(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
   try {
-    if (arguments.empty()) {
-      err << usage();
-      return 2;
+    using Kind = internal::Command::Kind;
+    const internal::Command command = internal::parse_command(arguments);
+    switch (command.kind) {
+      case Kind::Usage: break;
+      case Kind::Help: out << usage(); return 0;
+      case Kind::Version: out << "devfab " << version() << "\n"; return 0;
+      case Kind::Field: return command.field.bench ? run_bench(command.field, out) : run_field(command.field, out);
+      case Kind::Layout: return run_layout(command.layout, out, err);
+      case Kind::Run: return run_fabrication(command.layout, out, err);
+      case Kind::Sweep: return run_sweep(command.sweep, out, err);
+      case Kind::Compare: return run_compare(command.layout, out, err);
+      case Kind::Generate: return run_generate(command.generate);
     }
-    const std::string& command = arguments.front();
-    if (command == "--help" || command == "-h" || command == "help") {
-      out << usage();
-      return 0;
-    }
-    if (command == "--version") {
-      out << "devfab " << version() << "\n";
-      return 0;
-    }
-    if (command == "field") {
-      const FieldArguments parsed = parse_field(arguments);
-      return parsed.bench ? run_bench(parsed, out) : run_field(parsed, out);
-    }
-    if (command == "layout") return run_layout(parse_layout(arguments, false), out, err);
-    if (command == "run") return run_fabrication(parse_layout(arguments, true), out, err);
-    if (command == "sweep") return run_sweep(arguments, out, err);
-    if (command == "compare") return run_compare(arguments, out, err);
-    if (command == "generate") return run_generate(arguments);
-    fabcore::CommandLine(arguments, help).fail("unknown command '" + command + "'");
+    err << usage();
+    return 2;
   } catch (const fabcore::Error& error) {
     err << "devfab: " << error.what() << "\n";
     return fabcore::exit_status(error);

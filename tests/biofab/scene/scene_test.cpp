@@ -275,6 +275,57 @@ TEST(AppScene, SyntaxErrorsGiveLineAndColumn) {
   EXPECT_EQ(truncated.rfind("scene.json:1:", 0), 0u) << truncated;
 }
 
+// Found by fuzz_scene (tests/fuzz/corpus/scene/crash_number_overflow.json): a number beyond
+// the range of a double stopped the JSON parser with its own out_of_range exception, which
+// left parse_scene as an internal error instead of an InputError naming the value.
+TEST(AppScene, NumberBeyondTheRangeOfADoubleIsAnInputError) {
+  expect_error(with_second(R"({"center": [0, -1e400, 0], "radius": 1, "particles": 50})"), "spheroids[1].center[1]",
+               "number overflow parsing '-1e400': must be a finite number");
+  expect_error(with(R"("time": {"dt": 1e999})"), "time.dt", "must be a finite number");
+  expect_error(with(R"("gravity": [1e400, 0, 0])"), "gravity[0]", "'1e400'");
+  expect_error("1E+400", "scene", "must be a finite number");
+}
+
+// Integers held as int (frames, steps, neighbours, Newton iterations) were cast from the
+// 64-bit value the reader accepts: 2^32 frames became 0 frames and passed every check
+// (fuzz_scene's check of a loaded scene reports it: tests/fuzz/corpus/scene/frames_2_pow_32.json).
+TEST(AppScene, IntegersBeyondAnIntAreRefused) {
+  expect_error(with(R"("time": {"frames": 4294967296})"), "time.frames", "must be an integer in [1, 2147483647]");
+  expect_error(with(R"("time": {"steps_per_frame": 4294967297})"), "time.steps_per_frame", "[1, 2147483647]");
+  expect_error(with(R"("neighbours": 4294967300)"), "neighbours", "must be an integer in [4, 2147483647]");
+  expect_error(with(R"("engine": {"newton_iterations": 2147483648})"), "engine.newton_iterations", "[1, 2147483647]");
+  // The largest int still reads as itself (and is then refused for the steps it makes).
+  expect_error(with(R"("time": {"frames": 2147483647})"), "time", "10^8 steps");
+}
+
+// Arrays nested 100 000 deep (a 200 kB file) overflowed the stack: the message quoting the
+// bad value dump()s it recursively (segmentation fault, exit status 139 in the release build;
+// ASan's stack-overflow in fuzz_scene). Nesting now stops at 64 levels
+// (tests/fuzz/corpus/scene/deep_nesting.json is a small input of the kind).
+TEST(AppScene, DeepNestingIsRefusedBeforeItExhaustsTheStack) {
+  const std::size_t depth = 100000;
+  std::string objects;
+  for (std::size_t k = 0; k < depth; ++k) objects += R"({"a": )";
+  objects += "0" + std::string(depth, '}');
+  for (const std::string& text : {std::string(depth, '[') + std::string(depth, ']'),
+                                  R"({"spheroids": )" + std::string(depth, '[') + std::string(depth, ']') + "}",
+                                  with(R"("material": )" + objects)}) {
+    const std::string message = error_of(text);
+    EXPECT_EQ(message.rfind("scene.json: the JSON nests arrays and objects deeper than 64 levels", 0), 0u) << message;
+  }
+  // 64 levels still parse (and are then refused for what they hold).
+  expect_error(with(R"("gravity": )" + std::string(63, '[') + std::string(63, ']')), "gravity", "three numbers");
+}
+
+// The duplicate-key check compared each key with every earlier one: an object of 150 000
+// keys (1.7 MB) took 13 s to refuse; now a set, and a duplicate is still found at the end.
+TEST(AppScene, DuplicateKeyAfterManyKeysIsFound) {
+  std::string members;
+  for (int k = 0; k < 100000; ++k) members += "\"k" + std::to_string(k) + "\": 0, ";
+  const std::string message = error_of(with(R"("material": {)" + members + R"("k0": 1})"));
+  EXPECT_EQ(message, "scene.json: material.k0: duplicate key; give each key once");
+}
+
 TEST(AppScene, MissingFileIsAnInputError) {
   EXPECT_THROW(biofab::load_scene("/nonexistent/folder/scene.json"), fabcore::InputError);
 }

@@ -125,6 +125,36 @@ TEST_F(DevfabCommand, BadArgumentsAreRefusedWithTheRule) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Found by fuzz_devfab_args (tests/fuzz/corpus/devfab_args/crash_field_sizes.txt and
+// crash_field_paths.txt): devfab field's --sizes and --paths took any number above their
+// minimum and cast it to an integer, undefined beyond its range (UBSan: "9.91e+203 is
+// outside the range of representable values of type 'unsigned long'").
+TEST_F(DevfabCommand, CountsBeyondTheirRangeAreRefusedBeforeTheCast) {
+  const std::string out = path("out");
+  expect_one_line_error(run({"field", "--bench", "--sizes", "1000,9.91e203"}), 2,
+                        "--sizes entries must be at most 100000000");
+  expect_one_line_error(run({"field", "mesh.obj", "--out", out, "--paths", "5.5e98"}), 2,
+                        "--paths must be at most 1000000");
+  expect_one_line_error(run({"field", "mesh.obj", "--out", out, "--paths", "1000001"}), 2,
+                        "--paths must be at most 1000000");
+  // The largest count is still read: the command goes on to the (missing) mesh.
+  expect_one_line_error(run({"field", path("missing.obj"), "--out", out, "--paths", "1000000"}), 2,
+                        path("missing.obj"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// fuzz_devfab_args' check of accepted arguments (tests/fuzz/corpus/devfab_args/infinite_page.txt):
+// a page of 400 digits read as an infinite width and was accepted; devfab run then computed
+// the whole pipeline before the blueprint refused "the page size" without naming --page.
+TEST_F(DevfabCommand, PageTooLargeToReadIsRefusedAsAnArgument) {
+  const std::string out = path("out");
+  expect_one_line_error(run({"run", "--out", out, "--page", std::string(400, '9') + "x100mm"}), 2,
+                        "--page: \"" + std::string(400, '9') + "x100mm\" is not a page size");
+  expect_one_line_error(run({"compare", "--out", out, "--page", "1x" + std::string(310, '1') + "mm"}), 2,
+                        "is not a page size");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(DevfabCommand, OutputFolderThatCannotBeMadeIsAnInputError) {
   const std::string mesh = disk();
   std::ofstream(path("blocker")) << "a file, not a folder\n";
