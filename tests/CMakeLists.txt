@@ -52,6 +52,10 @@ if(TARGET biofab::biofab)
 endif()
 if(TARGET devfab::devfab)
   fab_add_test_suite(devfab-tests devfab devfab::devfab)
+  # The kill test runs the command as a process.
+  if(TARGET devfab-command)
+    target_compile_definitions(devfab-tests PRIVATE DEVFAB_EXECUTABLE="$<TARGET_FILE:devfab-command>")
+  endif()
 endif()
 
 add_subdirectory(install)

@@ -1,5 +1,6 @@
 // Format dispatch, the atomic file writer and the helpers every mesh format shares.
 #include "fabcore/mesh_io.h"
+#include "fabcore/memory.h"
 
 #include "mesh_io_internal.h"
 
@@ -30,6 +31,11 @@ std::string read_whole_file(const std::string& path) {
   stream.seekg(0, std::ios::end);
   const std::streamoff size = stream.tellg();
   if (size < 0) fail(path, "cannot determine the file size");
+  // The bytes, then the mesh parsed from them (a vertex or face record holds about as many
+  // bytes in memory as in the file, twice that for the shortest text records).
+  require_memory(3.0 * static_cast<double>(size),
+                 path + ": reading a mesh file of " + memory_text(static_cast<double>(size)),
+                 "simplify or split the mesh first, or set FAB_MEMORY_LIMIT to the bytes this job may use");
   stream.seekg(0, std::ios::beg);
   std::string bytes(static_cast<std::size_t>(size), '\0');
   if (size > 0) stream.read(bytes.data(), size);

@@ -837,3 +837,31 @@ TEST_F(MeshIoWrite, UnknownExtensionIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A file whose bytes and parsed mesh would not fit in the memory the machine (here the job's
+// FAB_MEMORY_LIMIT) has free is refused before its bytes are read, naming the file; within
+// the limit it reads.
+class MeshIoMemory : public MeshIoTest {};
+
+TEST_F(MeshIoMemory, FileBeyondTheFreeMemoryIsRefusedBeforeReading) {
+  std::string text;
+  for (int k = 0; k < 200; ++k) text += "v " + std::to_string(k) + " 0 0\n";
+  text += "f 1 2 3\n";
+  const std::string file = write_bytes("large.obj", text);
+  setenv("FAB_MEMORY_LIMIT", "2K", 1);
+  try {
+    (void)fabcore::read_mesh(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const fabcore::InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(file + ": reading a mesh file of"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("more than the 2.0 KiB this machine has free"), std::string::npos)
+        << error.what();
+  }
+  setenv("FAB_MEMORY_LIMIT", "1M", 1);
+  EXPECT_EQ(fabcore::read_mesh(file).num_vertices(), 200u);
+  unsetenv("FAB_MEMORY_LIMIT");
+}
+
+}  // namespace

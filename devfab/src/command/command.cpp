@@ -16,11 +16,13 @@
 #include "command/arguments_internal.h"
 
 #include "fabcore/error.h"
+#include "fabcore/memory.h"
 #include "fabcore/mesh_io.h"
 #include "fabcore/stage_timer.h"
 
 #include <cstdarg>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -142,6 +144,19 @@ LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshDa
     return prepare_surface(data, source, prepare, &run.report);
   }();
   const TriangleSurface& surface = run.surface;
+  {
+    // The pipeline's memory grows with the prepared faces: about 5.3 kB a face over 13 MB
+    // (measured: 40 MB at 5 000 faces, 120 MB at 20 000).
+    const double faces = static_cast<double>(surface.num_faces());
+    const double expected = 13.0e6 + 5.3e3 * faces;
+    fabcore::require_memory(expected, source + ": laying out " + std::to_string(surface.num_faces()) + " faces",
+                            "simplify the mesh (or a larger --target-edge), or set FAB_MEMORY_LIMIT to the bytes this "
+                            "job may use");
+    if (!arguments.quiet && faces >= 1.0e5)
+      err << "devfab: " << surface.num_faces() << " faces to lay out: expecting about " << fabcore::memory_text(expected)
+          << " of memory (" << fabcore::memory_text(static_cast<double>(fabcore::available_memory_bytes()))
+          << " free)\n";
+  }
   const double diagonal = surface.bounding_box_diagonal();
   // emax is a fraction of the input's diagonal (the prepared surface's differs by the
   // remeshing, which moved no vertex farther than report.distance).
@@ -330,9 +345,18 @@ std::vector<BlueprintPiece> blueprint_pieces(const StripSet& strips) {
 }
 
 // Replaces `folder` by `staging` (complete), so that a run killed at any moment leaves the
-// previous complete result or none, never a mixture.
+// previous complete result or the new one, never a mixture: the two are swapped in one step
+// (Linux's renameat2 with RENAME_EXCHANGE), then the previous one is removed; where the file
+// system cannot swap, the previous one is moved aside first, which leaves an instant with
+// `folder` absent (the previous result then in `folder`.old).
 void replace_folder(const std::filesystem::path& staging, const std::filesystem::path& folder) {
   std::error_code error;
+  if (std::filesystem::exists(folder)) {
+    if (renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, folder.c_str(), RENAME_EXCHANGE) == 0) {
+      std::filesystem::remove_all(staging, error);  // the previous result, now in `staging`
+      return;
+    }
+  }
   const std::filesystem::path old = folder.string() + ".old";
   std::filesystem::remove_all(old, error);
   if (std::filesystem::exists(folder)) {
