@@ -1,7 +1,7 @@
 // The catalogue of bad scenes and paths given to `biofab run`: each is refused with exit
 // status 2 and one line on stderr that names the scene (and the JSON path of a bad value) and
 // the problem, and nothing is written (the output folder is not even created).
-#include "biofab/command.h"
+#include "command_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -66,32 +66,14 @@ std::vector<BadScene> catalogue() {
   };
 }
 
-class BadInput : public ::testing::Test {
+class BadInput : public biofab_test::CommandFixture {
 protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() / ("biofab_bad_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  std::string path(const std::string& name) const { return (folder_ / name).string(); }
-  struct Result {
-    int status;
-    std::string err;
-  };
-  static Result run(const std::vector<std::string>& arguments) {
-    std::ostringstream out, err;
-    const int status = biofab::biofab_main(arguments, out, err);
-    return {status, err.str()};
-  }
   static void expect_one_line_error(const Result& result, const std::string& part) {
     EXPECT_EQ(result.status, 2);
     EXPECT_EQ(result.err.rfind("biofab: error: ", 0), 0u) << result.err;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
     EXPECT_NE(result.err.find(part), std::string::npos) << result.err;
   }
-  fs::path folder_;
 };
 
 TEST_F(BadInput, BadScenesAreRefusedWithOneLineAndNothingWritten) {

@@ -2,6 +2,7 @@
 // for bit, a run killed with SIGKILL resumes to the frames of a run never stopped, a complete
 // run runs on to more frames, and what is no checkpoint of the scene is refused.
 #include "biofab_test_support.h"
+#include "command_test_support.h"
 #include "biofab/command.h"
 #include "biofab/scene.h"
 #include "biofab/simulation.h"
@@ -29,30 +30,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using biofab_test::read;
 
-class Checkpoint : public ::testing::Test {
+// The command's exit status, its error text in `err`.
+class Checkpoint : public biofab_test::CommandFixture {
 protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() / ("biofab_checkpoint_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  std::string path(const std::string& name) const { return (folder_ / name).string(); }
   static int run(const std::vector<std::string>& arguments, std::string* err = nullptr) {
-    std::ostringstream out, errors;
-    const int status = biofab::biofab_main(arguments, out, errors);
-    if (err) *err = errors.str();
-    return status;
+    const Result result = CommandFixture::run(arguments);
+    if (err) *err = result.err;
+    return result.status;
   }
-  fs::path folder_;
 };
 
 // A doublet that exercises every state a step carries: plastic flow, adhesion links made and

@@ -1,6 +1,7 @@
 // The `biofab` command end to end: files and headers written, bad scenes write nothing,
 // exit statuses, output switches, thread-count independence, and the shipped fusion pair.
 #include "biofab_test_support.h"
+#include "command_test_support.h"
 #include "biofab/command.h"
 
 #include "fabcore/halfedge_mesh.h"
@@ -22,41 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh scratch folder per test, removed afterwards.
-class AppCommand : public ::testing::Test {
-protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    folder_ = fs::temp_directory_path() / ("biofab_app_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
+class AppCommand : public biofab_test::CommandFixture {};
 
-  std::string path(const std::string& name) const { return (folder_ / name).string(); }
-  std::string write_scene(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
-  struct Result {
-    int status;
-    std::string out, err;
-  };
-  static Result run(const std::vector<std::string>& arguments) {
-    std::ostringstream out, err;
-    const int status = biofab::biofab_main(arguments, out, err);
-    return {status, out.str(), err.str()};
-  }
-
-  fs::path folder_;
-};
-
-std::string read(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using biofab_test::read;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> result;
