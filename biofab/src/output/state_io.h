@@ -46,7 +46,9 @@ public:
   const std::string& bytes() const { return bytes_; }
 
 private:
-  void append(const void* data, std::size_t size) { bytes_.append(static_cast<const char*>(data), size); }
+  void append(const void* data, std::size_t size) {
+    if (size > 0) bytes_.append(static_cast<const char*>(data), size);  // an empty vector's data() may be null
+  }
   std::string bytes_;
 };
 
@@ -105,6 +107,7 @@ private:
   }
   void take(void* data, std::size_t size) {
     if (size > bytes_.size() - offset_) fail("it ends early");
+    if (size == 0) return;  // an empty vector's data() may be null, which memcpy may not take
     std::memcpy(data, bytes_.data() + offset_, size);
     offset_ += size;
   }
