@@ -78,6 +78,18 @@ void row_fields(Visit& visit, MetricsRow& row) {
       visit(row.momentum), visit(row.fluid);
 }
 
+// A structure whose fields() list is all there is to it, written or read.
+template <typename T>
+void put_fields(StateWriter& out, const T& value) {
+  Put visit{out};
+  fields(visit, const_cast<T&>(value));  // the visit only reads
+}
+template <typename T>
+void get_fields(StateReader& in, T& value) {
+  Get visit{in};
+  fields(visit, value);
+}
+
 }  // namespace
 
 void put_record(StateWriter& out, const MetricsRow& row) {
@@ -100,21 +112,9 @@ void get_record(StateReader& in, MetricsRow& row) {
   get_optional(visit, row.surface);
 }
 
-void put_record(StateWriter& out, const RunIndicators& summary) {
-  Put visit{out};
-  fields(visit, const_cast<RunIndicators&>(summary));
-}
-void get_record(StateReader& in, RunIndicators& summary) {
-  Get visit{in};
-  fields(visit, summary);
-}
-void put_record(StateWriter& out, const SurfaceSummary& summary) {
-  Put visit{out};
-  fields(visit, const_cast<SurfaceSummary&>(summary));
-}
-void get_record(StateReader& in, SurfaceSummary& summary) {
-  Get visit{in};
-  fields(visit, summary);
-}
+void put_record(StateWriter& out, const RunIndicators& summary) { put_fields(out, summary); }
+void get_record(StateReader& in, RunIndicators& summary) { get_fields(in, summary); }
+void put_record(StateWriter& out, const SurfaceSummary& summary) { put_fields(out, summary); }
+void get_record(StateReader& in, SurfaceSummary& summary) { get_fields(in, summary); }
 
 }  // namespace biofab::detail
