@@ -89,6 +89,9 @@ struct EngineSettings {
   // centroid (on the surface, inside the body: thin parts bend too easily); 2 (default) fits
   // a quadratic field and takes its gradient at the particle, exact for quadratic fields
   // (bending), so a coarse beam bends as Euler-Bernoulli's (biofab verify cantilever).
+  // Where a one-sided surface neighbourhood makes the quadratic gradient's gain |G|^2 more
+  // than 4 times the linear one's, its weights are blended toward the linear fit's, so the
+  // particle-scale modes stay within the acoustic time step limit.
   int mls_order = 2;
   // Fluid model only: the pressure force with the kernel gradient correction of Bonet & Lok
   // 1999 (see src/forces/fluid_pressure.cpp), exact for a linear pressure field. The plain spiky gradient

@@ -25,6 +25,12 @@ namespace {
 // (nearly) coplanar or collinear and the MLS gradient is undetermined in some direction.
 constexpr double ill_conditioned_ratio = 1e-6;
 
+// The largest gain of the quadratic MLS gradient over the linear one (see build): a
+// particle's elastic frequency grows with the square root of its gradient's gain, so this
+// keeps the stiffest particle-scale mode within twice the linear fit's, inside the acoustic
+// time step limit.
+constexpr double largest_gradient_gain = 4.0;
+
 struct MomentInverse {
   Eigen::Matrix3d inverse;
   bool well_conditioned;
@@ -190,15 +196,44 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
     }
   }
   if (order == 2) {
+    Vectors quadratic;
     for (std::size_t i = 0; i < n; ++i) {
       // Where the quadratic basis is degenerate on the neighbourhood its linear part is not
       // determined by the offsets, and the linear fit (exact for linear fields) stays.
       if (!full_rank[i]) continue;
-      weight_sums_[i].setZero();
-      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+      const Index first = neighbours_.offsets[i], end = neighbours_.offsets[i + 1];
+      quadratic.assign(end - first, Eigen::Vector3d::Zero());
+      Eigen::Vector3d quadratic_sum = Eigen::Vector3d::Zero();
+      for (Index slot = first; slot < end; ++slot) {
         const Vector9d basis =
             quadratic_basis(i, particles.rest_positions[neighbours_.indices[slot]] - particles.rest_positions[i]);
-        weights_[slot] = (kernel_weights_[slot] / support_radii_[i]) * (quadratic_inverse_[i] * basis).head<3>();
+        quadratic[slot - first] = (kernel_weights_[slot] / support_radii_[i]) * (quadratic_inverse_[i] * basis).head<3>();
+        quadratic_sum += quadratic[slot - first];
+      }
+      // The gain |G|^2 of the gradient operator G (the weights of the neighbours and, with
+      // the minus sign of their sum, of the particle itself) sets the particle's elastic
+      // frequency. Where the quadratic fit's gain exceeds the linear fit's by more than
+      // largest_gradient_gain (a one-sided surface neighbourhood extrapolates), the weights
+      // are the blend w = w_lin + a (w_quad - w_lin) with the largest a in [0, 1] that keeps
+      // the gain within it. Every blend is exact for linear fields.
+      double linear_gain = weight_sums_[i].squaredNorm();
+      double cross = weight_sums_[i].dot(quadratic_sum - weight_sums_[i]);
+      double difference_gain = (quadratic_sum - weight_sums_[i]).squaredNorm();
+      for (Index slot = first; slot < end; ++slot) {
+        const Eigen::Vector3d d = quadratic[slot - first] - weights_[slot];
+        linear_gain += weights_[slot].squaredNorm();
+        cross += weights_[slot].dot(d);
+        difference_gain += d.squaredNorm();
+      }
+      const double limit = largest_gradient_gain * linear_gain;
+      double share = 1.0;
+      if (linear_gain + 2.0 * cross + difference_gain > limit && difference_gain > 0.0) {
+        share = (-cross + std::sqrt(cross * cross + difference_gain * (limit - linear_gain))) / difference_gain;
+        share = std::clamp(share, 0.0, 1.0);
+      }
+      weight_sums_[i].setZero();
+      for (Index slot = first; slot < end; ++slot) {
+        weights_[slot] += share * (quadratic[slot - first] - weights_[slot]);
         weight_sums_[i] += weights_[slot];
       }
     }

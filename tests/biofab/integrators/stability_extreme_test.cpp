@@ -430,6 +430,46 @@ TEST(StabilityTimeStep, HugeStep) {
   EXPECT_LT(simulation.kinetic_energy() + simulation.potential_energy(), 1.1 * energy);
 }
 
+// The explicit step estimate lies below the limit of the discrete elastic operator itself:
+// symplectic Euler is stable for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of
+// M^-1 K, found by power iteration on M^-1/2 K M^-1/2 (its Rayleigh quotient rises to the
+// eigenvalue from below, converged here in far fewer than the iterations run). On the scene
+// sampling with 15 neighbours the quadratic MLS gradient of one-sided surface
+// neighbourhoods used to amplify particle-scale modes: at 2 x 1 000 particles omega_max gave
+// 2 / omega = 0.0048 against an estimate of 0.0115, and a run at that step diverged.
+TEST(StabilityTimeStep, EstimateIsWithinTheLimitOfTheDiscreteElasticOperator) {
+  const Scene scene = parse_scene(R"({"model": "solid", "neighbours": 15,
+      "material": {"young_modulus": 1, "poisson_ratio": 0.45, "volume_constant": 1.4},
+      "spheroids": [{"center": [-1, 0, 0], "radius": 1, "particles": 1000},
+                    {"center": [1, 0, 0], "radius": 1, "particles": 1000}],
+      "interactions": {"contact": false}})",
+                                  "stability test scene");
+  Simulation simulation(build_particles(scene), scene.engine);
+  const ParticleSystem& p = simulation.particles();
+  const std::size_t n = p.size();
+  std::mt19937 random(5);
+  std::normal_distribution<double> normal;
+  std::vector<Eigen::Vector3d> v(n), scaled(n);
+  for (auto& x : v) x = Eigen::Vector3d(normal(random), normal(random), normal(random));
+  double largest = 0.0;
+  for (int iteration = 0; iteration < 80; ++iteration) {
+    double norm = 0.0;
+    for (const auto& x : v) norm += x.squaredNorm();
+    norm = std::sqrt(norm);
+    for (std::size_t i = 0; i < n; ++i) scaled[i] = v[i] / (norm * std::sqrt(p.masses[i]));
+    const std::vector<Eigen::Vector3d> product = simulation.stiffness_product(scaled);
+    largest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] = product[i] / std::sqrt(p.masses[i]);
+      largest += v[i].dot(scaled[i]) * std::sqrt(p.masses[i]);
+    }
+  }
+  ASSERT_GT(largest, 0.0);
+  const double limit = 2.0 / std::sqrt(largest);
+  std::printf("stable_time_step %.5g, 2 / omega_max %.5g\n", simulation.stable_time_step(), limit);
+  EXPECT_LT(simulation.stable_time_step(), limit);
+}
+
 // The checks name the quantity, the particle and the step, and leave the state finite.
 TEST(StabilityChecks, NonFiniteValuesAreReportedWithParticleAndStep) {
   EXPECT_TRUE(well_formed_failure("force of particle 3 is -nan at step 12 (time 0.1)"));
