@@ -52,11 +52,18 @@ MemoryEstimate expected_memory(const Scene& scene) {
     const double density = count / (4.0 / 3.0 * pi * spec.radius * spec.radius * spec.radius);
     // The support radius holds about k particles.
     const double support = std::cbrt(3.0 * k / (4.0 * pi * density));
+    // The pairs between spheroids within the largest interaction range: at the start only
+    // the particles within that range of the surface can have any, and (convex spheroids
+    // that do not overlap) at most the half of their ball beyond the tangent plane.
     double range = 0.0;
-    if (fluid || (several && terms.contact)) range = support;
+    if (several && (fluid || terms.contact)) range = support;
     if (several && terms.lennard_jones) range = std::max(range, terms.lennard_jones->cutoff);
     if (several && (terms.adhesion || terms.elastic_collisions)) range = std::max(range, 2.0 * std::cbrt(1.0 / density));
-    const double pairs = range > 0.0 ? std::max(1.0, density * 4.0 / 3.0 * pi * range * range * range) : 0.0;
+    const auto ball = [&](double r) { return density * 4.0 / 3.0 * pi * r * r * r; };
+    const double inner = 1.0 - std::min(range, spec.radius) / spec.radius;
+    double pairs = range > 0.0 ? std::max(1.0, (1.0 - inner * inner * inner) * 0.5 * ball(range)) : 0.0;
+    // The fluid's pairs within its spheroid: a ball of the support radius.
+    if (fluid) pairs += ball(support);
     estimate.particles += count;
     estimate.engine += count * (1000.0 + 96.0 * k);
     estimate.pairs += count * pairs * 9.0;

@@ -99,7 +99,7 @@ struct Simulation::State {
   detail::SolidElasticity solid;
   double largest_support = 0.0;
   std::vector<double> diagnostic_volumes;  // rest volumes scaled to the sampled volume
-  double pair_radius = 0.0;  // search radius of the per-step pairs, 0 = none needed
+  double pair_radius = 0.0;  // search radius of the per-step pairs between spheroids, 0 = none needed
   detail::NeighbourTable pairs;
   std::vector<double> fluid_density;
   detail::AdhesionLinks links;
@@ -184,13 +184,17 @@ struct Simulation::State {
 
   void implicit_velocities(double dt, const Vectors& explicit_forces);
 
-  detail::NeighbourTable pairs_at(const Vectors& positions, double radius) {
+  // The pairs at `positions`: within a spheroid up to same_radius, between spheroids up to
+  // cross_radius (neighbours_internal.h).
+  // The fluid's pairs within a spheroid end where its kernels do.
+  detail::NeighbourTable pairs_at(const Vectors& positions, double same_radius, double cross_radius) {
     fabcore::StageTimer timer(stage(Neighbours));
-    return detail::find_pairs(positions, radius, threads);
+    return detail::find_pairs(positions, particles.spheroid, particles.num_spheroids(), same_radius, cross_radius,
+                              threads, same_radius > 0.0 ? &solid.support_radii() : nullptr);
   }
 
   std::vector<double> current_fluid_density() {
-    const detail::NeighbourTable table = pairs_at(particles.positions, largest_support);
+    const detail::NeighbourTable table = pairs_at(particles.positions, largest_support, largest_support);
     std::vector<double> densities;
     detail::fluid_densities(particles, solid.support_radii(), table, threads, densities);
     return densities;
@@ -351,7 +355,8 @@ void Simulation::step(double dt) {
 }
 
 void Simulation::State::find_step_pairs() {
-  if (pair_radius > 0.0) pairs = pairs_at(particles.positions, pair_radius);
+  // The fluid's terms act within and between spheroids, the interactions between them only.
+  if (pair_radius > 0.0) pairs = pairs_at(particles.positions, fluid() ? largest_support : 0.0, pair_radius);
 }
 
 // The forces at the step's start: implicitly the solid is left out (the Newton step takes
@@ -724,7 +729,7 @@ double Simulation::potential_energy() const {
   State& s = *state_;
   const Vectors& x = s.particles.positions;
   detail::NeighbourTable table;
-  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, s.conservative_radius());
+  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, 0.0, s.conservative_radius());
   return s.conservative(x, table, nullptr, detail::Energy::Sum, detail::Plasticity::Hold, SolidTerms::Include);
 }
 
@@ -757,7 +762,7 @@ std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {
   State& s = *state_;
   const Vectors& x = s.particles.positions;
   detail::NeighbourTable table;
-  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, s.conservative_radius());
+  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, 0.0, s.conservative_radius());
   Vectors forces(x.size(), Eigen::Vector3d::Zero());
   s.conservative(x, table, &forces, detail::Energy::Skip, detail::Plasticity::Hold, SolidTerms::Include);
   return forces;

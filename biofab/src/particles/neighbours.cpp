@@ -1,38 +1,166 @@
-// Per-step neighbour pairs over the current positions (fluid terms and interactions),
-// from one KD-tree radius search.
+// Per-step neighbour pairs over the current positions on a uniform cell grid per spheroid
+// (cells one search radius wide, filled by a counting sort; Green 2008 and Ihmsen et al. 2011
+// for the grid searches of SPH). A particle visits another spheroid's grid only when it lies
+// within the search radius of that spheroid's bounding box, so the pairs between spheroids
+// cost in proportion to the particles near their contact, not to all particles.
 #include "particles/neighbours_internal.h"
 
-#include "fabcore/kd_tree.h"
-
-#include <cstdint>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
 
 namespace biofab::detail {
 
-NeighbourTable find_pairs(const Vectors& positions, double radius, int threads) {
-  const fabcore::KdTree tree(positions);
-  const std::size_t n = positions.size();
-  // One query per particle on the engine's own threads (one thread for small scenes);
-  // each particle fills its own list, in the tree's order (by distance, ties by index).
-  std::vector<std::vector<Index>> lists(n);
-  const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel num_threads(threads)
-  {
-    std::vector<fabcore::Neighbour> found;
-#pragma omp for schedule(static)
-    for (std::int64_t p = 0; p < count; ++p) {
-      const auto i = static_cast<std::size_t>(p);
-      tree.radius_search(positions[i], radius, found);
-      lists[i].reserve(found.size());
-      for (const fabcore::Neighbour& neighbour : found) {
-        if (neighbour.index != i) lists[i].push_back(neighbour.index);
+namespace {
+
+// The particles of one spheroid sorted into the cells of its bounding box.
+class CellGrid {
+public:
+  CellGrid(const Vectors& positions, const std::vector<Index>& members, double cell) {
+    // Non-finite positions (a diverged state, about to be reported) are in no cell.
+    std::vector<Index> finite;
+    finite.reserve(members.size());
+    for (Index i : members) {
+      if (positions[i].allFinite()) finite.push_back(i);
+    }
+    if (finite.empty()) return;
+    low_ = high_ = positions[finite.front()];
+    for (Index i : finite) {
+      low_ = low_.cwiseMin(positions[i]);
+      high_ = high_.cwiseMax(positions[i]);
+    }
+    // Cells one radius wide, coarser where a spread-out spheroid would need more cells than
+    // a few per particle (each visit then checks more particles, but stays correct).
+    const double budget = 4.0 * static_cast<double>(finite.size()) + 64.0;
+    cell_ = cell > 0.0 ? cell : 1.0;
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      double total = 1.0;
+      for (int k = 0; k < 3; ++k) total *= std::floor((high_(k) - low_(k)) / cell_) + 1.0;
+      if (total <= budget) break;
+      cell_ *= std::cbrt(total / budget) * (1.0 + 1e-9);
+    }
+    for (int k = 0; k < 3; ++k) size_[k] = static_cast<std::int64_t>(std::floor((high_(k) - low_(k)) / cell_)) + 1;
+    const std::size_t cells = static_cast<std::size_t>(size_[0] * size_[1] * size_[2]);
+    start_.assign(cells + 1, 0);
+    std::vector<std::size_t> cell_of(finite.size());
+    for (std::size_t a = 0; a < finite.size(); ++a) {
+      cell_of[a] = cell_index(positions[finite[a]]);
+      ++start_[cell_of[a] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    // A stable counting sort: within a cell the particles keep ascending index.
+    std::vector<Index> fill(start_.begin(), start_.end() - 1);
+    sorted_.resize(finite.size());
+    for (std::size_t a = 0; a < finite.size(); ++a) sorted_[fill[cell_of[a]]++] = finite[a];
+  }
+
+  // Appends to `out` every particle j of the grid within `radius` of x (squared distance at
+  // most radius^2) for which keep(j, squared distance) holds, except `self`.
+  template <class Keep>
+  void gather(const Vectors& positions, const Eigen::Vector3d& x, double radius, Index self, const Keep& keep,
+              std::vector<Index>& out) const {
+    if (sorted_.empty() || !x.allFinite()) return;
+    // Beyond the bounding box by more than the radius: nothing to find.
+    const Eigen::Vector3d below = (low_ - x).cwiseMax(0.0), above = (x - high_).cwiseMax(0.0);
+    if ((below + above).squaredNorm() > radius * radius) return;
+    std::array<std::int64_t, 3> first{}, last{};
+    for (int k = 0; k < 3; ++k) {
+      first[k] = std::max<std::int64_t>(0, coordinate(x(k) - radius, k));
+      last[k] = std::min<std::int64_t>(size_[k] - 1, coordinate(x(k) + radius, k));
+    }
+    const double r2 = radius * radius;
+    for (std::int64_t cz = first[2]; cz <= last[2]; ++cz) {
+      for (std::int64_t cy = first[1]; cy <= last[1]; ++cy) {
+        const std::size_t row = static_cast<std::size_t>((cz * size_[1] + cy) * size_[0]);
+        // The cells of a row are contiguous in the sorted order.
+        const std::size_t begin = start_[row + static_cast<std::size_t>(first[0])];
+        const std::size_t end = start_[row + static_cast<std::size_t>(last[0]) + 1];
+        for (std::size_t s = begin; s < end; ++s) {
+          const Index j = sorted_[s];
+          const double d2 = (positions[j] - x).squaredNorm();
+          if (j != self && d2 <= r2 && keep(j, d2)) out.push_back(j);
+        }
       }
     }
   }
+
+private:
+  std::int64_t coordinate(double value, int axis) const {
+    const double c = std::floor((value - low_(axis)) / cell_);
+    // Outside the box (clamped by the caller): kept within the integer range.
+    if (!(c >= 0.0)) return -1;
+    return c < static_cast<double>(size_[axis]) ? static_cast<std::int64_t>(c) : size_[axis];
+  }
+  std::size_t cell_index(const Eigen::Vector3d& x) const {
+    std::array<std::int64_t, 3> c{};
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp<std::int64_t>(coordinate(x(k), k), 0, size_[k] - 1);
+    return static_cast<std::size_t>((c[2] * size_[1] + c[1]) * size_[0] + c[0]);
+  }
+
+  Eigen::Vector3d low_ = Eigen::Vector3d::Zero(), high_ = Eigen::Vector3d::Zero();
+  double cell_ = 1.0;
+  std::array<std::int64_t, 3> size_{1, 1, 1};
+  std::vector<std::size_t> start_;  // cell c holds sorted_[start_[c] .. start_[c + 1])
+  std::vector<Index> sorted_;
+};
+
+}  // namespace
+
+NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
+                          std::size_t spheroids, double same_radius, double cross_radius, int threads,
+                          const std::vector<double>* supports) {
+  const std::size_t n = positions.size();
   NeighbourTable table;
   table.offsets.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) table.offsets[i + 1] = table.offsets[i] + static_cast<Index>(lists[i].size());
-  table.indices.reserve(table.offsets[n]);
-  for (const auto& list : lists) table.indices.insert(table.indices.end(), list.begin(), list.end());
+  if (n == 0 || (same_radius <= 0.0 && cross_radius <= 0.0)) return table;
+  std::vector<std::vector<Index>> members(spheroids);
+  for (std::size_t i = 0; i < n; ++i) members[spheroid[i]].push_back(static_cast<Index>(i));
+  const double cell = std::max(same_radius, cross_radius);
+  std::vector<CellGrid> grids;
+  grids.reserve(spheroids);
+  for (std::size_t s = 0; s < spheroids; ++s) grids.emplace_back(positions, members[s], cell);
+
+  // Contiguous blocks of particles, one per thread, each into its own buffer; joined in
+  // block order, so the table does not depend on the thread count.
+  const int blocks = std::max(1, threads);
+  std::vector<std::vector<Index>> found(static_cast<std::size_t>(blocks));
+#pragma omp parallel for schedule(static, 1) num_threads(blocks)
+  for (int b = 0; b < blocks; ++b) {
+    const std::size_t begin = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
+    const std::size_t end = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(blocks);
+    std::vector<Index>& out = found[static_cast<std::size_t>(b)];
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before = out.size();
+      const std::uint32_t own = spheroid[i];
+      const auto self = static_cast<Index>(i);
+      if (same_radius > 0.0) {
+        if (supports != nullptr) {
+          const std::vector<double>& h = *supports;
+          const auto within_support = [&](Index j, double d2) {
+            const double mean = 0.5 * (h[i] + h[j]);
+            return d2 < mean * mean;
+          };
+          grids[own].gather(positions, positions[i], same_radius, self, within_support, out);
+        } else {
+          grids[own].gather(positions, positions[i], same_radius, self, [](Index, double) { return true; }, out);
+        }
+      }
+      if (cross_radius > 0.0) {
+        for (std::size_t s = 0; s < spheroids; ++s) {
+          if (s != own) grids[s].gather(positions, positions[i], cross_radius, self, [](Index, double) { return true; }, out);
+        }
+      }
+      table.offsets[i + 1] = static_cast<Index>(out.size() - before);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) table.offsets[i + 1] += table.offsets[i];
+  table.indices.resize(table.offsets[n]);
+  for (int b = 0; b < blocks; ++b) {
+    const std::size_t begin = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
+    const std::vector<Index>& out = found[static_cast<std::size_t>(b)];
+    std::copy(out.begin(), out.end(), table.indices.begin() + table.offsets[begin]);
+  }
   return table;
 }
 

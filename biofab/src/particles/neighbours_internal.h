@@ -1,11 +1,12 @@
 // Particle neighbourhoods as compact tables, and the per-step pair search over the current
-// positions (fluid terms and interactions) from one KD-tree radius search.
+// positions (fluid terms and interactions) on a uniform cell grid per spheroid.
 #pragma once
 
 #include "fabcore/mesh_data.h"
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace biofab::detail {
@@ -20,7 +21,16 @@ struct NeighbourTable {
   std::size_t count(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
 };
 
-// All particles within `radius` of each particle (itself excluded), nearest first.
-NeighbourTable find_pairs(const Vectors& positions, double radius, int threads);
+// The pairs of a step: for each particle the others of its own spheroid within
+// `same_radius` (0: none; the fluid's terms act within a spheroid) and those of the other
+// spheroids within `cross_radius` (0: none; the interactions act between spheroids only, so
+// the solid, whose elasticity keeps its rest neighbours, searches these alone). Each list
+// holds its own spheroid's particles first, then the others' by spheroid, each in the order
+// of its cell grid; the table is the same for every thread count. With `supports` (the
+// support radius h_i of each particle) a pair within a spheroid is kept only when closer
+// than (h_i + h_j) / 2, where the fluid's kernels end.
+NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
+                          std::size_t spheroids, double same_radius, double cross_radius, int threads,
+                          const std::vector<double>* supports = nullptr);
 
 }  // namespace biofab::detail

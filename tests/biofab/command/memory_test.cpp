@@ -79,21 +79,26 @@ TEST(ResourceLimits, TheLimitCanBeSetForAJob) {
 }
 
 // The estimate's pair table against the pairs the run's search finds (counted by brute force
-// over the sampled particles): at least as many, since every particle is given a whole ball
-// of neighbours, and at most 1 / 0.41 as many, the share of a ball of half the radius centred
-// on the sphere's surface that lies inside it.
+// over the sampled particles): the solid pairs particles of different spheroids only, so at
+// least as many as those (each particle within the range of the surface is given half a
+// ball), and fewer than all pairs within the cutoff (the table the search kept before; the
+// estimate gives half a ball to 7/8 of the particles, where a ball of half the radius
+// averages 72 % inside the sphere).
 TEST(ResourceLimits, PairEstimateBoundsThePairsOfTheRun) {
   const biofab::Scene scene = biofab::parse_scene(doublet("1000"), "pair.json");
   const biofab::ParticleSystem particles = biofab::build_particles(scene);
   const double cutoff = scene.engine.interactions.lennard_jones->cutoff;
   ASSERT_DOUBLE_EQ(cutoff, 0.5);
-  double pairs = 0.0;  // ordered pairs, as the table stores them
+  double cross = 0.0, all = 0.0;  // ordered pairs, as the table stores them
   for (std::size_t i = 0; i < particles.size(); ++i)
     for (std::size_t j = 0; j < particles.size(); ++j)
-      if (j != i && (particles.positions[i] - particles.positions[j]).norm() < cutoff) pairs += 1.0;
+      if (j != i && (particles.positions[i] - particles.positions[j]).norm() < cutoff) {
+        all += 1.0;
+        if (particles.spheroid[i] != particles.spheroid[j]) cross += 1.0;
+      }
   const double estimated = biofab::detail::expected_memory(scene).pairs / 9.0;
-  EXPECT_GE(estimated, pairs);
-  EXPECT_LE(estimated, pairs / 0.41);
+  EXPECT_GE(estimated, cross);
+  EXPECT_LT(estimated, all);
 }
 
 TEST(ResourceLimits, CheckPrintsTheMemoryItExpects) {
