@@ -65,10 +65,10 @@ struct RunIndicators {
   double smallest_stable_dt = 0.0;
 };
 
-// n_i of FrameIndicators::neighbour_change at `positions`.
+// n_i of FrameIndicators::neighbour_change at `positions` (the same for every thread count).
 std::vector<std::size_t> neighbour_counts(const std::vector<Eigen::Vector3d>& positions,
                                           const std::vector<std::uint32_t>& spheroid,
-                                          const std::vector<double>& support_radii);
+                                          const std::vector<double>& support_radii, int threads = 1);
 
 class AccuracyIndicators {
 public:

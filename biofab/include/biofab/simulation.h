@@ -156,6 +156,7 @@ public:
 
   double time() const;
   std::size_t steps() const;
+  int threads() const;  // the OpenMP threads its loops run on (EngineSettings::threads resolved)
   // Explicit stability limit: the minimum of the acoustic limit 0.25 hs / (c + |v|max),
   // the viscous limit 0.125 hs^2 / nu_kin (fluid) and the force limit 0.25 sqrt(hs / |a|max)
   // over all particles, with hs = h_i / 2 the smoothing length of the support radius h_i,

@@ -101,6 +101,7 @@ struct Simulation::State {
   std::vector<double> diagnostic_volumes;  // rest volumes scaled to the sampled volume
   double pair_radius = 0.0;  // search radius of the per-step pairs between spheroids, 0 = none needed
   detail::NeighbourTable pairs;
+  bool pairs_current = false;  // `pairs` were found at the current positions
   std::vector<double> fluid_density;
   detail::AdhesionLinks links;
   detail::InteractionParticles known;  // volumes, radii and moduli of the interactions between spheroids
@@ -190,13 +191,24 @@ struct Simulation::State {
   detail::NeighbourTable pairs_at(const Vectors& positions, double same_radius, double cross_radius) {
     fabcore::StageTimer timer(stage(Neighbours));
     return detail::find_pairs(positions, particles.spheroid, particles.num_spheroids(), same_radius, cross_radius,
-                              threads, same_radius > 0.0 ? &solid.support_radii() : nullptr);
+                              threads, same_radius > 0.0 ? &solid.support_radii() : nullptr,
+                              detail::SameRule::MeanSupport);
+  }
+
+  // The step's pairs at the current positions, found once: the diagnostics of a frame and
+  // the next step share them.
+  const detail::NeighbourTable& current_pairs() {
+    if (!pairs_current) {
+      pairs = pair_radius > 0.0 ? pairs_at(particles.positions, fluid() ? largest_support : 0.0, pair_radius)
+                                : detail::NeighbourTable{std::vector<Index>(particles.size() + 1, 0), {}};
+      pairs_current = true;
+    }
+    return pairs;
   }
 
   std::vector<double> current_fluid_density() {
-    const detail::NeighbourTable table = pairs_at(particles.positions, largest_support, largest_support);
     std::vector<double> densities;
-    detail::fluid_densities(particles, solid.support_radii(), table, threads, densities);
+    detail::fluid_densities(particles, solid.support_radii(), current_pairs(), threads, densities);
     return densities;
   }
 };
@@ -354,10 +366,8 @@ void Simulation::step(double dt) {
   ++s.steps;
 }
 
-void Simulation::State::find_step_pairs() {
-  // The fluid's terms act within and between spheroids, the interactions between them only.
-  if (pair_radius > 0.0) pairs = pairs_at(particles.positions, fluid() ? largest_support : 0.0, pair_radius);
-}
+// The fluid's terms act within and between spheroids, the interactions between them only.
+void Simulation::State::find_step_pairs() { current_pairs(); }
 
 // The forces at the step's start: implicitly the solid is left out (the Newton step takes
 // it), so `forces` holds the explicit terms only.
@@ -448,6 +458,7 @@ void Simulation::State::move(double dt) {
     p.velocities[i] *= keep;
     p.positions[i] += dt * p.velocities[i];
   }
+  pairs_current = false;
 }
 
 void Simulation::State::check_motion() {
@@ -507,6 +518,7 @@ std::size_t Simulation::advance(double duration, double max_dt, double safety, S
 
 double Simulation::time() const { return state_->time; }
 std::size_t Simulation::steps() const { return state_->steps; }
+int Simulation::threads() const { return state_->threads; }
 const ParticleSystem& Simulation::particles() const { return state_->particles; }
 const EngineSettings& Simulation::settings() const { return state_->settings; }
 
@@ -568,6 +580,7 @@ void Simulation::restore_state(const std::string& bytes, const std::string& sour
   st.steps = static_cast<std::size_t>(steps);
   st.largest_acceleration = largest_acceleration;
   st.particles.positions = std::move(positions);
+  st.pairs_current = false;
   st.particles.velocities = std::move(velocities);
   st.forces = std::move(forces);
   st.fluid_density = std::move(fluid_density);
@@ -580,6 +593,7 @@ void Simulation::set_positions(const std::vector<Eigen::Vector3d>& positions) {
     throw fabcore::InputError("set_positions: needs one position per particle");
   }
   state_->particles.positions = positions;
+  state_->pairs_current = false;
 }
 
 void Simulation::set_velocities(const std::vector<Eigen::Vector3d>& velocities) {
@@ -728,8 +742,7 @@ std::size_t Simulation::ill_conditioned_particles() const { return state_->solid
 double Simulation::potential_energy() const {
   State& s = *state_;
   const Vectors& x = s.particles.positions;
-  detail::NeighbourTable table;
-  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, 0.0, s.conservative_radius());
+  const detail::NeighbourTable& table = s.current_pairs();  // within every conservative term's range
   return s.conservative(x, table, nullptr, detail::Energy::Sum, detail::Plasticity::Hold, SolidTerms::Include);
 }
 
@@ -761,8 +774,7 @@ Simulation::ImplicitStatistics Simulation::implicit_statistics() const {
 std::vector<Eigen::Vector3d> Simulation::conservative_forces() const {
   State& s = *state_;
   const Vectors& x = s.particles.positions;
-  detail::NeighbourTable table;
-  if (s.conservative_radius() > 0.0) table = s.pairs_at(x, 0.0, s.conservative_radius());
+  const detail::NeighbourTable& table = s.current_pairs();  // within every conservative term's range
   Vectors forces(x.size(), Eigen::Vector3d::Zero());
   s.conservative(x, table, &forces, detail::Energy::Skip, detail::Plasticity::Hold, SolidTerms::Include);
   return forces;

@@ -1,8 +1,8 @@
 // Accuracy indicators of a run (see output.h).
 #include "biofab/output.h"
 
-#include "fabcore/kd_tree.h"
 #include "output/state_io.h"
+#include "particles/neighbours_internal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -42,27 +42,28 @@ StateMeasures measure_state(const Simulation& simulation) {
 
 std::vector<std::size_t> neighbour_counts(const std::vector<Eigen::Vector3d>& positions,
                                           const std::vector<std::uint32_t>& spheroid,
-                                          const std::vector<double>& support_radii) {
+                                          const std::vector<double>& support_radii, int threads) {
   std::vector<std::size_t> counts(positions.size(), 0);
   if (positions.empty()) return counts;
-  const fabcore::KdTree tree(positions);
-  std::vector<fabcore::Neighbour> found;
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    // The support radius is the distance to the farthest of the nearest neighbours, which
-    // sits on the sphere: a radius a little inside keeps round-off from counting it in and out.
-    const double radius = (1.0 - 1e-6) * support_radii[i];
-    tree.radius_search(positions[i], radius, found);
-    for (const fabcore::Neighbour& neighbour : found) {
-      if (neighbour.index != i && spheroid[neighbour.index] == spheroid[i]) ++counts[i];
-    }
+  // The support radius is the distance to the farthest of the nearest neighbours, which
+  // sits on the sphere: a radius a little inside keeps round-off from counting it in and out.
+  std::vector<double> radii(support_radii.size());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    radii[i] = (1.0 - 1e-6) * support_radii[i];
+    largest = std::max(largest, radii[i]);
   }
+  const std::size_t spheroids = *std::max_element(spheroid.begin(), spheroid.end()) + std::size_t{1};
+  const detail::NeighbourTable table =
+      detail::find_pairs(positions, spheroid, spheroids, largest, 0.0, threads, &radii, detail::SameRule::OwnSupport);
+  for (std::size_t i = 0; i < counts.size(); ++i) counts[i] = table.count(i);
   return counts;
 }
 
 AccuracyIndicators::AccuracyIndicators(const Simulation& simulation)
     : fluid_(simulation.settings().model == Model::Fluid) {
   const ParticleSystem& p = simulation.particles();
-  rest_counts_ = neighbour_counts(p.rest_positions, p.spheroid, simulation.support_radii());
+  rest_counts_ = neighbour_counts(p.rest_positions, p.spheroid, simulation.support_radii(), simulation.threads());
   summary_.smallest_stable_dt = simulation.stable_time_step();
 }
 
@@ -84,7 +85,8 @@ FrameIndicators AccuracyIndicators::measure(const Simulation& simulation, const 
   if (fluid_) frame.density_drift = state.weighted_density / density0_ - 1.0;
   else frame.volume_drift = state.total_volume / volume0_ - 1.0;
   frame.momentum_drift = (state.momentum - momentum0_).norm();
-  const std::vector<std::size_t> counts = neighbour_counts(p.positions, p.spheroid, simulation.support_radii());
+  const std::vector<std::size_t> counts =
+      neighbour_counts(p.positions, p.spheroid, simulation.support_radii(), simulation.threads());
   for (std::size_t i = 0; i < counts.size(); ++i) {
     const std::size_t change = counts[i] > rest_counts_[i] ? counts[i] - rest_counts_[i] : rest_counts_[i] - counts[i];
     frame.neighbour_change = std::max(frame.neighbour_change, change);

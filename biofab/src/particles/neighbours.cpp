@@ -109,14 +109,25 @@ private:
 
 NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
                           std::size_t spheroids, double same_radius, double cross_radius, int threads,
-                          const std::vector<double>* supports) {
+                          const std::vector<double>* supports, SameRule rule) {
   const std::size_t n = positions.size();
   NeighbourTable table;
   table.offsets.assign(n + 1, 0);
   if (n == 0 || (same_radius <= 0.0 && cross_radius <= 0.0)) return table;
   std::vector<std::vector<Index>> members(spheroids);
   for (std::size_t i = 0; i < n; ++i) members[spheroid[i]].push_back(static_cast<Index>(i));
-  const double cell = std::max(same_radius, cross_radius);
+  // Cells as wide as the searches: the cross radius, or the mean support where each particle
+  // searches its own spheroid within its own (a few particles of a larger support visit
+  // more cells).
+  double largest_support = 0.0, mean_support = 0.0;
+  if (supports != nullptr && rule != SameRule::Radius) {
+    for (std::size_t i = 0; i < n; ++i) {
+      largest_support = std::max(largest_support, (*supports)[i]);
+      mean_support += (*supports)[i] / static_cast<double>(n);
+    }
+  }
+  const double same_cell = supports != nullptr && rule != SameRule::Radius ? mean_support : same_radius;
+  const double cell = std::max(same_cell, cross_radius);
   std::vector<CellGrid> grids;
   grids.reserve(spheroids);
   for (std::size_t s = 0; s < spheroids; ++s) grids.emplace_back(positions, members[s], cell);
@@ -135,13 +146,17 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
       const std::uint32_t own = spheroid[i];
       const auto self = static_cast<Index>(i);
       if (same_radius > 0.0) {
-        if (supports != nullptr) {
+        if (supports != nullptr && rule == SameRule::MeanSupport) {
           const std::vector<double>& h = *supports;
           const auto within_support = [&](Index j, double d2) {
             const double mean = 0.5 * (h[i] + h[j]);
             return d2 < mean * mean;
           };
-          grids[own].gather(positions, positions[i], same_radius, self, within_support, out);
+          const double reach = std::min(same_radius, 0.5 * (h[i] + largest_support));
+          grids[own].gather(positions, positions[i], reach, self, within_support, out);
+        } else if (supports != nullptr && rule == SameRule::OwnSupport) {
+          const double h = std::min(same_radius, (*supports)[i]), h2 = h * h;
+          grids[own].gather(positions, positions[i], h, self, [h2](Index, double d2) { return d2 < h2; }, out);
         } else {
           grids[own].gather(positions, positions[i], same_radius, self, [](Index, double) { return true; }, out);
         }

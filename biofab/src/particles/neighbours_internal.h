@@ -26,11 +26,13 @@ struct NeighbourTable {
 // spheroids within `cross_radius` (0: none; the interactions act between spheroids only, so
 // the solid, whose elasticity keeps its rest neighbours, searches these alone). Each list
 // holds its own spheroid's particles first, then the others' by spheroid, each in the order
-// of its cell grid; the table is the same for every thread count. With `supports` (the
-// support radius h_i of each particle) a pair within a spheroid is kept only when closer
-// than (h_i + h_j) / 2, where the fluid's kernels end.
+// of its cell grid; the table is the same for every thread count. With `supports` (a
+// radius h_i per particle) a pair i, j within a spheroid is kept only when closer than
+// (h_i + h_j) / 2 (SameRule::MeanSupport, where the fluid's kernels end) or than h_i
+// (SameRule::OwnSupport); same_radius must be at least the largest h_i.
+enum class SameRule { Radius, MeanSupport, OwnSupport };
 NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
                           std::size_t spheroids, double same_radius, double cross_radius, int threads,
-                          const std::vector<double>* supports = nullptr);
+                          const std::vector<double>* supports = nullptr, SameRule rule = SameRule::Radius);
 
 }  // namespace biofab::detail

@@ -189,6 +189,33 @@ TEST(EngineInteractions, OneAndTwoThreadsGiveIdenticalResults) {
   EXPECT_EQ(differing, 0u);
 }
 
+// The diagnostics of a frame (potential energy, conservative forces, densities) share the
+// pairs of the current positions with the next step: asking for them between steps leaves
+// every step exactly as it was, and asking twice gives the same.
+TEST(EngineInteractions, DiagnosticsBetweenStepsChangeNothing) {
+  Material material;
+  material.elastic_limit = 0.02;
+  ParticleSystem particles = two_spheroids(2.0, 0.3, material);
+  randomise_velocities(particles, 0.3, 43);
+  for (Model model : {Model::Solid, Model::Fluid}) {
+    SCOPED_TRACE(model == Model::Solid ? "solid" : "fluid");
+    const EngineSettings settings = all_interactions(model);
+    Simulation plain(particles, settings), observed(particles, settings);
+    std::vector<double> energies;
+    for (int k = 0; k < 6; ++k) {
+      plain.step(0.01);
+      observed.step(0.01);
+      energies.push_back(observed.potential_energy());
+      (void)observed.conservative_forces();
+      (void)observed.particle_densities();
+      EXPECT_EQ(observed.potential_energy(), energies.back());
+    }
+    EXPECT_EQ(plain.particles().positions, observed.particles().positions);
+    EXPECT_EQ(plain.particles().velocities, observed.particles().velocities);
+    EXPECT_NE(energies.front(), energies.back());  // the state moved, so the comparisons can fail
+  }
+}
+
 TEST(EngineInteractions, CollisionsReverseApproachingParticles) {
   // Two single-file columns hitting head on: with restitution 1 the normal relative velocity
   // of a colliding pair is reversed and momentum is kept.

@@ -55,7 +55,7 @@ PairSet as_set(const NeighbourTable& table) {
   return pairs;
 }
 
-PairSet brute_force(const Cloud& cloud, double same_radius, double cross_radius, bool kernel) {
+PairSet brute_force(const Cloud& cloud, double same_radius, double cross_radius, SameRule rule) {
   PairSet pairs;
   const std::size_t n = cloud.positions.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -63,8 +63,10 @@ PairSet brute_force(const Cloud& cloud, double same_radius, double cross_radius,
       if (i == j) continue;
       const double d = (cloud.positions[i] - cloud.positions[j]).norm();
       const bool same = cloud.spheroid[i] == cloud.spheroid[j];
-      const double mean = 0.5 * (cloud.supports[i] + cloud.supports[j]);
-      const bool wanted = same ? same_radius > 0.0 && d <= same_radius && (!kernel || d < mean)
+      const double support = rule == SameRule::MeanSupport ? 0.5 * (cloud.supports[i] + cloud.supports[j])
+                             : rule == SameRule::OwnSupport ? cloud.supports[i]
+                                                            : same_radius + 1.0;
+      const bool wanted = same ? same_radius > 0.0 && d <= same_radius && d < support
                                : cross_radius > 0.0 && d <= cross_radius;
       if (wanted) pairs.emplace(static_cast<Index>(i), static_cast<Index>(j));
     }
@@ -77,22 +79,24 @@ TEST(PairSearch, FindsThePairsOfBruteForceWithinAndBetweenSpheroids) {
   const std::size_t spheroids = 3;
   struct Case {
     double same, cross;
-    bool kernel;
+    SameRule rule;
   };
-  for (const Case& c : {Case{0.3, 0.3, false}, Case{0.0, 0.5, false}, Case{0.3, 0.0, false}, Case{0.3, 0.6, true},
-                        Case{0.0, 0.0, false}}) {
-    SCOPED_TRACE("same " + std::to_string(c.same) + ", cross " + std::to_string(c.cross) +
-                 (c.kernel ? ", kernel criterion" : ""));
-    const NeighbourTable one = find_pairs(cloud.positions, cloud.spheroid, spheroids, c.same, c.cross, 1,
-                                          c.kernel ? &cloud.supports : nullptr);
-    const PairSet expected = brute_force(cloud, c.same, c.cross, c.kernel);
+  for (const Case& c : {Case{0.3, 0.3, SameRule::Radius}, Case{0.0, 0.5, SameRule::Radius},
+                        Case{0.3, 0.0, SameRule::Radius}, Case{0.3, 0.6, SameRule::MeanSupport},
+                        Case{0.3, 0.2, SameRule::MeanSupport}, Case{0.3, 0.0, SameRule::OwnSupport},
+                        Case{0.0, 0.0, SameRule::Radius}}) {
+    SCOPED_TRACE("same " + std::to_string(c.same) + ", cross " + std::to_string(c.cross) + ", rule " +
+                 std::to_string(static_cast<int>(c.rule)));
+    const std::vector<double>* supports = c.rule == SameRule::Radius ? nullptr : &cloud.supports;
+    const NeighbourTable one = find_pairs(cloud.positions, cloud.spheroid, spheroids, c.same, c.cross, 1, supports, c.rule);
+    const PairSet expected = brute_force(cloud, c.same, c.cross, c.rule);
     EXPECT_EQ(as_set(one), expected);
     if (c.same > 0.0 || c.cross > 0.0) {
       EXPECT_FALSE(expected.empty());  // so the comparison can fail
     }
     for (int threads : {2, 3}) {
-      const NeighbourTable many = find_pairs(cloud.positions, cloud.spheroid, spheroids, c.same, c.cross, threads,
-                                             c.kernel ? &cloud.supports : nullptr);
+      const NeighbourTable many =
+          find_pairs(cloud.positions, cloud.spheroid, spheroids, c.same, c.cross, threads, supports, c.rule);
       EXPECT_EQ(many.offsets, one.offsets) << threads << " threads";
       EXPECT_EQ(many.indices, one.indices) << threads << " threads";
     }
@@ -110,7 +114,7 @@ TEST(PairSearch, FarApartAndSpreadOutSpheroids) {
     if (i % 3 != 0) cloud.positions[i] = Eigen::Vector3d(1e6 + wide(random), wide(random), wide(random));
   }
   const NeighbourTable table = find_pairs(cloud.positions, cloud.spheroid, 2, 0.3, 0.3, 2);
-  EXPECT_EQ(as_set(table), brute_force(cloud, 0.3, 0.3, false));
+  EXPECT_EQ(as_set(table), brute_force(cloud, 0.3, 0.3, SameRule::Radius));
 }
 
 // A non-finite position (a diverged state, reported by the step's checks) is in no pair.
