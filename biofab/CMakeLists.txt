@@ -63,8 +63,8 @@ target_link_libraries(biofab-command PRIVATE biofab)
 fab_set_warnings(biofab-command)
 
 # biofab-bench: Google Benchmark of the implicit integrator against explicit sub-stepping
-# on the thesis fusion scene and a stiff variant, and of the surface stage beside the engine;
-# installed with the tools.
+# on the thesis fusion scene and a stiff variant, of the surface stage beside the engine, and
+# of the per-step pair search against the KD-tree search it replaced; installed with the tools.
 find_package(benchmark CONFIG QUIET)
 option(BIOFAB_BUILD_BENCHMARK "Build biofab-bench (needs libbenchmark-dev)" ${benchmark_FOUND})
 if(BIOFAB_BUILD_BENCHMARK)
@@ -80,9 +80,10 @@ endif()
 if(BIOFAB_BUILD_BENCHMARK AND biofab_bench_sources)
   add_executable(biofab-bench ${biofab_bench_sources})
   target_link_libraries(biofab-bench PRIVATE biofab benchmark::benchmark_main)
+  target_include_directories(biofab-bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")  # the pair search
   fab_set_warnings(biofab-bench)
   fab_install_command(biofab-bench COMPONENT biofab-tools
-    SUMMARY "benchmarks of the biofab implicit integrator and surface stage")
+    SUMMARY "benchmarks of the biofab implicit integrator, surface stage and pair search")
 endif()
 
 # A static libbiofab carries its private dependencies into the package config.

@@ -1,5 +1,5 @@
 // Per-step neighbour pairs over the current positions on a uniform cell grid per spheroid
-// (cells one search radius wide, filled by a counting sort; Green 2008 and Ihmsen et al. 2011
+// (cells half a search radius wide, filled by a counting sort; Green 2008 and Ihmsen et al. 2011
 // for the grid searches of SPH). A particle visits another spheroid's grid only when it lies
 // within the search radius of that spheroid's bounding box, so the pairs between spheroids
 // cost in proportion to the particles near their contact, not to all particles.
@@ -13,6 +13,10 @@
 namespace biofab::detail {
 
 namespace {
+
+// Cells half a search radius wide: a search visits 5 x 5 x 5 cells, 15.6 r^3 of space
+// around a ball of 4.2 r^3, where cells one radius wide make it 3 x 3 x 3 cells and 27 r^3.
+constexpr double cell_fraction = 0.5;
 
 // The particles of one spheroid sorted into the cells of its bounding box.
 class CellGrid {
@@ -30,7 +34,7 @@ public:
       low_ = low_.cwiseMin(positions[i]);
       high_ = high_.cwiseMax(positions[i]);
     }
-    // Cells one radius wide, coarser where a spread-out spheroid would need more cells than
+    // Cells of the given width, coarser where a spread-out spheroid would need more cells than
     // a few per particle (each visit then checks more particles, but stays correct).
     const double budget = 4.0 * static_cast<double>(finite.size()) + 64.0;
     cell_ = cell > 0.0 ? cell : 1.0;
@@ -76,11 +80,17 @@ public:
         // The cells of a row are contiguous in the sorted order.
         const std::size_t begin = start_[row + static_cast<std::size_t>(first[0])];
         const std::size_t end = start_[row + static_cast<std::size_t>(last[0]) + 1];
+        // Written unconditionally and kept by advancing the end: no branch to mispredict
+        // on the about half of the candidates that lie outside.
+        std::size_t size = out.size();
+        out.resize(size + (end - begin));
         for (std::size_t s = begin; s < end; ++s) {
           const Index j = sorted_[s];
           const double d2 = (positions[j] - x).squaredNorm();
-          if (j != self && d2 <= r2 && keep(j, d2)) out.push_back(j);
+          out[size] = j;
+          size += static_cast<std::size_t>((j != self) & (d2 <= r2) & keep(j, d2));
         }
+        out.resize(size);
       }
     }
   }
@@ -127,7 +137,7 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
     }
   }
   const double same_cell = supports != nullptr && rule != SameRule::Radius ? mean_support : same_radius;
-  const double cell = std::max(same_cell, cross_radius);
+  const double cell = cell_fraction * std::max(same_cell, cross_radius);
   std::vector<CellGrid> grids;
   grids.reserve(spheroids);
   for (std::size_t s = 0; s < spheroids; ++s) grids.emplace_back(positions, members[s], cell);
