@@ -185,24 +185,22 @@ struct Simulation::State {
 
   void implicit_velocities(double dt, const Vectors& explicit_forces);
 
-  // The pairs at `positions`: within a spheroid up to same_radius, between spheroids up to
-  // cross_radius (neighbours_internal.h).
-  // The fluid's pairs within a spheroid end where its kernels do.
-  detail::NeighbourTable pairs_at(const Vectors& positions, double same_radius, double cross_radius) {
-    fabcore::StageTimer timer(stage(Neighbours));
-    return detail::find_pairs(positions, particles.spheroid, particles.num_spheroids(), same_radius, cross_radius,
-                              threads, same_radius > 0.0 ? &solid.support_radii() : nullptr,
-                              detail::SameRule::MeanSupport);
-  }
-
-  // The step's pairs at the current positions, found once: the diagnostics of a frame and
-  // the next step share them.
+  // The step's pairs at the current positions (neighbours_internal.h), found once: the
+  // diagnostics of a frame and the next step share them. The fluid's terms act within and
+  // between spheroids, its pairs within one ending where its kernels do; the interactions
+  // act between spheroids only.
   const detail::NeighbourTable& current_pairs() {
-    if (!pairs_current) {
-      pairs = pair_radius > 0.0 ? pairs_at(particles.positions, fluid() ? largest_support : 0.0, pair_radius)
-                                : detail::NeighbourTable{std::vector<Index>(particles.size() + 1, 0), {}};
-      pairs_current = true;
+    if (pairs_current) return pairs;
+    if (pair_radius > 0.0) {
+      fabcore::StageTimer timer(stage(Neighbours));
+      const double same_radius = fluid() ? largest_support : 0.0;
+      pairs = detail::find_pairs(particles.positions, particles.spheroid, particles.num_spheroids(), same_radius,
+                                 pair_radius, threads, fluid() ? &solid.support_radii() : nullptr,
+                                 detail::SameRule::MeanSupport);
+    } else {
+      pairs = detail::NeighbourTable{std::vector<Index>(particles.size() + 1, 0), {}};
     }
+    pairs_current = true;
     return pairs;
   }
 
@@ -366,7 +364,6 @@ void Simulation::step(double dt) {
   ++s.steps;
 }
 
-// The fluid's terms act within and between spheroids, the interactions between them only.
 void Simulation::State::find_step_pairs() { current_pairs(); }
 
 // The forces at the step's start: implicitly the solid is left out (the Newton step takes
