@@ -430,21 +430,10 @@ TEST(StabilityTimeStep, HugeStep) {
   EXPECT_LT(simulation.kinetic_energy() + simulation.potential_energy(), 1.1 * energy);
 }
 
-// The explicit step estimate lies below the limit of the discrete elastic operator itself:
-// symplectic Euler is stable for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of
-// M^-1 K, found by power iteration on M^-1/2 K M^-1/2 (its Rayleigh quotient rises to the
-// eigenvalue from below, converged here in far fewer than the iterations run). On the scene
-// sampling with 15 neighbours the quadratic MLS gradient of one-sided surface
-// neighbourhoods used to amplify particle-scale modes: at 2 x 1 000 particles omega_max gave
-// 2 / omega = 0.0048 against an estimate of 0.0115, and a run at that step diverged.
-TEST(StabilityTimeStep, EstimateIsWithinTheLimitOfTheDiscreteElasticOperator) {
-  const Scene scene = parse_scene(R"({"model": "solid", "neighbours": 15,
-      "material": {"young_modulus": 1, "poisson_ratio": 0.45, "volume_constant": 1.4},
-      "spheroids": [{"center": [-1, 0, 0], "radius": 1, "particles": 1000},
-                    {"center": [1, 0, 0], "radius": 1, "particles": 1000}],
-      "interactions": {"contact": false}})",
-                                  "stability test scene");
-  Simulation simulation(build_particles(scene), scene.engine);
+// 2 / omega_max of the discrete elastic operator, omega_max^2 the largest eigenvalue of
+// M^-1 K, by power iteration on M^-1/2 K M^-1/2 (its Rayleigh quotient rises to the
+// eigenvalue from below, converged in far fewer than the iterations run).
+double explicit_limit_of_the_operator(const Simulation& simulation) {
   const ParticleSystem& p = simulation.particles();
   const std::size_t n = p.size();
   std::mt19937 random(5);
@@ -464,10 +453,31 @@ TEST(StabilityTimeStep, EstimateIsWithinTheLimitOfTheDiscreteElasticOperator) {
       largest += v[i].dot(scaled[i]) * std::sqrt(p.masses[i]);
     }
   }
-  ASSERT_GT(largest, 0.0);
-  const double limit = 2.0 / std::sqrt(largest);
-  std::printf("stable_time_step %.5g, 2 / omega_max %.5g\n", simulation.stable_time_step(), limit);
-  EXPECT_LT(simulation.stable_time_step(), limit);
+  return largest > 0.0 ? 2.0 / std::sqrt(largest) : 0.0;
+}
+
+// The explicit step estimate lies below the limit of the discrete elastic operator itself
+// (symplectic Euler is stable for dt < 2 / omega_max). On the scene sampling with the
+// thesis' 15 neighbours the quadratic MLS gradient of one-sided surface neighbourhoods used
+// to amplify particle-scale modes: at 2 x 1 000 particles 2 / omega_max was 0.0048 against an
+// estimate of 0.0115, and a run at that step diverged. Also the shipped fusion_pair.json at
+// its own resolution and defaults (2 x 250 particles, 30 neighbours).
+TEST(StabilityTimeStep, EstimateIsWithinTheLimitOfTheDiscreteElasticOperator) {
+  const Scene fifteen = parse_scene(R"({"model": "solid", "neighbours": 15,
+      "material": {"young_modulus": 1, "poisson_ratio": 0.45, "volume_constant": 1.4},
+      "spheroids": [{"center": [-1, 0, 0], "radius": 1, "particles": 1000},
+                    {"center": [1, 0, 0], "radius": 1, "particles": 1000}],
+      "interactions": {"contact": false}})",
+                                    "stability test scene");
+  const Scene shipped = load_scene(testing::source_dir() + "/examples/scenes/fusion_pair.json");
+  for (const Scene* scene : {&fifteen, &shipped}) {
+    SCOPED_TRACE(scene->source);
+    const Simulation simulation(build_particles(*scene), scene->engine);
+    const double limit = explicit_limit_of_the_operator(simulation);
+    std::printf("%s: stable_time_step %.5g, 2 / omega_max %.5g\n", scene->source.c_str(),
+                simulation.stable_time_step(), limit);
+    EXPECT_LT(simulation.stable_time_step(), limit);
+  }
 }
 
 // The checks name the quantity, the particle and the step, and leave the state finite.
