@@ -118,6 +118,12 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f);
 // whose norm is then bounded by `maximum`. eps_p stays traceless, so the plastic stretch
 // exp(eps_p) has determinant 1: plastic flow changes the shape, never the volume. Returns
 // false (and changes nothing) for an inverted or degenerate F.
+// The norm of the deviator of 1/2 log(C) for a symmetric C from its eigenvalues in closed
+// form, without an eigensolver; negative when C is not positive definite or not finite.
+double deviatoric_log_norm(const Eigen::Matrix3d& metric);
+// An upper bound on it from tr C and |C - tr C / 3 I| alone (infinite where it has none).
+double deviatoric_log_bound(const Eigen::Matrix3d& metric);
+
 bool plastic_flow(const Eigen::Matrix3d& deformation, double yield, double maximum, double creep,
                   Eigen::Matrix3d& plastic_strain, Eigen::Matrix3d& inverse_stretch);
 

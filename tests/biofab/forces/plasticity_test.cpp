@@ -2,11 +2,16 @@
 // the largest plastic strain, and plastic flow changes the shape, not the volume.
 #include "biofab/simulation.h"
 #include "biofab_test_support.h"
+#include "forces/solid_internal.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <random>
 #include <vector>
 
 namespace biofab {
@@ -90,6 +95,50 @@ TEST(Plasticity, PlasticFlowKeepsTheVolume) {
               flowed.volume_ratio);
   EXPECT_GT(flowed.length_ratio, 1.05);
   EXPECT_NEAR(flowed.volume_ratio, 1.0, 0.01);
+}
+
+TEST(Plasticity, ClosedFormYieldTestAgreesWithTheEigensolver) {
+  // The yield test's closed-form norm of the deviatoric log strain against the iterative
+  // eigensolver on metrics C = F^T F: random stretches near the identity (down to 1e-6, where the eigensolver's own round-off is 1e-10
+  // relative), two
+  // and three coinciding eigenvalues, large ones, and metrics that are not positive definite.
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  auto reference = [](const Eigen::Matrix3d& c) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(c);
+    const Eigen::Array3d logs = 0.5 * solver.eigenvalues().array().log();
+    return std::sqrt((logs - logs.mean()).square().sum());
+  };
+  double worst = 0.0;
+  for (double scale : {1e-6, 1e-4, 1e-2, 0.1, 1.0}) {
+    for (int sample = 0; sample < 200; ++sample) {
+      Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+      for (int k = 0; k < 9; ++k) f(k % 3, k / 3) += scale * normal(random);
+      const Eigen::Matrix3d c = f.transpose() * f;
+      const double exact = reference(c);
+      const double closed = detail::deviatoric_log_norm(c);
+      const double error = std::abs(closed - exact) / exact;
+      worst = std::max(worst, error);
+      EXPECT_LT(error, 1e-7) << "scale " << scale << " sample " << sample << ": " << closed << " vs " << exact;
+      // The transcendental-free bound holds, and is tight for small strains.
+      const double bound = detail::deviatoric_log_bound(c);
+      EXPECT_GE(bound, exact * (1.0 - 1e-12)) << "scale " << scale << " sample " << sample;
+      if (scale <= 1e-4) {
+        EXPECT_LT(bound, exact * (1.0 + 20.0 * scale)) << "scale " << scale << " sample " << sample;
+      }
+    }
+  }
+  std::printf("worst relative error of the closed form over 1000 metrics: %.3g\n", worst);
+  // Two coinciding eigenvalues (a uniaxial stretch, rotated) and three (a dilation).
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d uniaxial = rotation * Eigen::Vector3d(1.21, 1.0, 1.0).asDiagonal() * rotation.transpose();
+  EXPECT_NEAR(detail::deviatoric_log_norm(uniaxial), 0.5 * std::log(1.21) * std::sqrt(2.0 / 3.0), 1e-8);
+  EXPECT_EQ(detail::deviatoric_log_norm(2.5 * Eigen::Matrix3d::Identity()), 0.0);
+  EXPECT_LT(detail::deviatoric_log_norm(Eigen::Vector3d(1.0, 1.0, -0.1).asDiagonal()), 0.0);
+  EXPECT_LT(detail::deviatoric_log_norm(Eigen::Matrix3d::Zero()), 0.0);
+  Eigen::Matrix3d broken = Eigen::Matrix3d::Identity();
+  broken(1, 2) = broken(2, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_LT(detail::deviatoric_log_norm(broken), 0.0);
 }
 
 }  // namespace
