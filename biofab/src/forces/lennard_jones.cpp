@@ -11,17 +11,25 @@ namespace biofab::detail {
 
 namespace {
 
+// (sigma / r)^6 by multiplication (std::pow was a tenth of a solid step).
+double sixth_power(double sigma, double r) {
+  const double ratio = sigma / r;
+  const double squared = ratio * ratio;
+  return squared * squared * squared;
+}
+
 double raw_potential(const LennardJones& parameters, double r) {
-  const double ratio6 = std::pow(parameters.sigma / r, 6);
+  const double ratio6 = sixth_power(parameters.sigma, r);
   return 4.0 * parameters.epsilon * (ratio6 * ratio6 - ratio6);
 }
 
 double raw_derivative(const LennardJones& parameters, double r) {
-  const double ratio6 = std::pow(parameters.sigma / r, 6);
+  const double ratio6 = sixth_power(parameters.sigma, r);
   return 24.0 * parameters.epsilon / r * (ratio6 - 2.0 * ratio6 * ratio6);
 }
 
-double minimum(const LennardJones& parameters) { return std::pow(2.0, 1.0 / 6.0) * parameters.sigma; }
+// 2^(1/6) sigma, where psi is least.
+double minimum(const LennardJones& parameters) { return 1.12246204830937298143 * parameters.sigma; }
 
 }  // namespace
 

@@ -71,14 +71,6 @@ Matrix9d pseudo_inverse(const Matrix9d& moment, bool& full_rank) {
 
 }  // namespace
 
-Vector9d SolidElasticity::quadratic_basis(std::size_t i, const Eigen::Vector3d& rest_offset) const {
-  const Eigen::Vector3d e = rest_offset / support_radii_[i];
-  Vector9d basis;
-  basis << e.x(), e.y(), e.z(), e.x() * e.x(), e.y() * e.y(), e.z() * e.z(), e.x() * e.y(), e.x() * e.z(),
-      e.y() * e.z();
-  return basis;
-}
-
 Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f) {
   Eigen::Matrix3d result;
   result.col(0) = f.col(1).cross(f.col(2));
@@ -161,7 +153,6 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
   neighbours_.indices.resize(neighbours_.offsets[n]);
   weights_.resize(neighbours_.offsets[n]);
   kernel_weights_.resize(neighbours_.offsets[n]);
-  slot_owner_.resize(neighbours_.offsets[n]);
   weight_sums_.assign(n, Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t a = 0; a < lists[i].size(); ++a) {
@@ -170,7 +161,6 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
       weights_[slot] = list_weights[i][a];
       kernel_weights_[slot] = poly6((particles.rest_positions[lists[i][a]] - particles.rest_positions[i]).squaredNorm(),
                                     support_radii_[i]);
-      slot_owner_[slot] = static_cast<Index>(i);
       weight_sums_[i] += list_weights[i][a];
     }
   }
@@ -279,7 +269,7 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
       if (moment_trace > 0.0) hourglass_stiffness_[i] = hourglass * modulus * rest_volumes_[i] / moment_trace;
     }
   }
-  residuals_.assign(neighbours_.indices.size(), Eigen::Vector3d::Zero());
+  slot_forces_.assign(neighbours_.indices.size(), Eigen::Vector3d::Zero());
   has_hourglass_ = hourglass > 0.0;
   hourglass_frequency_ = 0.0;
   if (has_hourglass_) {
@@ -298,7 +288,7 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
   rest_positions_ = particles.rest_positions;
   plastic_strains_.assign(n, Eigen::Matrix3d::Zero());
   inverse_stretches_.assign(n, Eigen::Matrix3d::Identity());
-  stresses_.assign(n, Eigen::Matrix3d::Zero());
+  own_forces_.assign(n, Eigen::Vector3d::Zero());
 }
 
 Eigen::Matrix3d SolidElasticity::deformation_gradient(std::size_t i, const Vectors& positions) const {
@@ -327,54 +317,79 @@ void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plas
   const bool flow = plasticity == Plasticity::Flow;
   const auto n = static_cast<std::int64_t>(size());
   if (energies != nullptr) energies->assign(size(), 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t p = 0; p < n; ++p) {
-    const auto i = static_cast<std::size_t>(p);
-    const Eigen::Matrix3d f = deformation_gradient(i, positions);
-    const Eigen::Matrix3d elastic = elastic_strain(i, f);
-    const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic);
-    // P = dpsi/dF of psi(E_e) with E_e = 1/2 (A F^T F A - I): F A S A.
-    const Eigen::Matrix3d& a = inverse_stretches_[i];
-    Eigen::Matrix3d piola = f * (a * sigma * a);
-    double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
-    if (volume_constant_[i] > 0.0) {
-      const double excess = f.determinant() - 1.0;
-      piola += volume_constant_[i] * excess * cofactor(f);
-      energy += 0.5 * volume_constant_[i] * excess * excess;
-    }
-    // Zero-energy (hourglass) modes of nodal integration: penalise the part of each
-    // neighbour offset that no smooth field explains (after Ganzenmüller 2015, who fits a
-    // linear field; fitting a quadratic one leaves bending, whose offsets a linear fit
-    // misses at the scale of the support, without a spurious stiffness). The fit is the
-    // weighted least squares of the offsets, so the derivative through it vanishes and the
-    // exact gradient needs only the misfits.
-    if (hourglass_stiffness_[i] > 0.0) {
-      const double stiffness = hourglass_stiffness_[i];
-      // The fit of the relative displacements u_j - u_i: the same misfit as of the offsets
-      // (the fit reproduces the rest offsets, a linear field), exactly zero at rest.
+#pragma omp parallel num_threads(threads)
+  {
+    // Per neighbourhood, gathered once: the relative displacements u_j - u_i and, with the
+    // hourglass penalty, the quadratic basis of the rest offsets.
+    std::vector<Eigen::Vector3d> relative;
+    std::vector<Vector9d> basis;
+#pragma omp for schedule(static)
+    for (std::int64_t p = 0; p < n; ++p) {
+      const auto i = static_cast<std::size_t>(p);
+      const Index first = neighbours_.offsets[i], end = neighbours_.offsets[i + 1];
+      const bool penalised = hourglass_stiffness_[i] > 0.0;
+      relative.resize(end - first);
+      if (penalised) basis.resize(end - first);
+      // F = I + grad u as deformation_gradient() sums it, in the same order.
       const Eigen::Vector3d ui = positions[i] - rest_positions_[i];
+      Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
       Eigen::Matrix<double, 9, 3> moments = Eigen::Matrix<double, 9, 3>::Zero();
-      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
+      for (Index slot = first; slot < end; ++slot) {
         const Index j = neighbours_.indices[slot];
-        moments.noalias() += (kernel_weights_[slot] * quadratic_basis(i, rest_positions_[j] - rest_positions_[i])) *
-                             (positions[j] - rest_positions_[j] - ui).transpose();
+        const Eigen::Vector3d y = positions[j] - rest_positions_[j] - ui;
+        f.noalias() += y * weights_[slot].transpose();
+        relative[slot - first] = y;
+        if (penalised) {
+          const Vector9d b = quadratic_basis(i, rest_positions_[j] - rest_positions_[i]);
+          basis[slot - first] = b;
+          moments.noalias() += (kernel_weights_[slot] * b) * y.transpose();
+        }
       }
-      const Eigen::Matrix<double, 9, 3> fit = quadratic_inverse_[i] * moments;
-      double penalty = 0.0;
-      for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
-        const Index j = neighbours_.indices[slot];
-        const Eigen::Vector3d residual = positions[j] - rest_positions_[j] - ui -
-                                         fit.transpose() * quadratic_basis(i, rest_positions_[j] - rest_positions_[i]);
-        penalty += kernel_weights_[slot] * residual.squaredNorm();
-        residuals_[slot] = (stiffness * kernel_weights_[slot]) * residual;
+      const Eigen::Matrix3d elastic = elastic_strain(i, f);
+      const Eigen::Matrix3d sigma = kirchhoff_stress(i, elastic);
+      // P = dpsi/dF of psi(E_e) with E_e = 1/2 (A F^T F A - I): F A S A.
+      const Eigen::Matrix3d& a = inverse_stretches_[i];
+      Eigen::Matrix3d piola = f * (a * sigma * a);
+      double energy = 0.5 * (elastic.cwiseProduct(sigma)).sum();
+      if (volume_constant_[i] > 0.0) {
+        const double excess = f.determinant() - 1.0;
+        piola += volume_constant_[i] * excess * cofactor(f);
+        energy += 0.5 * volume_constant_[i] * excess * excess;
       }
-      energy += 0.5 * stiffness * penalty / rest_volumes_[i];
-    }
-    stresses_[i] = rest_volumes_[i] * piola;
-    if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
-    // A non-finite strain fails the step (at its force); it must not poison the plastic strain.
-    if (flow && creep_[i] > 0.0 && plastic_max_[i] > 0.0 && elastic.allFinite()) {
-      plastic_flow(f, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i], inverse_stretches_[i]);
+      // Zero-energy (hourglass) modes of nodal integration: penalise the part of each
+      // neighbour offset that no smooth field explains (after Ganzenmüller 2015, who fits a
+      // linear field; fitting a quadratic one leaves bending, whose offsets a linear fit
+      // misses at the scale of the support, without a spurious stiffness). The fit is the
+      // weighted least squares of the offsets, so the derivative through it vanishes and the
+      // exact gradient needs only the misfits. The fit of the relative displacements
+      // u_j - u_i has the same misfit as the offsets' (the fit reproduces the rest offsets, a
+      // linear field), exactly zero at rest.
+      // The forces of this particle's energy, v_i P_i c_ij on each neighbour j (its slot) and
+      // -v_i P_i d_i on itself, with the hourglass misfits' k_i w_ij r_ij; add_forces gathers
+      // them per particle.
+      const Eigen::Matrix3d stress = rest_volumes_[i] * piola;
+      Eigen::Vector3d own = stress * weight_sums_[i];
+      if (penalised) {
+        const double stiffness = hourglass_stiffness_[i];
+        const Eigen::Matrix<double, 9, 3> fit = quadratic_inverse_[i] * moments;
+        double penalty = 0.0;
+        for (Index slot = first; slot < end; ++slot) {
+          const Eigen::Vector3d residual = relative[slot - first] - fit.transpose() * basis[slot - first];
+          penalty += kernel_weights_[slot] * residual.squaredNorm();
+          const Eigen::Vector3d misfit_force = (stiffness * kernel_weights_[slot]) * residual;
+          own += misfit_force;
+          slot_forces_[slot] = stress * weights_[slot] + misfit_force;
+        }
+        energy += 0.5 * stiffness * penalty / rest_volumes_[i];
+      } else {
+        for (Index slot = first; slot < end; ++slot) slot_forces_[slot] = stress * weights_[slot];
+      }
+      own_forces_[i] = own;
+      if (energies != nullptr) (*energies)[i] = rest_volumes_[i] * energy;
+      // A non-finite strain fails the step (at its force); it must not poison the plastic strain.
+      if (flow && creep_[i] > 0.0 && plastic_max_[i] > 0.0 && elastic.allFinite()) {
+        plastic_flow(f, yield_[i], plastic_max_[i], creep_[i], plastic_strains_[i], inverse_stretches_[i]);
+      }
     }
   }
 }
@@ -460,15 +475,8 @@ void SolidElasticity::add_forces(Vectors& forces, int threads) const {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < n; ++p) {
     const auto k = static_cast<std::size_t>(p);
-    Eigen::Vector3d force = stresses_[k] * weight_sums_[k];
-    for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) {
-      const Index slot = reverse_slots_[r];
-      force.noalias() -= stresses_[slot_owner_[slot]] * weights_[slot];
-    }
-    if (has_hourglass_) {
-      for (Index slot = neighbours_.offsets[k]; slot < neighbours_.offsets[k + 1]; ++slot) force += residuals_[slot];
-      for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) force -= residuals_[reverse_slots_[r]];
-    }
+    Eigen::Vector3d force = own_forces_[k];
+    for (Index r = reverse_offsets_[k]; r < reverse_offsets_[k + 1]; ++r) force -= slot_forces_[reverse_slots_[r]];
     forces[k] += force;
   }
 }

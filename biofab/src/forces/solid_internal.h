@@ -34,8 +34,8 @@ public:
   std::size_t size() const { return support_radii_.size(); }
   Eigen::Matrix3d deformation_gradient(std::size_t i, const Vectors& positions) const;
 
-  // Stresses (volume-weighted first Piola-Kirchhoff P_i) at `positions`, kept for
-  // add_forces(); with Plasticity::Flow the plastic strain flows afterwards (thesis
+  // Stresses (volume-weighted first Piola-Kirchhoff P_i) at `positions` and the forces they
+  // exert, kept for add_forces(); with Plasticity::Flow the plastic strain flows afterwards (thesis
   // algorithm 2). Returns per-particle energies in `energies` when not null.
   void compute_stresses(const Vectors& positions, Plasticity plasticity, int threads, std::vector<double>* energies);
   // forces[k] += -dU/dx_k from the last compute_stresses().
@@ -87,22 +87,29 @@ private:
   Vectors weights_;       // c_ij per neighbour slot
   std::vector<double> kernel_weights_;  // w_ij per neighbour slot
   std::vector<double> hourglass_stiffness_;  // per particle, 0 = off
-  Vectors residuals_;     // k_i w_ij r_ij per slot (r_ij: the offset's misfit), from compute_stresses
+  // From compute_stresses: per slot (i, j) the force v_i P_i c_ij + k_i w_ij r_ij of i's
+  // energy on j (r_ij the offset's hourglass misfit); per particle that on itself.
+  Vectors slot_forces_;
+  Vectors own_forces_;
   // Per particle with hourglass control: the (pseudo-)inverse of the weighted moment matrix
   // of the quadratic basis of its rest offsets, the fit that decides each misfit.
   std::vector<Matrix9d> quadratic_inverse_;
   // The quadratic basis of a rest offset, scaled by particle i's support radius.
-  Vector9d quadratic_basis(std::size_t i, const Eigen::Vector3d& rest_offset) const;
+  Vector9d quadratic_basis(std::size_t i, const Eigen::Vector3d& rest_offset) const {
+    const Eigen::Vector3d e = rest_offset / support_radii_[i];
+    Vector9d basis;
+    basis << e.x(), e.y(), e.z(), e.x() * e.x(), e.y() * e.y(), e.z() * e.z(), e.x() * e.y(), e.x() * e.z(),
+        e.y() * e.z();
+    return basis;
+  }
   Vectors weight_sums_;   // d_i
   // Reverse table: the slots (i, j) with j = k are reverse_slots[reverse_offsets[k] ..].
   std::vector<Index> reverse_offsets_;
   std::vector<Index> reverse_slots_;
-  std::vector<Index> slot_owner_;  // i of each slot
   std::vector<double> lambda_, mu_, volume_constant_;
   std::vector<double> yield_, plastic_max_, creep_;
   std::vector<Eigen::Matrix3d> plastic_strains_;   // eps_p, the plastic log strain (traceless)
   std::vector<Eigen::Matrix3d> inverse_stretches_;  // A = exp(-eps_p), identity without plastic flow
-  std::vector<Eigen::Matrix3d> stresses_;  // v_i P_i
   std::size_t ill_conditioned_ = 0;
   bool has_hourglass_ = false;
   double hourglass_frequency_ = 0.0;
