@@ -5,6 +5,7 @@
 #include "biofab/surfaces.h"
 #include "command/command_internal.h"
 #include "output/text_format.h"
+#include "particles/neighbours_internal.h"
 
 #include "fabcore/constants.h"
 #include "fabcore/memory.h"
@@ -66,7 +67,12 @@ MemoryEstimate expected_memory(const Scene& scene) {
     if (fluid) pairs += ball(support);
     estimate.particles += count;
     estimate.engine += count * (1000.0 + 96.0 * k);
-    estimate.pairs += count * pairs * 9.0;
+    // The step's table (4 bytes a pair, with the one it replaces and some slack 9) and the
+    // list with the skin it is taken from ((1 + skin)^3 as many pairs, 4 bytes each, twice
+    // while it is searched or filtered).
+    const double listed = std::pow(1.0 + detail::pair_skin_fraction, 3);
+    estimate.pair_count += count * pairs;
+    estimate.pairs += count * pairs * (9.0 + 8.0 * listed);
     if (count > largest) {
       largest = count;
       estimate.pairs_per_particle = pairs;
@@ -150,7 +156,7 @@ std::string check_scene(const Scene& scene, std::string* refusal) {
   const detail::MemoryEstimate memory = detail::expected_memory(scene);
   text << "memory: about " << fabcore::memory_text(memory.total()) << " at the peak (engine "
        << fabcore::memory_text(memory.engine) << ", " << format("%.0f", memory.engine / std::max(1.0, memory.particles))
-       << " bytes a particle; pairs searched every step " << fabcore::memory_text(memory.pairs);
+       << " bytes a particle; pairs " << fabcore::memory_text(memory.pairs);
   if (memory.companion > 0.0) text << "; resolution check " << fabcore::memory_text(memory.companion);
   const std::uint64_t available = fabcore::available_memory_bytes();
   text << "); " << (available > 0 ? fabcore::memory_text(static_cast<double>(available)) : std::string("unknown"))

@@ -45,16 +45,16 @@ std::vector<std::string> ignored_fields(const Scene& scene);
 
 // The memory a run of the scene is expected to take at its peak, from its particle counts
 // alone (before anything is sampled): the engine's per-particle state (about 1000 + 96 k
-// bytes a particle with k rest neighbours, measured), the pair table searched every step
-// (about 9 bytes per pair, each particle paired with those within the largest range among
-// the fluid's support, the contact's and the Lennard-Jones cutoff; measured with its
-// building, 22 GB at 2 x 100 000 particles) and, with the resolution check, the engine of its
-// companion run with half the particles (whose smaller pair table fits where the run's own
-// was built).
+// bytes a particle with k rest neighbours, measured), the step's pair table and the list
+// with a skin it is taken from (about 9 + 8 (1 + skin)^3 bytes a pair, each particle paired
+// with those within the largest range among the fluid's support, the contact's and the
+// Lennard-Jones cutoff) and, with the resolution check, the engine of its companion run with
+// half the particles (whose smaller pair table fits where the run's own was built).
 struct MemoryEstimate {
   double particles = 0.0;
   double engine = 0.0, pairs = 0.0, companion = 0.0;  // bytes
-  double pairs_per_particle = 0.0;                    // of the largest spheroid
+  double pairs_per_particle = 0.0;                    // of the largest spheroid, within the ranges
+  double pair_count = 0.0;                            // all particles' pairs within the ranges
   double total() const { return engine + pairs + companion; }
 };
 MemoryEstimate expected_memory(const Scene& scene);

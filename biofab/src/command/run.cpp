@@ -383,7 +383,7 @@ namespace {
 // DIR/checkpoint.bin: a header naming the biofab that wrote it, the scene and what the run was
 // asked for, then the frame it stands at and the whole state after that frame's record.
 constexpr const char* checkpoint_magic = "biofab checkpoint\n";
-constexpr std::uint32_t checkpoint_format = 1;
+constexpr std::uint32_t checkpoint_format = 2;  // 2: with the pair search positions
 std::string checkpoint_path(const std::string& out) { return join_path(out, "checkpoint.bin"); }
 
 struct RunRequest {

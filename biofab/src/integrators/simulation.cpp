@@ -100,8 +100,11 @@ struct Simulation::State {
   double largest_support = 0.0;
   std::vector<double> diagnostic_volumes;  // rest volumes scaled to the sampled volume
   double pair_radius = 0.0;  // search radius of the per-step pairs between spheroids, 0 = none needed
-  detail::NeighbourTable pairs;
-  bool pairs_current = false;  // `pairs` were found at the current positions
+  double pair_skin = 0.0;     // the pairs' Verlet skin (neighbours_internal.h)
+  detail::NeighbourTable verlet_list;  // the pairs within the ranges and the skin at search_positions
+  Vectors search_positions;           // where verlet_list was searched (empty: not yet)
+  detail::NeighbourTable pairs;       // those within the ranges at the current positions
+  bool pairs_current = false;         // `pairs` are those at the current positions
   std::vector<double> fluid_density;
   detail::AdhesionLinks links;
   detail::InteractionParticles known;  // volumes, radii and moduli of the interactions between spheroids
@@ -186,22 +189,41 @@ struct Simulation::State {
   void implicit_velocities(double dt, const Vectors& explicit_forces);
 
   // The step's pairs at the current positions (neighbours_internal.h), found once: the
-  // diagnostics of a frame and the next step share them. The fluid's terms act within and
-  // between spheroids, its pairs within one ending where its kernels do; the interactions
-  // act between spheroids only.
+  // diagnostics of a frame and the next step share them. They are taken from a list
+  // searched with a skin, which lasts until a particle has moved half the skin since. The
+  // fluid's terms act within and between spheroids, its pairs within one ending where its
+  // kernels do; the interactions act between spheroids only.
   const detail::NeighbourTable& current_pairs() {
     if (pairs_current) return pairs;
     if (pair_radius > 0.0) {
       fabcore::StageTimer timer(stage(Neighbours));
-      const double same_radius = fluid() ? largest_support : 0.0;
-      pairs = detail::find_pairs(particles.positions, particles.spheroid, particles.num_spheroids(), same_radius,
-                                 pair_radius, threads, fluid() ? &solid.support_radii() : nullptr,
-                                 detail::SameRule::MeanSupport);
+      if (!within_skin()) search_pairs(particles.positions);
+      pairs = detail::within_ranges(verlet_list, particles.positions, particles.spheroid, same_radius(), pair_radius,
+                                    threads, supports(), detail::SameRule::MeanSupport);
     } else {
       pairs = detail::NeighbourTable{std::vector<Index>(particles.size() + 1, 0), {}};
     }
     pairs_current = true;
     return pairs;
+  }
+
+  double same_radius() const { return fluid() ? largest_support : 0.0; }
+  const std::vector<double>* supports() const { return fluid() ? &solid.support_radii() : nullptr; }
+  void search_pairs(const Vectors& at) {
+    verlet_list = detail::find_pairs(at, particles.spheroid, particles.num_spheroids(), same_radius(), pair_radius,
+                                     threads, supports(), detail::SameRule::MeanSupport, pair_skin);
+    search_positions = at;
+  }
+
+  // No particle has moved more than half the skin since the search (false for non-finite
+  // positions, which a search leaves out).
+  bool within_skin() const {
+    if (search_positions.size() != particles.size()) return false;
+    const double limit = 0.25 * pair_skin * pair_skin;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (!((particles.positions[i] - search_positions[i]).squaredNorm() <= limit)) return false;
+    }
+    return true;
   }
 
   std::vector<double> current_fluid_density() {
@@ -340,6 +362,15 @@ Simulation::Simulation(ParticleSystem particles, EngineSettings settings) : stat
   if (s.fluid()) s.pair_radius = std::max(s.pair_radius, s.largest_support);
   if (terms.adhesion) s.pair_radius = std::max(s.pair_radius, 2.0 * largest_radius);
   if (terms.elastic_collisions) s.pair_radius = std::max(s.pair_radius, largest_radius);
+  {
+    // The shortest search range: the smallest support within a fluid spheroid, else the
+    // range between spheroids.
+    double shortest = s.pair_radius;
+    if (s.fluid()) {
+      for (double h : s.solid.support_radii()) shortest = std::min(shortest, h);
+    }
+    s.pair_skin = detail::pair_skin_fraction * shortest;
+  }
   s.forces.assign(s.particles.size(), Eigen::Vector3d::Zero());
 }
 
@@ -540,6 +571,9 @@ std::string Simulation::save_state() const {
     out.put(link.rest_length);
     out.put(link.stiffness);
   }
+  // Where the pairs were searched: the resumed run rebuilds the same list and reuses it
+  // exactly as long as the uninterrupted one does.
+  out.put(st.search_positions);
   return out.bytes();
 }
 
@@ -572,6 +606,9 @@ void Simulation::restore_state(const std::string& bytes, const std::string& sour
     link.stiffness = in.get<double>();
     if (link.first >= n || link.second >= n) in.fail("an adhesion link to a particle the scene does not have");
   }
+  Vectors search_positions;
+  in.get(search_positions);
+  if (search_positions.size() != n && !search_positions.empty()) in.fail("pair search positions of another size");
   if (!in.at_end()) in.fail("bytes after the engine's state");
   st.time = time;
   st.steps = static_cast<std::size_t>(steps);
@@ -583,6 +620,11 @@ void Simulation::restore_state(const std::string& bytes, const std::string& sour
   st.fluid_density = std::move(fluid_density);
   st.solid.restore_plastic(std::move(plastic), std::move(inverse));
   st.links.restore(std::move(links), n);
+  st.search_positions.clear();
+  if (!search_positions.empty() && st.pair_radius > 0.0) {
+    fabcore::StageTimer timer(st.stage(Neighbours));
+    st.search_pairs(search_positions);
+  }
 }
 
 void Simulation::set_positions(const std::vector<Eigen::Vector3d>& positions) {

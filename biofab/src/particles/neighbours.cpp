@@ -119,7 +119,7 @@ private:
 
 NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
                           std::size_t spheroids, double same_radius, double cross_radius, int threads,
-                          const std::vector<double>* supports, SameRule rule) {
+                          const std::vector<double>* supports, SameRule rule, double skin) {
   const std::size_t n = positions.size();
   NeighbourTable table;
   table.offsets.assign(n + 1, 0);
@@ -137,7 +137,8 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
     }
   }
   const double same_cell = supports != nullptr && rule != SameRule::Radius ? mean_support : same_radius;
-  const double cell = cell_fraction * std::max(same_cell, cross_radius);
+  skin = std::max(skin, 0.0);
+  const double cell = cell_fraction * (std::max(same_cell, cross_radius) + skin);
   std::vector<CellGrid> grids;
   grids.reserve(spheroids);
   for (std::size_t s = 0; s < spheroids; ++s) grids.emplace_back(positions, members[s], cell);
@@ -159,21 +160,23 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
         if (supports != nullptr && rule == SameRule::MeanSupport) {
           const std::vector<double>& h = *supports;
           const auto within_support = [&](Index j, double d2) {
-            const double mean = 0.5 * (h[i] + h[j]);
+            const double mean = 0.5 * (h[i] + h[j]) + skin;
             return d2 < mean * mean;
           };
-          const double reach = std::min(same_radius, 0.5 * (h[i] + largest_support));
+          const double reach = std::min(same_radius, 0.5 * (h[i] + largest_support)) + skin;
           grids[own].gather(positions, positions[i], reach, self, within_support, out);
         } else if (supports != nullptr && rule == SameRule::OwnSupport) {
-          const double h = std::min(same_radius, (*supports)[i]), h2 = h * h;
+          const double h = std::min(same_radius, (*supports)[i]) + skin, h2 = h * h;
           grids[own].gather(positions, positions[i], h, self, [h2](Index, double d2) { return d2 < h2; }, out);
         } else {
-          grids[own].gather(positions, positions[i], same_radius, self, [](Index, double) { return true; }, out);
+          grids[own].gather(positions, positions[i], same_radius + skin, self, [](Index, double) { return true; }, out);
         }
       }
       if (cross_radius > 0.0) {
         for (std::size_t s = 0; s < spheroids; ++s) {
-          if (s != own) grids[s].gather(positions, positions[i], cross_radius, self, [](Index, double) { return true; }, out);
+          if (s != own) {
+            grids[s].gather(positions, positions[i], cross_radius + skin, self, [](Index, double) { return true; }, out);
+          }
         }
       }
       table.offsets[i + 1] = static_cast<Index>(out.size() - before);
@@ -185,6 +188,68 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
     const std::size_t begin = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
     const std::vector<Index>& out = found[static_cast<std::size_t>(b)];
     std::copy(out.begin(), out.end(), table.indices.begin() + table.offsets[begin]);
+  }
+  return table;
+}
+
+NeighbourTable within_ranges(const NeighbourTable& list, const Vectors& positions,
+                             const std::vector<std::uint32_t>& spheroid, double same_radius, double cross_radius,
+                             int threads, const std::vector<double>* supports, SameRule rule) {
+  const std::size_t n = positions.size();
+  NeighbourTable table;
+  table.offsets.assign(n + 1, 0);
+  if (n == 0 || list.offsets.size() != n + 1) return table;
+  double largest_support = 0.0;
+  if (supports != nullptr && rule != SameRule::Radius) {
+    for (std::size_t i = 0; i < n; ++i) largest_support = std::max(largest_support, (*supports)[i]);
+  }
+  // Each particle's kept pairs compacted at the front of its own segment, without a branch,
+  // then the segments joined.
+  std::vector<Index> kept(list.indices.size());
+  const auto count = static_cast<std::int64_t>(n);
+  const double cross2 = cross_radius * cross_radius;
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads))
+  for (std::int64_t p = 0; p < count; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    const std::uint32_t own = spheroid[i];
+    const Eigen::Vector3d& x = positions[i];
+    // The same tests as find_pairs' gathers.
+    double reach2 = same_radius > 0.0 ? same_radius * same_radius : -1.0;
+    double own2 = reach2;
+    if (same_radius > 0.0 && supports != nullptr && rule == SameRule::MeanSupport) {
+      const double reach = std::min(same_radius, 0.5 * ((*supports)[i] + largest_support));
+      reach2 = reach * reach;
+    } else if (same_radius > 0.0 && supports != nullptr && rule == SameRule::OwnSupport) {
+      const double h = std::min(same_radius, (*supports)[i]);
+      reach2 = own2 = h * h;
+    }
+    Index size = list.offsets[i];
+    for (Index slot = list.offsets[i]; slot < list.offsets[i + 1]; ++slot) {
+      const Index j = list.indices[slot];
+      const double d2 = (positions[j] - x).squaredNorm();
+      bool keep;
+      if (spheroid[j] != own) {
+        keep = cross_radius > 0.0 && d2 <= cross2;
+      } else if (supports != nullptr && rule == SameRule::MeanSupport) {
+        const double mean = 0.5 * ((*supports)[i] + (*supports)[j]);
+        keep = (d2 <= reach2) & (d2 < mean * mean);
+      } else if (supports != nullptr && rule == SameRule::OwnSupport) {
+        keep = d2 < own2;
+      } else {
+        keep = d2 <= reach2;
+      }
+      kept[size] = j;
+      size += static_cast<Index>(keep);
+    }
+    table.offsets[i + 1] = size - list.offsets[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) table.offsets[i + 1] += table.offsets[i];
+  table.indices.resize(table.offsets[n]);
+#pragma omp parallel for schedule(static) num_threads(std::max(1, threads))
+  for (std::int64_t p = 0; p < count; ++p) {
+    const auto i = static_cast<std::size_t>(p);
+    std::copy(kept.begin() + list.offsets[i], kept.begin() + list.offsets[i] + table.count(i),
+              table.indices.begin() + table.offsets[i]);
   }
   return table;
 }

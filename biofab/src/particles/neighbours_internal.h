@@ -30,9 +30,26 @@ struct NeighbourTable {
 // radius h_i per particle) a pair i, j within a spheroid is kept only when closer than
 // (h_i + h_j) / 2 (SameRule::MeanSupport, where the fluid's kernels end) or than h_i
 // (SameRule::OwnSupport); same_radius must be at least the largest h_i.
+// A `skin` widens every one of these ranges by that length (a Verlet list: it holds every
+// pair within the ranges as long as no particle has moved more than skin / 2).
 enum class SameRule { Radius, MeanSupport, OwnSupport };
 NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
                           std::size_t spheroids, double same_radius, double cross_radius, int threads,
-                          const std::vector<double>* supports = nullptr, SameRule rule = SameRule::Radius);
+                          const std::vector<double>* supports = nullptr, SameRule rule = SameRule::Radius,
+                          double skin = 0.0);
+
+// The pairs of `list` (found by find_pairs with a skin) that lie within the ranges of the
+// same search without it at `positions`: while no particle has moved more than half the
+// skin since the list was searched, the very pairs that search would find now, in the
+// list's order. The table is the same for every thread count.
+NeighbourTable within_ranges(const NeighbourTable& list, const Vectors& positions,
+                             const std::vector<std::uint32_t>& spheroid, double same_radius, double cross_radius,
+                             int threads, const std::vector<double>* supports = nullptr,
+                             SameRule rule = SameRule::Radius);
+
+// The skin of the step's pairs as a fraction of their shortest search range: the list then
+// holds about (1 + 0.1)^3, a third, more pairs than the ranges need, and lasts while the
+// fastest particle moves 0.05 of the range.
+constexpr double pair_skin_fraction = 0.1;
 
 }  // namespace biofab::detail

@@ -96,7 +96,7 @@ TEST(ResourceLimits, PairEstimateBoundsThePairsOfTheRun) {
         all += 1.0;
         if (particles.spheroid[i] != particles.spheroid[j]) cross += 1.0;
       }
-  const double estimated = biofab::detail::expected_memory(scene).pairs / 9.0;
+  const double estimated = biofab::detail::expected_memory(scene).pair_count;
   EXPECT_GE(estimated, cross);
   EXPECT_LT(estimated, all);
 }

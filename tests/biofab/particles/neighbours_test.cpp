@@ -1,6 +1,7 @@
 // The per-step pair search (particles/neighbours_internal.h) against brute force: the same
 // pairs within and between spheroids, the fluid's kernel criterion, far-apart and
-// spread-out spheroids, and the same table for every thread count.
+// spread-out spheroids, the same table for every thread count, and the pairs taken from a
+// list searched with a skin after the particles have moved.
 #include "particles/neighbours_internal.h"
 
 #include <gtest/gtest.h>
@@ -128,6 +129,63 @@ TEST(PairSearch, NonFinitePositionsArePairedWithNothing) {
     EXPECT_TRUE(i != 7 && j != 7 && i != 250 && j != 250) << i << ", " << j;
   }
   EXPECT_FALSE(pairs.empty());
+}
+
+// A list searched with a skin, after every particle has moved up to half the skin in a
+// random direction: the pairs within the ranges taken from it are those of brute force at
+// the new positions, in the list's order, for every thread count; the skin widens each range
+// by its length.
+TEST(PairSearch, PairsWithinTheRangesOfAListWithASkin) {
+  const Cloud start = random_cloud({{-0.9, 0, 0}, {0.9, 0.1, 0}, {0, 1.5, 0.2}}, 400, 8);
+  const double skin = 0.05;
+  std::mt19937 random(9);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  Cloud moved = start;
+  for (Eigen::Vector3d& x : moved.positions) {
+    const Eigen::Vector3d direction = Eigen::Vector3d(normal(random), normal(random), normal(random)).normalized();
+    // Up to half the skin, some exactly that far (less a rounding margin).
+    const double length = 0.5 * skin * (fraction(random) < 0.2 ? 1.0 - 1e-12 : fraction(random));
+    x += length * direction;
+  }
+  struct Case {
+    double same, cross;
+    SameRule rule;
+  };
+  for (const Case& c : {Case{0.3, 0.3, SameRule::Radius}, Case{0.0, 0.5, SameRule::Radius},
+                        Case{0.3, 0.6, SameRule::MeanSupport}, Case{0.3, 0.2, SameRule::MeanSupport},
+                        Case{0.3, 0.0, SameRule::OwnSupport}}) {
+    SCOPED_TRACE("same " + std::to_string(c.same) + ", cross " + std::to_string(c.cross) + ", rule " +
+                 std::to_string(static_cast<int>(c.rule)));
+    const std::vector<double>* supports = c.rule == SameRule::Radius ? nullptr : &start.supports;
+    const NeighbourTable list =
+        find_pairs(start.positions, start.spheroid, 3, c.same, c.cross, 1, supports, c.rule, skin);
+    // The skin widens the ranges: the list is brute force with every range longer by it.
+    Cloud widened = start;
+    for (double& h : widened.supports) h += skin;  // so do the mean and own supports
+    const double same = c.same > 0.0 ? c.same + skin : 0.0, cross = c.cross > 0.0 ? c.cross + skin : 0.0;
+    const PairSet wide = brute_force(widened, same, cross, c.rule);
+    EXPECT_EQ(as_set(list), wide);
+    const NeighbourTable taken = within_ranges(list, moved.positions, moved.spheroid, c.same, c.cross, 1, supports, c.rule);
+    const PairSet expected = brute_force(moved, c.same, c.cross, c.rule);
+    EXPECT_FALSE(expected.empty());
+    EXPECT_EQ(as_set(taken), expected);
+    EXPECT_LT(expected.size(), wide.size());  // the list holds more, so the filter can fail
+    // In the list's order.
+    for (std::size_t i = 0; i < moved.positions.size(); ++i) {
+      std::size_t slot = list.offsets[i];
+      for (Index t = taken.offsets[i]; t < taken.offsets[i + 1]; ++t) {
+        while (slot < list.offsets[i + 1] && list.indices[slot] != taken.indices[t]) ++slot;
+        ASSERT_LT(slot, list.offsets[i + 1]) << "particle " << i << ": out of the list's order";
+      }
+    }
+    for (int threads : {2, 3}) {
+      const NeighbourTable many =
+          within_ranges(list, moved.positions, moved.spheroid, c.same, c.cross, threads, supports, c.rule);
+      EXPECT_EQ(many.offsets, taken.offsets) << threads << " threads";
+      EXPECT_EQ(many.indices, taken.indices) << threads << " threads";
+    }
+  }
 }
 
 }  // namespace
