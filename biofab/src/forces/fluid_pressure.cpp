@@ -23,6 +23,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace biofab::detail {
@@ -85,14 +86,18 @@ std::vector<Eigen::Matrix3d> gradient_corrections(const ParticleSystem& particle
 
 void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>& support_radii,
                       const NeighbourTable& pairs, const std::vector<double>& densities,
-                      bool gradient_correction, int threads, Vectors& forces) {
+                      bool gradient_correction, const Vectors* normals, int threads, Vectors& forces) {
   const std::size_t count = particles.size();
-  std::vector<double> pressure_over_density2(count);
+  // Per particle: p / rho^2, 1 / rho, the viscosity and the surface tension of its material.
+  std::vector<double> pressure_over_density2(count), inverse_density(count), viscosity(count), tension(count);
   for (std::size_t i = 0; i < count; ++i) {
     const Material& material = particles.materials[particles.spheroid[i]];
     const double excess = densities[i] - material.rest_density;
     const double pressure = material.stiffness * (material.surface_tension > 0.0 ? excess : std::max(excess, 0.0));
     pressure_over_density2[i] = pressure / (densities[i] * densities[i]);
+    inverse_density[i] = 1.0 / densities[i];
+    viscosity[i] = material.viscosity;
+    tension[i] = material.surface_tension;
   }
   std::vector<Eigen::Matrix3d> corrections;
   if (gradient_correction) corrections = gradient_corrections(particles, support_radii, pairs, densities, threads);
@@ -102,18 +107,24 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
     const auto i = static_cast<std::size_t>(p);
     const Eigen::Vector3d& xi = particles.positions[i];
     const double mi = particles.masses[i];
-    const double viscosity_i = particles.materials[particles.spheroid[i]].viscosity;
     Eigen::Vector3d pressure_force = Eigen::Vector3d::Zero();
     Eigen::Vector3d viscous_force = Eigen::Vector3d::Zero();
+    Eigen::Vector3d tension_force = Eigen::Vector3d::Zero();
     for (Index slot = pairs.offsets[i]; slot < pairs.offsets[i + 1]; ++slot) {
       const Index j = pairs.indices[slot];
       const double h = 0.5 * (support_radii[i] + support_radii[j]);
       const Eigen::Vector3d offset = xi - particles.positions[j];
-      const double r = offset.norm();
+      const double r2 = offset.squaredNorm();
+      if (r2 >= h * h) continue;
+      // Tested on r itself as well: at the rest positions a particle's k-th neighbour lies at
+      // exactly its support, and the curvature term of the surface tension does not vanish
+      // there.
+      const double r = std::sqrt(r2);
       if (r >= h) continue;
+      const PairKernels kernels(r, h, r > 0.0 ? 1.0 / r : 0.0);
       const double mj = particles.masses[j];
       // m_i * (-grad p / rho)_i, eq. 4.6.
-      const Eigen::Vector3d gradient = spiky_gradient(offset, h);
+      const Eigen::Vector3d gradient = kernels.spiky_factor() * offset;
       if (gradient_correction) {
         pressure_force -= (mi * mj) * (pressure_over_density2[i] * (corrections[i] * gradient) +
                                        pressure_over_density2[j] * (corrections[j] * gradient));
@@ -121,11 +132,22 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
         pressure_force -= (mi * mj * (pressure_over_density2[i] + pressure_over_density2[j])) * gradient;
       }
       // m_i * (mu / rho_i) laplacian v, eq. 4.8, with the pair viscosity (mu_i + mu_j) / 2.
-      const double viscosity = 0.5 * (viscosity_i + particles.materials[particles.spheroid[j]].viscosity);
-      viscous_force += (viscosity * mi * mj / (densities[i] * densities[j]) * viscosity_laplacian(r, h)) *
+      const double pair_viscosity = 0.5 * (viscosity[i] + viscosity[j]);
+      viscous_force += (pair_viscosity * mi * mj * inverse_density[i] * inverse_density[j] * kernels.viscosity_laplacian()) *
                        (particles.velocities[j] - particles.velocities[i]);
+      // Surface tension (surface_tension.cpp): gamma K_ij = sigma / (c rho0 h^2) 2 rho0 /
+      // (rho_i + rho_j), rho0 cancelling, times the curvature and cohesion terms.
+      if (normals != nullptr) {
+        const double sigma = 0.5 * (tension[i] + tension[j]);
+        if (sigma == 0.0) continue;
+        const double scale = 2.0 * sigma * kernels.inverse_h * kernels.inverse_h /
+                             (surface_tension_calibration * (densities[i] + densities[j]));
+        Eigen::Vector3d term = (-2.0 * mi * mj / (mi + mj)) * ((*normals)[i] - (*normals)[j]);
+        term -= (mi * mj * kernels.cohesion_over_r()) * offset;
+        tension_force += scale * term;
+      }
     }
-    forces[i] += pressure_force + viscous_force;
+    forces[i] += pressure_force + viscous_force + tension_force;
   }
 }
 

@@ -417,11 +417,10 @@ void Simulation::State::compute_forces() {
       const double pressure = material.stiffness * (density - material.rest_density);
       if (!std::isfinite(pressure / (density * density))) fail("pressure", i, pressure, steps, time, lower_the_step);
     }
-    detail::add_fluid_forces(p, solid.support_radii(), pairs, fluid_density, settings.gradient_correction, threads,
-                             forces);
-    if (detail::has_surface_tension(p)) {
-      detail::add_surface_tension(p, solid.support_radii(), pairs, fluid_density, threads, forces);
-    }
+    Vectors normals;
+    if (detail::has_surface_tension(p)) normals = detail::surface_normals(p, solid.support_radii(), pairs, fluid_density, threads);
+    detail::add_fluid_forces(p, solid.support_radii(), pairs, fluid_density, settings.gradient_correction,
+                             normals.empty() ? nullptr : &normals, threads, forces);
   }
   fabcore::StageTimer timer(stage(InteractionStage));
   const Interactions& terms = settings.interactions;
