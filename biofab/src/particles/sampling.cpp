@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
 #include <string>
 
 namespace biofab {
@@ -17,6 +19,25 @@ struct LatticeNode {
   Eigen::Vector3i cube;
   Eigen::Vector3d point;
 };
+
+// The bits of v (below 2^21) spread to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffffULL;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// The position of a lattice cube (coordinates in [-extent, extent]) along the Morton
+// (Z-order) curve.
+std::uint64_t morton_code(const Eigen::Vector3i& cube, int extent) {
+  const auto x = static_cast<std::uint64_t>(cube.x() + extent), y = static_cast<std::uint64_t>(cube.y() + extent),
+             z = static_cast<std::uint64_t>(cube.z() + extent);
+  return spread_bits(x) | spread_bits(y) << 1 | spread_bits(z) << 2;
+}
 
 }  // namespace
 
@@ -103,7 +124,18 @@ std::vector<Eigen::Vector3d> sample_sphere(const Eigen::Vector3d& centre, double
     }
     points.push_back(centre + moved);
   }
-  return points;
+  // The points in the Morton order of their lattice nodes: neighbours in space are near in
+  // memory, so the per-particle gathers of every step stay in cache (in the order of
+  // distance from the centre they spread over whole shells; at a million particles a step
+  // took a quarter longer per particle than at ten thousand).
+  std::vector<std::size_t> order(count);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<std::uint64_t> codes(count);
+  for (std::size_t a = 0; a < count; ++a) codes[a] = morton_code(nodes[a].cube, extent);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return codes[a] < codes[b]; });
+  std::vector<Eigen::Vector3d> sorted(count);
+  for (std::size_t a = 0; a < count; ++a) sorted[a] = points[order[a]];
+  return sorted;
 }
 
 }  // namespace biofab

@@ -103,8 +103,15 @@ TEST(AppMorphology, OneSphereOfTwiceTheVolumeIsCompleteFusion) {
   const Spheroid all = sampled(Eigen::Vector3d(0.3, 0.1, -0.2), big, 2 * resolution, 7);
   for (bool halves : {false, true}) {
     Spheroid first, second;
+    // Intermixed: alternate sites of the sampling lattice (a checkerboard; the sampling's
+    // order is spatial, so alternate indices would be alternate layers).
+    const double spacing = biofab::particle_spacing(big, 2 * resolution);
+    const auto site_parity = [&](const Eigen::Vector3d& x) {
+      const Eigen::Vector3d site = (x - Eigen::Vector3d(0.3, 0.1, -0.2)) / spacing;
+      return (std::lround(site.x()) + std::lround(site.y()) + std::lround(site.z())) % 2 == 0;
+    };
     for (std::size_t i = 0; i < all.positions.size(); ++i) {
-      Spheroid& to = (halves ? all.positions[i].x() < 0.3 : i % 2 == 0) ? first : second;
+      Spheroid& to = (halves ? all.positions[i].x() < 0.3 : site_parity(all.positions[i])) ? first : second;
       to.positions.push_back(all.positions[i]);
       to.volumes.push_back(all.volumes[i]);
     }
