@@ -176,8 +176,9 @@ struct SphereSampling {
 
 // `count` points inside the sphere (centre, radius): the count nearest nodes of a cubic
 // lattice with spacing (volume / count)^(1/3) centred on the sphere (so the points fill the
-// sphere at the density count / volume), then jittered. Every point satisfies
-// |p - centre| <= radius. InputError for radius <= 0, count < 1 or a jitter
+// sphere at the density count / volume), then jittered, in the Morton (Z-order) order of
+// their lattice nodes, so that points near in space are near in the list. Every point
+// satisfies |p - centre| <= radius. InputError for radius <= 0, count < 1 or a jitter
 // outside [0, 0.5].
 std::vector<Eigen::Vector3d> sample_sphere(const Eigen::Vector3d& centre, double radius,
                                            std::size_t count, std::uint64_t seed,
