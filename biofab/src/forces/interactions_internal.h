@@ -36,6 +36,9 @@ double add_contact(const Contact& parameters, const ParticleSystem& particles, c
 // squared (shifted, flat inside the minimum, cut off) and its derivative.
 double lennard_jones_potential(const LennardJones& parameters, double r);
 double lennard_jones_derivative(const LennardJones& parameters, double r);  // dpsi/dr
+// (dpsi/dr) / r from the squared distance, without a square root (0 at r = 0, inside the
+// flat core).
+double lennard_jones_derivative_over_r(const LennardJones& parameters, double squared_distance);
 // Adds forces (when not null); returns the energy (each pair once) with Energy::Sum, else 0.
 double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& particles,
                          const InteractionParticles& known, const Vectors& positions, const NeighbourTable& pairs,

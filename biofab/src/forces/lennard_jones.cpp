@@ -43,6 +43,18 @@ double lennard_jones_derivative(const LennardJones& parameters, double r) {
   return raw_derivative(parameters, r);
 }
 
+double lennard_jones_derivative_over_r(const LennardJones& parameters, double squared_distance) {
+  const double minimum_distance = minimum(parameters);
+  if (squared_distance >= parameters.cutoff * parameters.cutoff ||
+      squared_distance <= minimum_distance * minimum_distance)
+    return 0.0;
+  // From r^2 alone: (sigma^2 / r^2)^3 and 24 eps / r^2 (ratio6 - 2 ratio6^2), one division.
+  const double inverse = 1.0 / squared_distance;
+  const double ratio2 = parameters.sigma * parameters.sigma * inverse;
+  const double ratio6 = ratio2 * ratio2 * ratio2;
+  return 24.0 * parameters.epsilon * inverse * (ratio6 - 2.0 * ratio6 * ratio6);
+}
+
 double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& particles,
                          const InteractionParticles& known, const Vectors& positions, const NeighbourTable& pairs,
                          int threads, Vectors* forces, Energy want) {
@@ -59,11 +71,11 @@ double add_lennard_jones(const LennardJones& parameters, const ParticleSystem& p
       const Index j = pairs.indices[slot];
       if (particles.spheroid[j] == particles.spheroid[i]) continue;
       const Eigen::Vector3d offset = positions[i] - positions[j];
-      const double r = offset.norm();
-      if (r >= parameters.cutoff) continue;
+      const double r2 = offset.squaredNorm();
+      if (r2 >= parameters.cutoff * parameters.cutoff) continue;
       const double volumes = known.volumes[i] * known.volumes[j];
-      if (want_energy) energy += 0.5 * volumes * lennard_jones_potential(parameters, r);
-      if (r > 0.0) force -= (volumes * lennard_jones_derivative(parameters, r) / r) * offset;
+      if (want_energy) energy += 0.5 * volumes * lennard_jones_potential(parameters, std::sqrt(r2));
+      force -= (volumes * lennard_jones_derivative_over_r(parameters, r2)) * offset;
     }
     if (forces != nullptr) (*forces)[i] += force;
     if (want_energy) energies[i] = energy;

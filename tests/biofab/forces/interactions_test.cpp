@@ -100,6 +100,12 @@ TEST(EngineInteractions, LennardJonesIsFlatInsideItsMinimumAndCutOff) {
   EXPECT_GT(detail::lennard_jones_derivative(lj, 1.5), 0.0);  // attractive in the well
   EXPECT_EQ(detail::lennard_jones_potential(lj, 2.5), 0.0);
   EXPECT_EQ(detail::lennard_jones_derivative(lj, 3.0), 0.0);
+  // The step's form from r^2: the derivative over r, the same function.
+  for (double r : {0.5, 0.99 * minimum, 1.01 * minimum, 1.3, 1.5, 2.0, 2.49, 2.5, 3.0}) {
+    EXPECT_NEAR(detail::lennard_jones_derivative_over_r(lj, r * r), detail::lennard_jones_derivative(lj, r) / r, 1e-14)
+        << "r " << r;
+  }
+  EXPECT_EQ(detail::lennard_jones_derivative_over_r(lj, 0.0), 0.0);
   // Two far-apart spheroids do not interact at all.
   ParticleSystem far = two_spheroids(2.0, 3.0, Material{});
   EngineSettings only_lj;
