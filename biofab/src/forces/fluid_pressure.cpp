@@ -90,7 +90,10 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
   const std::size_t count = particles.size();
   // Per particle: p / rho^2, 1 / rho, the viscosity and the surface tension of its material.
   std::vector<double> pressure_over_density2(count), inverse_density(count), viscosity(count), tension(count);
-  for (std::size_t i = 0; i < count; ++i) {
+  const auto n = static_cast<std::int64_t>(count);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    const auto i = static_cast<std::size_t>(p);
     const Material& material = particles.materials[particles.spheroid[i]];
     const double excess = densities[i] - material.rest_density;
     const double pressure = material.stiffness * (material.surface_tension > 0.0 ? excess : std::max(excess, 0.0));
@@ -101,7 +104,6 @@ void add_fluid_forces(const ParticleSystem& particles, const std::vector<double>
   }
   std::vector<Eigen::Matrix3d> corrections;
   if (gradient_correction) corrections = gradient_corrections(particles, support_radii, pairs, densities, threads);
-  const auto n = static_cast<std::int64_t>(count);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < n; ++p) {
     const auto i = static_cast<std::size_t>(p);

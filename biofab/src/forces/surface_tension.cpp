@@ -28,6 +28,11 @@ Vectors surface_normals(const ParticleSystem& particles, const std::vector<doubl
                         const NeighbourTable& pairs, const std::vector<double>& densities, int threads) {
   const auto n = static_cast<std::int64_t>(particles.size());
   Vectors normals(particles.size(), Eigen::Vector3d::Zero());
+  std::vector<double> volumes(particles.size());  // V_j = m_j / rho_j, a division per particle, not per pair
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t p = 0; p < n; ++p) {
+    volumes[static_cast<std::size_t>(p)] = particles.masses[static_cast<std::size_t>(p)] / densities[static_cast<std::size_t>(p)];
+  }
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < n; ++p) {
     const auto i = static_cast<std::size_t>(p);
@@ -41,7 +46,7 @@ Vectors surface_normals(const ParticleSystem& particles, const std::vector<doubl
       if (r2 >= h * h || r2 == 0.0) continue;
       const double r = std::sqrt(r2);
       const PairKernels kernels(r, h, 1.0 / r);
-      normal += (particles.masses[j] / densities[j] * kernels.spiky_factor()) * offset;
+      normal += (volumes[j] * kernels.spiky_factor()) * offset;
     }
     normals[i] = support_radii[i] * normal;
   }

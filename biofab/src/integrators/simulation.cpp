@@ -220,10 +220,14 @@ struct Simulation::State {
   bool within_skin() const {
     if (search_positions.size() != particles.size()) return false;
     const double limit = 0.25 * pair_skin * pair_skin;
-    for (std::size_t i = 0; i < particles.size(); ++i) {
-      if (!((particles.positions[i] - search_positions[i]).squaredNorm() <= limit)) return false;
+    const auto n = static_cast<std::int64_t>(particles.size());
+    bool within = true;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(&& : within)
+    for (std::int64_t q = 0; q < n; ++q) {
+      const auto i = static_cast<std::size_t>(q);
+      within = within && (particles.positions[i] - search_positions[i]).squaredNorm() <= limit;
     }
-    return true;
+    return within;
   }
 
   std::vector<double> current_fluid_density() {

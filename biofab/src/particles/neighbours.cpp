@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace biofab::detail {
 
@@ -205,7 +206,8 @@ NeighbourTable within_ranges(const NeighbourTable& list, const Vectors& position
   }
   // Each particle's kept pairs compacted at the front of its own segment, without a branch,
   // then the segments joined.
-  std::vector<Index> kept(list.indices.size());
+  // Not zeroed: every slot read is written first.
+  const std::unique_ptr<Index[]> kept(new Index[std::max<std::size_t>(1, list.indices.size())]);
   const auto count = static_cast<std::int64_t>(n);
   const double cross2 = cross_radius * cross_radius;
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads))
@@ -248,7 +250,7 @@ NeighbourTable within_ranges(const NeighbourTable& list, const Vectors& position
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads))
   for (std::int64_t p = 0; p < count; ++p) {
     const auto i = static_cast<std::size_t>(p);
-    std::copy(kept.begin() + list.offsets[i], kept.begin() + list.offsets[i] + table.count(i),
+    std::copy(kept.get() + list.offsets[i], kept.get() + list.offsets[i] + table.count(i),
               table.indices.begin() + table.offsets[i]);
   }
   return table;
