@@ -116,6 +116,68 @@ private:
   std::vector<Index> sorted_;
 };
 
+// The ranges of a search (find_pairs' arguments), each widened by the skin: the radius
+// within which particle i pairs with its own spheroid and the rule each such j must pass,
+// and the radius between spheroids. find_pairs gathers by them, within_ranges filters by them.
+class SearchRanges {
+public:
+  SearchRanges(double same_radius, double cross_radius, const std::vector<double>* supports, SameRule rule,
+               double skin)
+      : same_(same_radius),
+        cross_(cross_radius),
+        skin_(std::max(skin, 0.0)),
+        supports_(rule == SameRule::Radius ? nullptr : supports),
+        rule_(supports_ != nullptr ? rule : SameRule::Radius) {
+    if (supports_ != nullptr) {
+      for (double h : *supports_) largest_support_ = std::max(largest_support_, h);
+    }
+  }
+  bool same() const { return same_ > 0.0; }
+  bool cross() const { return cross_ > 0.0; }
+  double cross_reach() const { return cross_ + skin_; }
+  // The radius particle i searches its own spheroid within.
+  double same_reach(std::size_t i) const {
+    switch (rule_) {
+      case SameRule::MeanSupport: return std::min(same_, 0.5 * ((*supports_)[i] + largest_support_)) + skin_;
+      case SameRule::OwnSupport: return std::min(same_, (*supports_)[i]) + skin_;
+      case SameRule::Radius: break;
+    }
+    return same_ + skin_;
+  }
+  // Calls body(keep) with keep(i, j, d2), whether j of i's own spheroid at squared distance
+  // d2 within same_reach(i) pairs with it, specialised to the rule, so that the loops over
+  // candidates carry no branch on it.
+  template <class Body>
+  void with_same_rule(const Body& body) const {
+    switch (rule_) {
+      case SameRule::MeanSupport:
+        body([this](std::size_t i, Index j, double d2) {
+          const double mean = 0.5 * ((*supports_)[i] + (*supports_)[j]) + skin_;
+          return d2 < mean * mean;
+        });
+        return;
+      case SameRule::OwnSupport:
+        body([this](std::size_t i, Index, double d2) {
+          const double h = same_reach(i);
+          return d2 < h * h;
+        });
+        return;
+      case SameRule::Radius: break;
+    }
+    body([](std::size_t, Index, double) { return true; });
+  }
+  bool per_particle() const { return supports_ != nullptr; }
+  // The supports where the rule is MeanSupport (else null); whether it is OwnSupport.
+  const double* mean_supports() const { return rule_ == SameRule::MeanSupport ? supports_->data() : nullptr; }
+  bool own_support() const { return rule_ == SameRule::OwnSupport; }
+
+private:
+  double same_, cross_, skin_;
+  const std::vector<double>* supports_;
+  SameRule rule_;
+  double largest_support_ = 0.0;
+};
+
 }  // namespace
 
 NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint32_t>& spheroid,
@@ -127,19 +189,16 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
   if (n == 0 || (same_radius <= 0.0 && cross_radius <= 0.0)) return table;
   std::vector<std::vector<Index>> members(spheroids);
   for (std::size_t i = 0; i < n; ++i) members[spheroid[i]].push_back(static_cast<Index>(i));
+  const SearchRanges ranges(same_radius, cross_radius, supports, rule, skin);
   // Cells as wide as the searches: the cross radius, or the mean support where each particle
   // searches its own spheroid within its own (a few particles of a larger support visit
   // more cells).
-  double largest_support = 0.0, mean_support = 0.0;
-  if (supports != nullptr && rule != SameRule::Radius) {
-    for (std::size_t i = 0; i < n; ++i) {
-      largest_support = std::max(largest_support, (*supports)[i]);
-      mean_support += (*supports)[i] / static_cast<double>(n);
-    }
+  double same_cell = same_radius;
+  if (ranges.per_particle()) {
+    same_cell = 0.0;
+    for (std::size_t i = 0; i < n; ++i) same_cell += (*supports)[i] / static_cast<double>(n);
   }
-  const double same_cell = supports != nullptr && rule != SameRule::Radius ? mean_support : same_radius;
-  skin = std::max(skin, 0.0);
-  const double cell = cell_fraction * (std::max(same_cell, cross_radius) + skin);
+  const double cell = cell_fraction * (std::max(same_cell, cross_radius) + std::max(skin, 0.0));
   std::vector<CellGrid> grids;
   grids.reserve(spheroids);
   for (std::size_t s = 0; s < spheroids; ++s) grids.emplace_back(positions, members[s], cell);
@@ -148,41 +207,32 @@ NeighbourTable find_pairs(const Vectors& positions, const std::vector<std::uint3
   // block order, so the table does not depend on the thread count.
   const int blocks = std::max(1, threads);
   std::vector<std::vector<Index>> found(static_cast<std::size_t>(blocks));
+  ranges.with_same_rule([&](const auto& keep_same) {
 #pragma omp parallel for schedule(static, 1) num_threads(blocks)
-  for (int b = 0; b < blocks; ++b) {
-    const std::size_t begin = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
-    const std::size_t end = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(blocks);
-    std::vector<Index>& out = found[static_cast<std::size_t>(b)];
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t before = out.size();
-      const std::uint32_t own = spheroid[i];
-      const auto self = static_cast<Index>(i);
-      if (same_radius > 0.0) {
-        if (supports != nullptr && rule == SameRule::MeanSupport) {
-          const std::vector<double>& h = *supports;
-          const auto within_support = [&](Index j, double d2) {
-            const double mean = 0.5 * (h[i] + h[j]) + skin;
-            return d2 < mean * mean;
-          };
-          const double reach = std::min(same_radius, 0.5 * (h[i] + largest_support)) + skin;
-          grids[own].gather(positions, positions[i], reach, self, within_support, out);
-        } else if (supports != nullptr && rule == SameRule::OwnSupport) {
-          const double h = std::min(same_radius, (*supports)[i]) + skin, h2 = h * h;
-          grids[own].gather(positions, positions[i], h, self, [h2](Index, double d2) { return d2 < h2; }, out);
-        } else {
-          grids[own].gather(positions, positions[i], same_radius + skin, self, [](Index, double) { return true; }, out);
+    for (int b = 0; b < blocks; ++b) {
+      const std::size_t begin = n * static_cast<std::size_t>(b) / static_cast<std::size_t>(blocks);
+      const std::size_t end = n * static_cast<std::size_t>(b + 1) / static_cast<std::size_t>(blocks);
+      std::vector<Index>& out = found[static_cast<std::size_t>(b)];
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::size_t before = out.size();
+        const std::uint32_t own = spheroid[i];
+        const auto self = static_cast<Index>(i);
+        if (ranges.same()) {
+          grids[own].gather(positions, positions[i], ranges.same_reach(i), self,
+                            [&](Index j, double d2) { return keep_same(i, j, d2); }, out);
         }
-      }
-      if (cross_radius > 0.0) {
-        for (std::size_t s = 0; s < spheroids; ++s) {
-          if (s != own) {
-            grids[s].gather(positions, positions[i], cross_radius + skin, self, [](Index, double) { return true; }, out);
+        if (ranges.cross()) {
+          for (std::size_t s = 0; s < spheroids; ++s) {
+            if (s != own) {
+              grids[s].gather(positions, positions[i], ranges.cross_reach(), self, [](Index, double) { return true; },
+                              out);
+            }
           }
         }
+        table.offsets[i + 1] = static_cast<Index>(out.size() - before);
       }
-      table.offsets[i + 1] = static_cast<Index>(out.size() - before);
     }
-  }
+  });
   for (std::size_t i = 0; i < n; ++i) table.offsets[i + 1] += table.offsets[i];
   table.indices.resize(table.offsets[n]);
   for (int b = 0; b < blocks; ++b) {
@@ -200,45 +250,36 @@ NeighbourTable within_ranges(const NeighbourTable& list, const Vectors& position
   NeighbourTable table;
   table.offsets.assign(n + 1, 0);
   if (n == 0 || list.offsets.size() != n + 1) return table;
-  double largest_support = 0.0;
-  if (supports != nullptr && rule != SameRule::Radius) {
-    for (std::size_t i = 0; i < n; ++i) largest_support = std::max(largest_support, (*supports)[i]);
-  }
+  const SearchRanges ranges(same_radius, cross_radius, supports, rule, 0.0);
   // Each particle's kept pairs compacted at the front of its own segment, without a branch,
-  // then the segments joined.
-  // Not zeroed: every slot read is written first.
+  // then the segments joined. Not zeroed: every slot read is written first.
   const std::unique_ptr<Index[]> kept(new Index[std::max<std::size_t>(1, list.indices.size())]);
   const auto count = static_cast<std::int64_t>(n);
-  const double cross2 = cross_radius * cross_radius;
+  const double cross2 = ranges.cross() ? ranges.cross_reach() * ranges.cross_reach() : -1.0;
+  // The rule's test inline (through SearchRanges' dispatch the loop ran a fifth slower).
+  const double* h = ranges.mean_supports();
 #pragma omp parallel for schedule(static) num_threads(std::max(1, threads))
   for (std::int64_t p = 0; p < count; ++p) {
     const auto i = static_cast<std::size_t>(p);
     const std::uint32_t own = spheroid[i];
     const Eigen::Vector3d& x = positions[i];
-    // The same tests as find_pairs' gathers.
-    double reach2 = same_radius > 0.0 ? same_radius * same_radius : -1.0;
-    double own2 = reach2;
-    if (same_radius > 0.0 && supports != nullptr && rule == SameRule::MeanSupport) {
-      const double reach = std::min(same_radius, 0.5 * ((*supports)[i] + largest_support));
-      reach2 = reach * reach;
-    } else if (same_radius > 0.0 && supports != nullptr && rule == SameRule::OwnSupport) {
-      const double h = std::min(same_radius, (*supports)[i]);
-      reach2 = own2 = h * h;
-    }
+    // The tests of find_pairs' gathers: within the reach, and (mean support) closer than
+    // (h_i + h_j) / 2, or (own support, whose reach is h_i) closer than the reach.
+    const double reach = ranges.same() ? ranges.same_reach(i) : 0.0;
+    const double reach2 = ranges.same() ? reach * reach : -1.0;
+    const bool strict = ranges.own_support();
     Index size = list.offsets[i];
     for (Index slot = list.offsets[i]; slot < list.offsets[i + 1]; ++slot) {
       const Index j = list.indices[slot];
       const double d2 = (positions[j] - x).squaredNorm();
       bool keep;
       if (spheroid[j] != own) {
-        keep = cross_radius > 0.0 && d2 <= cross2;
-      } else if (supports != nullptr && rule == SameRule::MeanSupport) {
-        const double mean = 0.5 * ((*supports)[i] + (*supports)[j]);
+        keep = d2 <= cross2;
+      } else if (h != nullptr) {
+        const double mean = 0.5 * (h[i] + h[j]);
         keep = (d2 <= reach2) & (d2 < mean * mean);
-      } else if (supports != nullptr && rule == SameRule::OwnSupport) {
-        keep = d2 < own2;
       } else {
-        keep = d2 <= reach2;
+        keep = strict ? d2 < reach2 : d2 <= reach2;
       }
       kept[size] = j;
       size += static_cast<Index>(keep);
