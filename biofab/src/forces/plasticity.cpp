@@ -19,17 +19,28 @@ namespace {
 // Relative margin below the yield within which the closed form defers to the eigensolver.
 constexpr double closed_form_margin = 1e-6;
 
-}  // namespace
+// C = q I + (C - q I) with q = tr C / 3 and p = |C - q I| / sqrt(6), which the bound and
+// the closed form both start from.
+struct Spread {
+  double q, p;
+  Eigen::Matrix3d shifted;
+};
 
-// The eigenvalues s_k of C lie within 2p of q = tr C / 3 (p as below), the log's differences
-// obey |log s_a - log s_b| <= |s_a - s_b| / min s, and sum_{a<b} (s_a - s_b)^2 = 18 p^2, so
-// the deviator's norm sqrt(sum_{a<b} (l_a - l_b)^2 / 3) is at most sqrt(3/2) p / (q - 2p):
+Spread spread_of(const Eigen::Matrix3d& c) {
+  Spread s;
+  s.q = c.trace() / 3.0;
+  s.shifted = c - s.q * Eigen::Matrix3d::Identity();
+  s.p = std::sqrt(s.shifted.squaredNorm() / 6.0);
+  return s;
+}
+
+// The eigenvalues s_k of C lie within 2p of q, the log's differences obey
+// |log s_a - log s_b| <= |s_a - s_b| / min s, and sum_{a<b} (s_a - s_b)^2 = 18 p^2, so the
+// deviator's norm sqrt(sum_{a<b} (l_a - l_b)^2 / 3) is at most sqrt(3/2) p / (q - 2p):
 // tight for small strains, and free of transcendental functions.
-double deviatoric_log_bound(const Eigen::Matrix3d& c) {
-  const double q = c.trace() / 3.0;
-  const double p = std::sqrt((c - q * Eigen::Matrix3d::Identity()).squaredNorm() / 6.0);
-  if (!(q > 2.0 * p)) return std::numeric_limits<double>::infinity();  // also NaN
-  return std::sqrt(1.5) * p / (q - 2.0 * p);
+double bound_of(const Spread& s) {
+  if (!(s.q > 2.0 * s.p)) return std::numeric_limits<double>::infinity();  // also NaN
+  return std::sqrt(1.5) * s.p / (s.q - 2.0 * s.p);
 }
 
 // Smith 1961: C = q I + p B with tr B = 0 and tr B^2 = 6 has the eigenvalues q + p beta,
@@ -37,23 +48,25 @@ double deviatoric_log_bound(const Eigen::Matrix3d& c) {
 // relative to q comes from log1p, so a metric near the identity keeps its small deviator to
 // full precision; where two eigenvalues nearly coincide the acos is flat and the norm is
 // good to about 1e-8 relative.
-double deviatoric_log_norm(const Eigen::Matrix3d& c) {
-  const double q = c.trace() / 3.0;
-  const Eigen::Matrix3d shifted = c - q * Eigen::Matrix3d::Identity();
-  const double p = std::sqrt(shifted.squaredNorm() / 6.0);
-  if (!(q > 0.0) || !std::isfinite(p)) return -1.0;
-  if (p == 0.0) return 0.0;
-  const double half_det = 0.5 * (shifted / p).determinant();
+double norm_of(const Spread& s) {
+  if (!(s.q > 0.0) || !std::isfinite(s.p)) return -1.0;
+  if (s.p == 0.0) return 0.0;
+  const double half_det = 0.5 * (s.shifted / s.p).determinant();
   const double angle = std::acos(std::clamp(half_det, -1.0, 1.0)) / 3.0;
   constexpr double third_turn = 2.0943951023931954923;  // 2 pi / 3
   const double largest = 2.0 * std::cos(angle), smallest = 2.0 * std::cos(angle + third_turn);
-  const double relative = p / q;
+  const double relative = s.p / s.q;
   if (!(1.0 + relative * smallest > 0.0)) return -1.0;
   const double l0 = 0.5 * std::log1p(relative * largest), l2 = 0.5 * std::log1p(relative * smallest);
   const double l1 = 0.5 * std::log1p(relative * (-largest - smallest));
   const double mean = (l0 + l1 + l2) / 3.0;
   return std::sqrt((l0 - mean) * (l0 - mean) + (l1 - mean) * (l1 - mean) + (l2 - mean) * (l2 - mean));
 }
+
+}  // namespace
+
+double deviatoric_log_bound(const Eigen::Matrix3d& c) { return bound_of(spread_of(c)); }
+double deviatoric_log_norm(const Eigen::Matrix3d& c) { return norm_of(spread_of(c)); }
 
 bool plastic_flow(const Eigen::Matrix3d& deformation, double yield, double maximum, double creep,
                   Eigen::Matrix3d& plastic_strain, Eigen::Matrix3d& inverse_stretch) {
@@ -62,8 +75,9 @@ bool plastic_flow(const Eigen::Matrix3d& deformation, double yield, double maxim
   // eigenvalues decide that without the iterative eigensolver (a fifth of a solid's step
   // before), which runs only where the strain may flow.
   const double below = yield * (1.0 - closed_form_margin);
-  if (deviatoric_log_bound(metric) < below) return true;
-  const double estimate = deviatoric_log_norm(metric);
+  const Spread spread = spread_of(metric);
+  if (bound_of(spread) < below) return true;
+  const double estimate = norm_of(spread);
   if (estimate >= 0.0 && estimate < below) return true;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> elastic(metric);
   const Eigen::Vector3d stretches = elastic.eigenvalues();

@@ -270,9 +270,8 @@ void SolidElasticity::build(const ParticleSystem& particles, int neighbours, Res
     }
   }
   slot_forces_.assign(neighbours_.indices.size(), Eigen::Vector3d::Zero());
-  has_hourglass_ = hourglass > 0.0;
   hourglass_frequency_ = 0.0;
-  if (has_hourglass_) {
+  if (hourglass > 0.0) {
     std::vector<double> bound(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       for (Index slot = neighbours_.offsets[i]; slot < neighbours_.offsets[i + 1]; ++slot) {
@@ -356,6 +355,11 @@ void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plas
         piola += volume_constant_[i] * excess * cofactor(f);
         energy += 0.5 * volume_constant_[i] * excess * excess;
       }
+      // The forces of this particle's energy, v_i P_i c_ij on each neighbour j (its slot) and
+      // -v_i P_i d_i on itself, with the hourglass misfits' k_i w_ij r_ij; add_forces gathers
+      // them per particle.
+      const Eigen::Matrix3d stress = rest_volumes_[i] * piola;
+      Eigen::Vector3d own = stress * weight_sums_[i];
       // Zero-energy (hourglass) modes of nodal integration: penalise the part of each
       // neighbour offset that no smooth field explains (after Ganzenmüller 2015, who fits a
       // linear field; fitting a quadratic one leaves bending, whose offsets a linear fit
@@ -364,11 +368,6 @@ void SolidElasticity::compute_stresses(const Vectors& positions, Plasticity plas
       // exact gradient needs only the misfits. The fit of the relative displacements
       // u_j - u_i has the same misfit as the offsets' (the fit reproduces the rest offsets, a
       // linear field), exactly zero at rest.
-      // The forces of this particle's energy, v_i P_i c_ij on each neighbour j (its slot) and
-      // -v_i P_i d_i on itself, with the hourglass misfits' k_i w_ij r_ij; add_forces gathers
-      // them per particle.
-      const Eigen::Matrix3d stress = rest_volumes_[i] * piola;
-      Eigen::Vector3d own = stress * weight_sums_[i];
       if (penalised) {
         const double stiffness = hourglass_stiffness_[i];
         const Eigen::Matrix<double, 9, 3> fit = quadratic_inverse_[i] * moments;

@@ -111,12 +111,17 @@ private:
   std::vector<Eigen::Matrix3d> plastic_strains_;   // eps_p, the plastic log strain (traceless)
   std::vector<Eigen::Matrix3d> inverse_stretches_;  // A = exp(-eps_p), identity without plastic flow
   std::size_t ill_conditioned_ = 0;
-  bool has_hourglass_ = false;
   double hourglass_frequency_ = 0.0;
 };
 
 // Cofactor matrix d det(F) / dF.
 Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f);
+
+// The norm of the deviator of 1/2 log(C) for a symmetric C from its eigenvalues in closed
+// form, without an eigensolver; negative when C is not positive definite or not finite.
+double deviatoric_log_norm(const Eigen::Matrix3d& metric);
+// An upper bound on it from tr C and |C - tr C / 3 I| alone (infinite where it has none).
+double deviatoric_log_bound(const Eigen::Matrix3d& metric);
 
 // One plastic flow update of thesis algorithm 2 (O'Brien et al. 2002) for a particle of
 // deformation gradient F, in logarithmic strain: the elastic log strain is
@@ -125,12 +130,6 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& f);
 // whose norm is then bounded by `maximum`. eps_p stays traceless, so the plastic stretch
 // exp(eps_p) has determinant 1: plastic flow changes the shape, never the volume. Returns
 // false (and changes nothing) for an inverted or degenerate F.
-// The norm of the deviator of 1/2 log(C) for a symmetric C from its eigenvalues in closed
-// form, without an eigensolver; negative when C is not positive definite or not finite.
-double deviatoric_log_norm(const Eigen::Matrix3d& metric);
-// An upper bound on it from tr C and |C - tr C / 3 I| alone (infinite where it has none).
-double deviatoric_log_bound(const Eigen::Matrix3d& metric);
-
 bool plastic_flow(const Eigen::Matrix3d& deformation, double yield, double maximum, double creep,
                   Eigen::Matrix3d& plastic_strain, Eigen::Matrix3d& inverse_stretch);
 
