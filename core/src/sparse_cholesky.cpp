@@ -8,6 +8,7 @@
 #include "fabcore/sparse_cholesky.h"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <cmath>
 #include <complex>
@@ -22,6 +23,24 @@
 namespace fabcore {
 
 namespace {
+
+// Debian's CHOLMOD runs the copy and zeroing loops of its supernodal factorisation with a
+// fixed 4 threads (CHOLMOD_OMP_NUM_THREADS at its build), whatever the caller's thread count:
+// on 2 cores, and beside the caller's own threads, the waking and waiting of those threads
+// cost more than the loops (devfab's morph of a 20 000-face torus, one thread: 5.95 s to
+// 4.20 s without them). Its arithmetic is in BLAS, so the factor is the same either way.
+// No parallel region can be active on the calling thread while this is alive (the ICV
+// is per thread: other threads keep theirs).
+class SerialOpenMP {
+public:
+  SerialOpenMP() : previous_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMP() { omp_set_max_active_levels(previous_); }
+  SerialOpenMP(const SerialOpenMP&) = delete;
+  SerialOpenMP& operator=(const SerialOpenMP&) = delete;
+
+private:
+  int previous_;
+};
 
 // The exception for a failed CHOLMOD call at `stage`, from common.status.
 [[noreturn]] void throw_cholmod_failure(const cholmod_common& common, const char* stage) {
@@ -312,6 +331,7 @@ void SparseCholesky::factorise_matrix(const Eigen::SparseMatrix<Scalar, Eigen::C
   if (impl.size > 0) {
     cholmod_sparse view = impl.lower_view(true);
     impl.common.status = CHOLMOD_OK;
+    const SerialOpenMP serial;
     const int ok = cholmod_factorize(&view, impl.factor, &impl.common);
     if (!ok || impl.common.status < CHOLMOD_OK) impl.throw_library_failure("factorisation");
     const size_t minor = impl.factor->minor;

@@ -6,6 +6,7 @@
 #include "fabcore/sparse_cholesky.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <cstdint>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -199,6 +202,39 @@ TEST(SparseCholeskyTest, SupernodalGridLaplacianResidualIsTiny) {
   std::printf("3D grid Laplacian, %ld unknowns: relative residual %.3e\n",
               static_cast<long>(matrix.rows()), residual);
   EXPECT_LT(residual, 1e-10);
+}
+
+// The threads of this process, from /proc (Linux).
+long process_threads() {
+  const std::filesystem::directory_iterator tasks("/proc/self/task");
+  return std::distance(std::filesystem::begin(tasks), std::filesystem::end(tasks));
+}
+
+// CHOLMOD's supernodal factorisation has OpenMP loops with a thread count fixed when it
+// was built (4 on Debian); the factorisation runs them on the calling thread alone, and
+// gives the caller its parallel regions back afterwards. ctest runs each test in a fresh
+// process, where no OpenMP thread exists before the factorisation.
+TEST(SparseCholeskyTest, FactorisationStartsNoThreadsAndLeavesTheCallersParallelism) {
+  const long before = process_threads();
+  if (before != 1) GTEST_SKIP() << "other threads exist already (" << before << "); run the test alone";
+  const int levels = omp_get_max_active_levels();
+  const SparseMatrix matrix = grid_laplacian_3d(18);  // supernodes of over 300 columns
+  fabcore::SparseCholesky solver(fabcore::CholeskyOptions{fabcore::CholeskyOrdering::automatic,
+                                                          fabcore::CholeskyMethod::supernodal});
+  solver.compute(matrix);
+  solver.factorise(matrix);
+  ASSERT_TRUE(solver.supernodal());
+  const Eigen::VectorXd rhs = random_matrix(matrix.rows(), 1, 5).col(0);
+  EXPECT_LT(relative_residual(matrix, solver.solve(rhs), rhs), 1e-10);
+  EXPECT_EQ(process_threads(), 1);
+  EXPECT_EQ(omp_get_max_active_levels(), levels);
+  int team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  EXPECT_EQ(team, 2);
 }
 
 TEST(SparseCholeskyTest, RefactorisationMatchesFreshFactorisation) {
