@@ -5,6 +5,8 @@
 // a symmetric positive semidefinite system that is definite exactly when the rows
 // determine every free unknown. Its pattern depends only on which unknowns each row
 // touches and which are fixed, so it is analysed once and refactorised when weights change.
+// The rows are kept in flat arrays (no allocation per row), and A^T W A is formed column
+// by column through the rows that touch each unknown, into a dense scratch column.
 #include "fabcore/least_squares.h"
 
 #include <algorithm>
@@ -18,22 +20,6 @@
 namespace fabcore {
 
 namespace {
-
-// Calls visit(p, q, a_i, a_j) for every pair of free unknowns (i, j) of one row with free
-// positions q <= p: the lower-triangle products the row adds to A^T W A. The pattern, the
-// slot table and the assembly all walk the pairs in this one order.
-template <typename Row, typename Visit>
-void for_each_lower_product(const Row& row, const std::vector<Eigen::Index>& free_position, Visit&& visit) {
-  for (const auto& [first, first_value] : row) {
-    const Eigen::Index p = free_position[static_cast<size_t>(first)];
-    if (p < 0) continue;
-    for (const auto& [second, second_value] : row) {
-      const Eigen::Index q = free_position[static_cast<size_t>(second)];
-      if (q < 0 || q > p) continue;
-      visit(p, q, first_value, second_value);
-    }
-  }
-}
 
 std::string scientific(double value) {
   char text[32];
@@ -111,20 +97,17 @@ Eigen::Index LeastSquares::add_row(const std::vector<std::pair<Eigen::Index, dou
   }
   require_rhs(rhs, "add_row");
   require_weight(weight, "add_row");
-  std::vector<std::pair<Eigen::Index, double>> merged = coefficients;
-  std::sort(merged.begin(), merged.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  size_t kept = 0;
-  for (size_t k = 0; k < merged.size(); ++k) {
-    if (kept > 0 && merged[kept - 1].first == merged[k].first) {
-      merged[kept - 1].second += merged[k].second;
+  scratch_.assign(coefficients.begin(), coefficients.end());
+  std::sort(scratch_.begin(), scratch_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t k = 0; k < scratch_.size(); ++k) {
+    if (k > 0 && scratch_[k - 1].first == scratch_[k].first) {
+      entries_.back().second += scratch_[k].second;
     } else {
-      merged[kept++] = merged[k];
+      entries_.push_back(scratch_[k]);
     }
   }
-  merged.resize(kept);
-  row_coefficients_.push_back(std::move(merged));
-  rhs_.push_back(rhs);
+  row_starts_.push_back(entries_.size());
+  rhs_.insert(rhs_.end(), rhs.data(), rhs.data() + columns_);
   weights_.push_back(weight);
   structure_changed_ = true;
   return rows() - 1;
@@ -150,7 +133,7 @@ void LeastSquares::set_weight(Eigen::Index row, double weight) {
 void LeastSquares::set_rhs(Eigen::Index row, const Eigen::RowVectorXd& rhs) {
   require_row(row, "set_rhs");
   require_rhs(rhs, "set_rhs");
-  rhs_[static_cast<size_t>(row)] = rhs;
+  std::copy(rhs.data(), rhs.data() + columns_, rhs_.begin() + row * columns_);
 }
 
 bool LeastSquares::is_fixed(Eigen::Index index) const {
@@ -166,60 +149,83 @@ void LeastSquares::build_structure() {
     free_position_[static_cast<size_t>(index)] = static_cast<Eigen::Index>(free_unknowns_.size());
     free_unknowns_.push_back(index);
   }
-  const Eigen::Index free_count = static_cast<Eigen::Index>(free_unknowns_.size());
+  const size_t free_count = free_unknowns_.size();
 
-  // The diagonal is always in the pattern, so an unknown no row touches shows up as a
-  // zero pivot that assemble_matrix() can name.
-  std::vector<Eigen::Triplet<double, int>> entries;
-  for (Eigen::Index position = 0; position < free_count; ++position) {
-    entries.emplace_back(static_cast<int>(position), static_cast<int>(position), 0.0);
+  // The entries of each free unknown's column of A, by row.
+  incidence_starts_.assign(free_count + 1, 0);
+  for (const auto& [index, value] : entries_) {
+    const Eigen::Index p = free_position_[static_cast<size_t>(index)];
+    if (p >= 0) ++incidence_starts_[static_cast<size_t>(p) + 1];
   }
-  for (const auto& row : row_coefficients_) {
-    for_each_lower_product(row, free_position_, [&](Eigen::Index p, Eigen::Index q, double, double) {
-      entries.emplace_back(static_cast<int>(p), static_cast<int>(q), 0.0);
-    });
+  for (size_t q = 0; q < free_count; ++q) incidence_starts_[q + 1] += incidence_starts_[q];
+  incidence_.resize(incidence_starts_.back());
+  {
+    std::vector<size_t> fill(incidence_starts_.begin(), incidence_starts_.end() - 1);
+    for (size_t r = 0; r + 1 < row_starts_.size(); ++r)
+      for (size_t k = row_starts_[r]; k < row_starts_[r + 1]; ++k) {
+        const Eigen::Index p = free_position_[static_cast<size_t>(entries_[k].first)];
+        if (p >= 0) incidence_[fill[static_cast<size_t>(p)]++] = {r, k};
+      }
   }
-  normal_matrix_.resize(free_count, free_count);
-  normal_matrix_.setFromTriplets(entries.begin(), entries.end());
-  normal_matrix_.makeCompressed();
 
-  // Slot of each product in valuePtr(), in the order assemble_matrix() visits them.
-  const int* starts = normal_matrix_.outerIndexPtr();
-  const int* inner = normal_matrix_.innerIndexPtr();
-  row_slots_.assign(row_coefficients_.size(), {});
-  for (size_t r = 0; r < row_coefficients_.size(); ++r) {
-    const auto& row = row_coefficients_[r];
-    auto& slots = row_slots_[r];
-    for_each_lower_product(row, free_position_, [&](Eigen::Index p, Eigen::Index q, double, double) {
-      const int* begin = inner + starts[q];
-      const int* end = inner + starts[q + 1];
-      const int* found = std::lower_bound(begin, end, static_cast<int>(p));
-      slots.push_back(static_cast<int>(found - inner));
-    });
+  // Column q of the lower triangle: q itself (always, so an unknown no row touches shows
+  // up as a zero pivot that assemble_matrix() can name) and every free p > q that shares
+  // a row with it, in increasing order.
+  std::vector<int> column_starts(free_count + 1, 0);
+  std::vector<int> row_indices;
+  std::vector<size_t> mark(free_count, std::numeric_limits<size_t>::max());
+  std::vector<int> column;
+  for (size_t q = 0; q < free_count; ++q) {
+    column.assign(1, static_cast<int>(q));
+    mark[q] = q;
+    for (size_t i = incidence_starts_[q]; i < incidence_starts_[q + 1]; ++i) {
+      const size_t r = incidence_[i].first;
+      for (size_t k = row_starts_[r]; k < row_starts_[r + 1]; ++k) {
+        const Eigen::Index p = free_position_[static_cast<size_t>(entries_[k].first)];
+        if (p <= static_cast<Eigen::Index>(q) || mark[static_cast<size_t>(p)] == q) continue;
+        mark[static_cast<size_t>(p)] = q;
+        column.push_back(static_cast<int>(p));
+      }
+    }
+    std::sort(column.begin() + 1, column.end());
+    row_indices.insert(row_indices.end(), column.begin(), column.end());
+    column_starts[q + 1] = static_cast<int>(row_indices.size());
   }
+  const Eigen::Index size = static_cast<Eigen::Index>(free_count);
+  normal_matrix_ = SparseMatrix(size, size);
+  normal_matrix_.resizeNonZeros(static_cast<Eigen::Index>(row_indices.size()));
+  std::copy(column_starts.begin(), column_starts.end(), normal_matrix_.outerIndexPtr());
+  std::copy(row_indices.begin(), row_indices.end(), normal_matrix_.innerIndexPtr());
+  std::fill(normal_matrix_.valuePtr(), normal_matrix_.valuePtr() + row_indices.size(), 0.0);
   if (free_count > 0) solver_.analyse(normal_matrix_);
   structure_changed_ = false;
   weights_changed_ = true;
 }
 
 void LeastSquares::assemble_matrix() {
+  const size_t free_count = free_unknowns_.size();
   double* values = normal_matrix_.valuePtr();
-  std::fill(values, values + normal_matrix_.nonZeros(), 0.0);
-  for (size_t r = 0; r < row_coefficients_.size(); ++r) {
-    const auto& row = row_coefficients_[r];
-    const double weight = weights_[r];
-    const int* slot = row_slots_[r].data();
-    for_each_lower_product(row, free_position_,
-                           [&](Eigen::Index, Eigen::Index, double first_value, double second_value) {
-                             values[*slot++] += weight * first_value * second_value;
-                           });
-  }
-  // In the lower triangle the diagonal is the first entry of each column.
   const int* starts = normal_matrix_.outerIndexPtr();
-  for (size_t position = 0; position < free_unknowns_.size(); ++position) {
-    if (values[starts[position]] <= 0.0) {
+  const int* inner = normal_matrix_.innerIndexPtr();
+  std::vector<double> column(free_count, 0.0);
+  for (size_t q = 0; q < free_count; ++q) {
+    for (size_t i = incidence_starts_[q]; i < incidence_starts_[q + 1]; ++i) {
+      const auto [r, own] = incidence_[i];
+      const double scale = weights_[r] * entries_[own].second;
+      if (scale == 0.0) continue;
+      for (size_t k = row_starts_[r]; k < row_starts_[r + 1]; ++k) {
+        const Eigen::Index p = free_position_[static_cast<size_t>(entries_[k].first)];
+        if (p >= static_cast<Eigen::Index>(q)) column[static_cast<size_t>(p)] += scale * entries_[k].second;
+      }
+    }
+    // In the lower triangle the diagonal is the first entry of each column.
+    for (int slot = starts[q]; slot < starts[q + 1]; ++slot) {
+      values[slot] = column[static_cast<size_t>(inner[slot])];
+      column[static_cast<size_t>(inner[slot])] = 0.0;
+    }
+    if (values[starts[q]] <= 0.0) {
       throw NumericalError(
-          "LeastSquares::solve: unknown " + std::to_string(free_unknowns_[position]) +
+          "LeastSquares::solve: unknown " + std::to_string(free_unknowns_[q]) +
           " is not determined: no row with a nonzero weight and coefficient involves it; "
           "add a row for it or fix it");
     }
@@ -230,14 +236,15 @@ Eigen::MatrixXd LeastSquares::assemble_rhs() const {
   Eigen::MatrixXd rhs =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(free_unknowns_.size()), columns_);
   Eigen::RowVectorXd target(columns_);
-  for (size_t r = 0; r < row_coefficients_.size(); ++r) {
-    const auto& row = row_coefficients_[r];
-    target = rhs_[r];
-    for (const auto& [index, value] : row) {
+  for (size_t r = 0; r + 1 < row_starts_.size(); ++r) {
+    target = Eigen::Map<const Eigen::RowVectorXd>(rhs_.data() + r * static_cast<size_t>(columns_), columns_);
+    for (size_t k = row_starts_[r]; k < row_starts_[r + 1]; ++k) {
+      const auto& [index, value] = entries_[k];
       if (fixed_[static_cast<size_t>(index)]) target -= value * fixed_values_.row(index);
     }
     const double weight = weights_[r];
-    for (const auto& [index, value] : row) {
+    for (size_t k = row_starts_[r]; k < row_starts_[r + 1]; ++k) {
+      const auto& [index, value] = entries_[k];
       const Eigen::Index p = free_position_[static_cast<size_t>(index)];
       if (p >= 0) rhs.row(p) += (weight * value) * target;
     }
@@ -287,9 +294,10 @@ double LeastSquares::energy(const Eigen::MatrixXd& x) const {
   }
   double total = 0.0;
   Eigen::RowVectorXd residual(columns_);
-  for (size_t r = 0; r < row_coefficients_.size(); ++r) {
-    residual = -rhs_[r];
-    for (const auto& [index, value] : row_coefficients_[r]) residual += value * x.row(index);
+  for (size_t r = 0; r + 1 < row_starts_.size(); ++r) {
+    residual = -Eigen::Map<const Eigen::RowVectorXd>(rhs_.data() + r * static_cast<size_t>(columns_), columns_);
+    for (size_t k = row_starts_[r]; k < row_starts_[r + 1]; ++k)
+      residual += entries_[k].second * x.row(entries_[k].first);
     total += weights_[r] * residual.squaredNorm();
   }
   return total;

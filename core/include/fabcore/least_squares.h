@@ -9,6 +9,7 @@
 #include "fabcore/sparse_cholesky.h"
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -61,9 +62,14 @@ private:
 
   Eigen::Index unknowns_;
   Eigen::Index columns_;
-  std::vector<std::vector<std::pair<Eigen::Index, double>>> row_coefficients_;
-  std::vector<Eigen::RowVectorXd> rhs_;
+  // The rows, compressed: row r's (unknown, coefficient) pairs, sorted by unknown and
+  // merged, are entries_[row_starts_[r] .. row_starts_[r + 1]); its right-hand side is
+  // rhs_[r * columns_ .. (r + 1) * columns_).
+  std::vector<std::size_t> row_starts_{0};
+  std::vector<std::pair<Eigen::Index, double>> entries_;
+  std::vector<double> rhs_;
   std::vector<double> weights_;
+  std::vector<std::pair<Eigen::Index, double>> scratch_;
   std::vector<bool> fixed_;
   Eigen::MatrixXd fixed_values_;
   bool structure_changed_ = true;
@@ -71,10 +77,12 @@ private:
   // Position of each unknown among the free ones, -1 for a fixed unknown.
   std::vector<Eigen::Index> free_position_;
   std::vector<Eigen::Index> free_unknowns_;
-  // Lower triangle of A^T W A over the free unknowns, and for every row the slots of
-  // valuePtr() that its products coeff_p * coeff_q (p >= q, both free) add into.
+  // For each free unknown q, the entries of the rows that touch it:
+  // incidence_[incidence_starts_[q] .. incidence_starts_[q + 1]) as (row, entry index).
+  std::vector<std::size_t> incidence_starts_;
+  std::vector<std::pair<std::size_t, std::size_t>> incidence_;
+  // Lower triangle of A^T W A over the free unknowns.
   SparseMatrix normal_matrix_;
-  std::vector<std::vector<int>> row_slots_;
   SparseCholesky solver_;
 };
 
