@@ -86,7 +86,18 @@ struct SurfaceDistance {
 // Distances between two triangle sets, each a manifold (or a union of disjoint manifolds).
 SurfaceDistance surface_distance(const TriangleSoup& a, const TriangleSoup& b, double error);
 
-// Per triangle set of `parts`, the one-sided Hausdorff distance from it to `to` (within `error`).
-std::vector<double> one_sided_distances(const std::vector<TriangleSoup>& parts, const TriangleSoup& to, double error);
+struct PartDistances {
+  SurfaceDistance total;      // between the union of the parts and `to`
+  std::vector<double> away;   // per part, the one-sided Hausdorff distance from it to `to`
+};
+
+// The distances between the union of `parts` (disjoint triangle sets, e.g. the strips) and
+// `to` (the input), each Hausdorff distance within `error`, computed in parallel in pieces
+// whose number does not depend on the threads (so neither does the result): `to` in eight
+// runs of its triangles against all parts, each part against the triangles of `to` that
+// come within `bound` + `error` of its bounding box. A part farther than that from `to` is
+// measured against the whole of it, so every distance is the exact one (within `error`).
+PartDistances part_distances(const std::vector<TriangleSoup>& parts, const TriangleSoup& to, double bound,
+                             double error);
 
 }  // namespace devfab

@@ -430,16 +430,18 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
       // The distance is measured to within 2 % of the bound, and must stay under the bound
       // by that much: a delivered result is within emax.
       const double tolerance = 0.02 * bound;
+      std::vector<TriangleSoup> parts;
+      for (const Strip& strip : strips.strips) parts.push_back(strip_soup(strips, strip));
+      std::vector<double> away;
       {
         const fabcore::StageTimer timer(run.stages.slot("distance"));
-        distance = surface_distance(strips_soup(strips), input, tolerance);
+        PartDistances measured = part_distances(parts, input, bound, tolerance);
+        distance = measured.total;
+        away = std::move(measured.away);
       }
       if (distance.hausdorff + tolerance <= bound) break;
       // The patches over the bound: those whose strips are farther than emax from the
       // input; all of them when it is the input that is farther from the strips.
-      std::vector<TriangleSoup> parts;
-      for (const Strip& strip : strips.strips) parts.push_back(strip_soup(strips, strip));
-      const std::vector<double> away = one_sided_distances(parts, input, tolerance);
       std::string failing;
       std::vector<std::size_t> patches;
       for (std::size_t s = 0; s < strips.strips.size(); ++s)

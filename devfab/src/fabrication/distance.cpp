@@ -10,7 +10,10 @@
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace devfab {
 namespace {
@@ -42,12 +45,17 @@ Mesh to_mesh(const TriangleSoup& soup) {
 // triangle, the corners, edge midpoints and centroid with weights 3, 8 and 27 out of 60
 // (the seven-point rule, exact for cubic integrands over a triangle).
 double mean_distance(const TriangleSoup& from, const Tree& tree) {
-  double total = 0.0, area = 0.0;
   auto distance = [&](const Eigen::Vector3d& p) {
     const Point q(p.x(), p.y(), p.z());
     return std::sqrt(CGAL::to_double(tree.squared_distance(q)));
   };
-  for (const auto& t : from.triangles) {
+  const std::size_t count = from.triangles.size();
+  std::vector<double> weighted(count, 0.0), areas(count, 0.0);
+  // The tree is built (accelerate_distance_queries) before the loop and only queried in it;
+  // the sums are taken in triangle order after it, whatever the threads.
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& t = from.triangles[k];
     const Eigen::Vector3d& a = from.positions[t[0]];
     const Eigen::Vector3d& b = from.positions[t[1]];
     const Eigen::Vector3d& c = from.positions[t[2]];
@@ -56,9 +64,11 @@ double mean_distance(const TriangleSoup& from, const Tree& tree) {
     const double corners = distance(a) + distance(b) + distance(c);
     const double middles = distance(0.5 * (a + b)) + distance(0.5 * (b + c)) + distance(0.5 * (c + a));
     const double centre = distance((a + b + c) / 3.0);
-    total += s * (corners * 3.0 + middles * 8.0 + centre * 27.0) / 60.0;
-    area += s;
+    weighted[k] = s * (corners * 3.0 + middles * 8.0 + centre * 27.0) / 60.0;
+    areas[k] = s;
   }
+  double total = 0.0, area = 0.0;
+  for (std::size_t k = 0; k < count; ++k) total += weighted[k], area += areas[k];
   return area > 0.0 ? total / area : 0.0;
 }
 
@@ -75,12 +85,92 @@ SurfaceDistance surface_distance(const TriangleSoup& a, const TriangleSoup& b, d
   return out;
 }
 
-std::vector<double> one_sided_distances(const std::vector<TriangleSoup>& parts, const TriangleSoup& to, double error) {
-  const Mesh target = to_mesh(to);
-  std::vector<double> out;
-  out.reserve(parts.size());
-  for (const auto& part : parts)
-    out.push_back(PMP::bounded_error_Hausdorff_distance<CGAL::Sequential_tag>(to_mesh(part), target, error));
+namespace {
+
+// The triangles of `soup` whose bounding boxes meet `box` (with their own copy of the points).
+TriangleSoup triangles_near(const TriangleSoup& soup, const Eigen::AlignedBox3d& box) {
+  TriangleSoup near;
+  std::vector<Index> position(soup.positions.size(), invalid_index);
+  for (const auto& t : soup.triangles) {
+    Eigen::AlignedBox3d bounds(soup.positions[t[0]]);
+    bounds.extend(soup.positions[t[1]]).extend(soup.positions[t[2]]);
+    if (!bounds.intersects(box)) continue;
+    std::array<Index, 3> copy{};
+    for (int i = 0; i < 3; ++i) {
+      if (position[t[i]] == invalid_index) {
+        position[t[i]] = static_cast<Index>(near.positions.size());
+        near.positions.push_back(soup.positions[t[i]]);
+      }
+      copy[i] = position[t[i]];
+    }
+    near.triangles.push_back(copy);
+  }
+  return near;
+}
+
+// Triangles first .. last of `soup`.
+TriangleSoup triangle_run(const TriangleSoup& soup, std::size_t first, std::size_t last) {
+  TriangleSoup run;
+  run.positions = soup.positions;
+  run.triangles.assign(soup.triangles.begin() + static_cast<std::ptrdiff_t>(first),
+                       soup.triangles.begin() + static_cast<std::ptrdiff_t>(last));
+  return run;
+}
+
+double one_sided(const TriangleSoup& from, const Mesh& to, double error) {
+  if (from.triangles.empty()) return 0.0;
+  return PMP::bounded_error_Hausdorff_distance<CGAL::Sequential_tag>(to_mesh(from), to, error);
+}
+
+}  // namespace
+
+PartDistances part_distances(const std::vector<TriangleSoup>& parts, const TriangleSoup& to, double bound,
+                             double error) {
+  constexpr std::size_t runs = 8;
+  TriangleSoup all;
+  for (const auto& part : parts) {
+    const Index base = static_cast<Index>(all.positions.size());
+    all.positions.insert(all.positions.end(), part.positions.begin(), part.positions.end());
+    for (const auto& t : part.triangles) all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  const Mesh all_mesh = to_mesh(all), to_whole = to_mesh(to);
+  PartDistances out;
+  out.away.assign(parts.size(), 0.0);
+  std::vector<double> toward(runs, 0.0);
+  const std::size_t tasks = runs + parts.size();
+  // Each task one CGAL distance on meshes of its own; the meshes above are only read.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t task = 0; task < tasks; ++task) {
+    if (task < runs) {
+      const std::size_t n = to.triangles.size();
+      toward[task] = all.triangles.empty() ? 0.0 : one_sided(triangle_run(to, n * task / runs, n * (task + 1) / runs), all_mesh, error);
+      continue;
+    }
+    const std::size_t p = task - runs;
+    const TriangleSoup& part = parts[p];
+    if (part.triangles.empty()) continue;
+    Eigen::AlignedBox3d box;
+    for (const auto& t : part.triangles)
+      for (Index v : t) box.extend(part.positions[v]);
+    const double reach = bound + error;
+    box.min().array() -= reach;
+    box.max().array() += reach;
+    const TriangleSoup near = triangles_near(to, box);
+    double distance = near.triangles.empty() ? std::numeric_limits<double>::infinity()
+                                             : one_sided(part, to_mesh(near), error);
+    // Beyond bound + error the nearby triangles may not hold the nearest point: measure again
+    // against all of `to`.
+    if (!(distance <= reach)) distance = one_sided(part, to_whole, error);
+    out.away[p] = distance;
+  }
+  out.total.hausdorff = 0.0;
+  for (double d : toward) out.total.hausdorff = std::max(out.total.hausdorff, d);
+  for (double d : out.away) out.total.hausdorff = std::max(out.total.hausdorff, d);
+  Tree tree_all(faces(all_mesh).first, faces(all_mesh).second, all_mesh);
+  Tree tree_to(faces(to_whole).first, faces(to_whole).second, to_whole);
+  tree_all.accelerate_distance_queries();
+  tree_to.accelerate_distance_queries();
+  out.total.mean = 0.5 * (mean_distance(all, tree_to) + mean_distance(to, tree_all));
   return out;
 }
 
