@@ -84,9 +84,13 @@ public:
   LayoutEvaluator(const TriangleSurface& surface, const Curvature& curvature, const LayoutOptions& options);
 
   // The layout of the given paths (curves on the surface), all arcs kept.
-  LayoutEvaluation evaluate(const std::vector<SurfaceCurve>& paths);
+  // A `trial` (a removal, which keeps the layout only if it is viable) stops at the first
+  // patch that fails before the morph (not a disk, too many sides, overlapping when
+  // flattened) and returns viable = false with neither the other models nor the morph; its
+  // reports are then incomplete. A viable trial is the full evaluation.
+  LayoutEvaluation evaluate(const std::vector<SurfaceCurve>& paths, bool trial = false);
   // The layout of the arcs of `raw` (the paths embedded as traced) with active[a] != 0.
-  LayoutEvaluation evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active);
+  LayoutEvaluation evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active, bool trial = false);
 
   std::size_t evaluations() const { return evaluations_; }
   std::size_t models_made() const { return models_made_; }

@@ -27,14 +27,14 @@ LayoutEvaluator::LayoutEvaluator(const TriangleSurface& surface, const Curvature
   if (!(options_.rulings.spacing > 0.0)) options_.rulings.spacing = options.ruling_spacing * surface.mean_edge_length();
 }
 
-LayoutEvaluation LayoutEvaluator::evaluate(const std::vector<SurfaceCurve>& paths) {
+LayoutEvaluation LayoutEvaluator::evaluate(const std::vector<SurfaceCurve>& paths, bool trial) {
   fabcore::StageTimer timer(seconds_.slot("embedding"));
   const Embedding raw = embed_curves(*surface_, paths, options_.embedding);
   timer.stop();
-  return evaluate(raw, {});
+  return evaluate(raw, {}, trial);
 }
 
-LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active) {
+LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active, bool trial) {
   ++evaluations_;
   LayoutEvaluation result;
   fabcore::StageTimer smoothing(seconds_.slot("smoothing"));
@@ -78,6 +78,16 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
       missing.push_back(p);
     }
   }
+  auto fails_before_the_morph = [&] {
+    if (!trial) return false;
+    for (const PatchReport& report : result.reports)
+      if (!report.failure.empty()) return true;
+    return false;
+  };
+  if (fails_before_the_morph()) {
+    result.viable = false;
+    return result;
+  }
   std::vector<std::exception_ptr> failures(missing.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long k = 0; k < static_cast<long>(missing.size()); ++k) {
@@ -111,6 +121,10 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
       continue;
     }
     morphed[p] = result.models[p].get();
+  }
+  if (fails_before_the_morph()) {
+    result.viable = false;
+    return result;
   }
   fabcore::StageTimer morph(seconds_.slot("morph"));
   result.morph = morph_layout(result.embedding, result.patches, morphed, isotropy_, options_.weights);

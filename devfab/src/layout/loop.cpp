@@ -365,7 +365,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
     std::vector<Index> trial = layout.inserted;
     const Index id = trial[k];
     trial.erase(trial.begin() + static_cast<long>(k));
-    LayoutEvaluation evaluation = evaluator.evaluate(curves_of(trial));
+    LayoutEvaluation evaluation = evaluator.evaluate(curves_of(trial), true);
     if (evaluation.viable) {
       layout.inserted = trial;
       layout.removed.push_back(id);
@@ -393,7 +393,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
         for (Index node : raw.nodes)
           dangling = dangling || (valence[node] == 1 && !raw.surface.vertex_on_boundary[node]);
         if (!dangling) {
-          LayoutEvaluation evaluation = evaluator.evaluate(raw, active);
+          LayoutEvaluation evaluation = evaluator.evaluate(raw, active, true);
           if (evaluation.viable) {
             current = std::move(evaluation);
             ++layout.removed_arcs;

@@ -132,7 +132,7 @@ MirroredLayout mirror_layout(const TriangleSurface& half, const Curvature& half_
     bool dangling = false;
     for (Index node : raw.nodes) dangling = dangling || (valence[node] == 1 && !raw.surface.vertex_on_boundary[node]);
     if (!dangling) {
-      LayoutEvaluation evaluation = evaluator.evaluate(raw, active);
+      LayoutEvaluation evaluation = evaluator.evaluate(raw, active, true);
       if (evaluation.viable) {
         current = std::move(evaluation);
         ++result.merged;

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <set>
@@ -163,6 +164,50 @@ TEST(DevfabLayout, TJunctionsNeverGiveMorePatches) {
   EXPECT_LE(with->layout.result.reports.size(), plain->layout.result.reports.size());
   // The arc removals start from the conforming layout, so they see the same paths.
   EXPECT_EQ(with->layout.inserted, plain->layout.inserted);
+}
+
+// A trial (what a removal asks) stops at a patch that fails before the morph; it must judge
+// every layout as the full evaluation does. The layouts: the loop's paths with one of them
+// left out, and with one of the paths it removed put back.
+TEST(DevfabLayout, ATrialJudgesEveryLayoutAsTheFullEvaluation) {
+  const devfab::LayoutOptions options = with_emax(0.02);
+  const auto run = run_layout(devfab::make_capsule(1.0, 2.0, 0.15), options);
+  const std::vector<devfab::SurfaceCurve> curves = devfab::path_curves(run->surface, run->candidates);
+  auto curves_of = [&](const std::vector<devfab::Index>& ids) {
+    std::vector<devfab::SurfaceCurve> chosen;
+    for (devfab::Index id : ids)
+      if (id < curves.size()) chosen.push_back(curves[id]);
+    return chosen;
+  };
+  std::vector<std::vector<devfab::Index>> layouts;
+  const std::vector<devfab::Index>& kept = run->layout.inserted;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    layouts.push_back(kept);
+    layouts.back().erase(layouts.back().begin() + static_cast<long>(k));
+  }
+  for (devfab::Index id : run->layout.removed) {
+    layouts.push_back(kept);
+    layouts.back().push_back(id);
+  }
+  devfab::LayoutEvaluator evaluator(run->surface, run->curvature, options);
+  std::size_t failing_before_the_morph = 0, viable = 0;
+  for (const auto& ids : layouts) {
+    const devfab::LayoutEvaluation full = evaluator.evaluate(curves_of(ids));
+    const devfab::LayoutEvaluation trial = evaluator.evaluate(curves_of(ids), true);
+    EXPECT_EQ(trial.viable, full.viable) << ids.size() << " paths";
+    bool early = false;
+    for (std::size_t p = 0; p < full.reports.size(); ++p)
+      early = early || (!full.reports[p].failure.empty() && full.reports[p].failure.find("morph") == std::string::npos);
+    failing_before_the_morph += early ? 1 : 0;
+    viable += full.viable ? 1 : 0;
+    if (trial.viable) {
+      // A viable trial is the full evaluation: the same morph.
+      ASSERT_EQ(trial.morph.positions.size(), full.morph.positions.size());
+      EXPECT_EQ(trial.max_displacement, full.max_displacement);
+    }
+  }
+  std::printf("%zu layouts, %zu failing before the morph, %zu viable\n", layouts.size(), failing_before_the_morph, viable);
+  EXPECT_GT(failing_before_the_morph, 0u);
 }
 
 TEST(DevfabLayout, IterationCapIsReported) {
