@@ -32,7 +32,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <unordered_map>
 
 namespace devfab {
@@ -125,22 +124,42 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
     }
 
     // E_laplace over B and I, cotangent weights of the flattened patch.
-    std::vector<std::map<Index, double>> neighbours(count);
+    // Each vertex's neighbours in increasing order, each weight summed over the triangles in
+    // their order: (vertex, neighbour, weight) sorted stably by the pair, then merged.
+    struct HalfWeight {
+      Index from, to;
+      double weight;
+    };
+    std::vector<HalfWeight> halves;
+    halves.reserve(6 * model->triangles.size());
     for (const auto& t : model->triangles) {
       for (int i = 0; i < 3; ++i) {
         const Index a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
         const double w = 0.5 * bounded_cotangent(model->uv[a] - model->uv[c], model->uv[b] - model->uv[c]);
-        neighbours[a][b] += w;
-        neighbours[b][a] += w;
+        halves.push_back({a, b, w});
+        halves.push_back({b, a, w});
       }
     }
-    for (Index v = 0; v < count; ++v) {
-      if (on_ruling[v] || neighbours[v].empty()) continue;
+    std::stable_sort(halves.begin(), halves.end(), [](const HalfWeight& l, const HalfWeight& r) {
+      return l.from < r.from || (l.from == r.from && l.to < r.to);
+    });
+    std::vector<std::pair<Index, double>> ring;
+    for (std::size_t k = 0; k < halves.size();) {
+      const Index v = halves[k].from;
+      ring.clear();
+      for (; k < halves.size() && halves[k].from == v; ++k) {
+        if (!ring.empty() && ring.back().first == halves[k].to) {
+          ring.back().second += halves[k].weight;
+        } else {
+          ring.emplace_back(halves[k].to, halves[k].weight);
+        }
+      }
+      if (on_ruling[v]) continue;
       double total = 0.0;
-      for (const auto& [u, w] : neighbours[v]) total += w;
+      for (const auto& [u, w] : ring) total += w;
       Row row{{id(v), 1.0}};
       Eigen::Vector3d laplacian = x[v];
-      for (const auto& [u, w] : neighbours[v]) {
+      for (const auto& [u, w] : ring) {
         row.emplace_back(id(u), -w / total);
         laplacian -= (w / total) * x[u];
       }
@@ -234,14 +253,26 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
       }
     }
   }
-  // Split points of each side, by their parameter from the side's `from` vertex.
+  // Split points of each side, by their parameter from the side's `from` vertex: each
+  // model's split vertices gathered once by the edge they split.
+  std::vector<std::unordered_map<std::uint64_t, std::vector<Index>>> splits(patch_count);
+  for (std::size_t p = 0; p < patch_count; ++p) {
+    const PatchModel* model = models[p];
+    if (model == nullptr) continue;
+    for (Index v = 0; v < model->positions.size(); ++v) {
+      const auto& ends = model->edge_ends[v];
+      if (model->base_vertex[v] != invalid_index || ends[0] == invalid_index) continue;
+      splits[p][undirected(ends[0], ends[1])].push_back(v);
+    }
+  }
   for (auto& [key, list] : sides)
     for (EdgeSide& side : list) {
       const PatchModel& model = *models[side.model];
       const Index a = side.points.front().second, b = side.points.back().second;
-      for (Index v = 0; v < model.positions.size(); ++v) {
+      const auto found = splits[side.model].find(undirected(a, b));
+      if (found == splits[side.model].end()) continue;
+      for (Index v : found->second) {
         const auto& ends = model.edge_ends[v];
-        if (model.base_vertex[v] != invalid_index || ends[0] == invalid_index) continue;
         if (ends[0] == a && ends[1] == b) side.points.emplace_back(model.edge_t[v], v);
         if (ends[0] == b && ends[1] == a) side.points.emplace_back(1.0 - model.edge_t[v], v);
       }
