@@ -420,9 +420,11 @@ private:
       if (side_[v] == 0) on_line.emplace_back(line.direction.dot(model_.uv[v] - line.point), v);
     if (on_line.size() < 2) return;
     std::sort(on_line.begin(), on_line.end());
+    // The edges between vertices on the line (the only ones the chains ask about).
     std::unordered_set<std::uint64_t> edges;
     for (const auto& t : model_.triangles)
-      for (int i = 0; i < 3; ++i) edges.insert(undirected(t[i], t[(i + 1) % 3]));
+      for (int i = 0; i < 3; ++i)
+        if (side_[t[i]] == 0 && side_[t[(i + 1) % 3]] == 0) edges.insert(undirected(t[i], t[(i + 1) % 3]));
     std::vector<Index> chain{on_line.front().second};
     auto finish = [&]() {
       if (chain.size() >= 2) {
