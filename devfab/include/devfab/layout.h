@@ -53,6 +53,15 @@ struct LayoutOptions {
   // of every layout from the start, never removed; candidates that run along them are not
   // inserted. A crease cannot be ruled across, so a polyhedron starts as its faces.
   std::vector<std::vector<Index>> features;
+  // The final patch-shape optimisation (thesis 4.2.5, figure 4.15): once the loop has its
+  // layout, the parametrisation and the rulings are chosen again on the morphed patches (each
+  // boundary vertex first at the mean of its copies on the patches around it), and the morph
+  // solved again along them. The thesis morphs the morphed mesh again; here the second morph
+  // pulls towards the input, as the first does, since the bound is a distance to the input
+  // (morphing the morphed mesh moved a 20 000-face torus by a further 0.027 of its diagonal,
+  // more than the emax of 0.02 it was laid out for). The result is kept only when the second
+  // morph too stays within emax of the input; the reports keep the first morph's figures.
+  bool reshape = false;
   // Told a line of progress after each evaluation, when set.
   std::function<void(const std::string&)> progress;
 };
@@ -91,6 +100,12 @@ public:
   LayoutEvaluation evaluate(const std::vector<SurfaceCurve>& paths, bool trial = false);
   // The layout of the arcs of `raw` (the paths embedded as traced) with active[a] != 0.
   LayoutEvaluation evaluate(const Embedding& raw, const std::vector<std::uint8_t>& active, bool trial = false);
+  // The final patch-shape optimisation of a viable `layout` (see LayoutOptions::reshape):
+  // its models and morph replaced by those made on its morphed patches. Returns the largest
+  // displacement of the second morph from the input (a fraction of the diagonal), or a
+  // negative value, leaving `layout` as it is, when a morphed patch has no ruling family or
+  // overlaps itself when flattened, or the second morph moves a vertex by more than emax.
+  double reshape(LayoutEvaluation& layout);
 
   std::size_t evaluations() const { return evaluations_; }
   std::size_t models_made() const { return models_made_; }
@@ -128,6 +143,10 @@ struct Layout {
   std::size_t evaluations = 0;
   std::size_t models_made = 0;
   fabcore::StageSeconds seconds;  // of the evaluations' parts, and the choice of candidates
+  // With LayoutOptions::reshape: whether the result was reshaped, and the largest
+  // displacement of its second morph from the input (fraction of the diagonal).
+  bool reshaped = false;
+  double reshape_displacement = 0.0;
   LayoutEvaluation result;
 };
 

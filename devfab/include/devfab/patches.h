@@ -97,6 +97,10 @@ struct PatchModel {
   std::vector<Index> base_vertex;
   std::vector<std::array<Index, 2>> edge_ends;
   std::vector<double> edge_t;
+  // A vertex a ruling split made lies at split_t from split_ends[0] to split_ends[1], two
+  // earlier model vertices (invalid for the patch's own vertices).
+  std::vector<std::array<Index, 2>> split_ends;
+  std::vector<double> split_t;
   std::vector<Index> triangle_base;    // the patch triangle each model triangle lies in
   std::vector<Index> vertex_triangle;  // a patch triangle each vertex lies in
   // Rulings: chains of vertices along one line, with the line's index in its family.
@@ -113,6 +117,11 @@ struct PatchModel {
 // simple, has no rulings.
 PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& local_positions,
                        const RulingOptions& options);
+
+// The model's vertices moved: the patch's local vertices to `local_positions`, each vertex
+// of a ruling split to the same parameter between its two (parametrisation and rulings
+// unchanged). Throws fabcore::InputError when the counts differ.
+void place_model(PatchModel& model, const std::vector<Eigen::Vector3d>& local_positions);
 
 struct MorphWeights {
   // Thesis eq. 4.14.

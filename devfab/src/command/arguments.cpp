@@ -122,6 +122,8 @@ LayoutArguments parse_layout(const std::vector<std::string>& arguments, bool run
       if (!(parsed.layout.max_seconds > 0)) line.fail("--max-seconds must be > 0");
     } else if (line.is("--tjunctions")) {
       parsed.layout.tjunctions = true;
+    } else if (line.is("--reshape")) {
+      parsed.layout.reshape = true;
     } else if (line.is("--symmetry")) {
       parsed.symmetry = line.value();
       if (parsed.symmetry != "x" && parsed.symmetry != "y" && parsed.symmetry != "z")

@@ -216,7 +216,10 @@ LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshDa
   if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
   run.layout = [&] {
     const fabcore::StageTimer timer(stages.slot("layout"));
-    return build_layout(working, curvature, graph, candidates, options);
+    // With symmetry the final reshape is of the mirrored whole, not of the half.
+    LayoutOptions half_options = options;
+    if (axis >= 0) half_options.reshape = false;
+    return build_layout(working, curvature, graph, candidates, half_options);
   }();
   if (axis >= 0) {
     const fabcore::StageTimer timer(stages.slot("mirror"));
@@ -722,6 +725,8 @@ std::string usage() {
          "      DIR/prepared.obj, paths.obj, layout.obj, morphed.obj, rulings.obj, layout.json\n"
          "      --max-arcs N        most sides of a patch (default 6)\n"
          "      --tjunctions        then remove single arcs where the layout stays viable (T-junctions)\n"
+         "      --reshape           then choose the rulings again on the morphed patches and morph again,\n"
+         "                          kept when within emax (the thesis' final patch-shape optimisation)\n"
          "      --symmetry x|y|z    lay out one half of a mirror-symmetric mesh and mirror it\n"
          "      --max-insertions N  the iteration cap (default 80)\n"
          "      --max-seconds S     the time cap of the insertions (default none); reaching a cap is status 3\n"

@@ -148,6 +148,8 @@ std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
   out += "  \"inserted\": " + json_list(layout.inserted, index) + ",\n";
   out += "  \"removed\": " + json_list(layout.removed, index) + ",\n";
   out += "  \"removed_arcs\": " + std::to_string(layout.removed_arcs) + ",\n";
+  out += "  \"reshaped\": " + std::string(layout.reshaped ? "true" : "false") + ",\n";
+  out += "  \"reshape_displacement\": " + number(layout.reshape_displacement) + ",\n";
   out += "  \"patch_models\": " + std::to_string(layout.models_made) + ",\n";
   out += "  \"threads\": " + std::to_string(summary.threads) + ",\n";
   out += "  \"seconds\": " + number(summary.seconds) + ",\n";
@@ -209,6 +211,8 @@ std::string fabrication_json(const FabricationSummary& summary, const Layout& la
   out += "  \"diagonal\": " + number(s.diagonal) + ",\n";
   out += "  \"max_displacement\": " + number(layout.result.max_displacement) + ",\n";
   out += "  \"layout_emax\": " + number(summary.layout_emax) + ",\n";
+  out += "  \"reshaped\": " + boolean(layout.reshaped) + ",\n";
+  out += "  \"reshape_displacement\": " + number(layout.reshape_displacement) + ",\n";
   out += "  \"refinements\": " + std::to_string(summary.refinements) + ",\n";
   out += "  \"developable\": " + boolean(summary.checks.developable) + ",\n";
   out += "  \"isometric_error\": " + number(summary.checks.isometric_error) + ",\n";

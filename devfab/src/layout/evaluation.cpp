@@ -146,4 +146,56 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
   return result;
 }
 
+double LayoutEvaluator::reshape(LayoutEvaluation& layout) {
+  const fabcore::StageTimer timer(seconds_.slot("reshape"));
+  const std::size_t count = layout.patches.patches.size();
+  if (!layout.viable || layout.morph.positions.size() != count) return -1.0;
+  // Each refined vertex at the mean of where the patches around it morphed their copies.
+  std::vector<Eigen::Vector3d> sum(layout.embedding.surface.num_vertices(), Eigen::Vector3d::Zero());
+  std::vector<int> copies(sum.size(), 0);
+  for (std::size_t p = 0; p < count; ++p) {
+    const Patch& patch = layout.patches.patches[p];
+    const auto& x = layout.morph.positions[p];
+    if (layout.models[p] == nullptr || x.size() < patch.vertex_origin.size()) return -1.0;
+    for (Index v = 0; v < patch.vertex_origin.size(); ++v) {
+      sum[patch.vertex_origin[v]] += x[v];
+      ++copies[patch.vertex_origin[v]];
+    }
+  }
+  std::vector<std::shared_ptr<const PatchModel>> models(count);
+  std::vector<std::exception_ptr> failures(count);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long p = 0; p < static_cast<long>(count); ++p) {
+    try {
+      const Patch& patch = layout.patches.patches[static_cast<std::size_t>(p)];
+      std::vector<Eigen::Vector3d> local;
+      local.reserve(patch.vertex_origin.size());
+      for (Index v : patch.vertex_origin) local.push_back(sum[v] / static_cast<double>(copies[v]));
+      // The rulings of the morphed patch; the morph's targets where the first morph had them,
+      // on the input, whose distance the bound is about.
+      PatchModel model = model_patch(patch, local, options_.rulings);
+      local.clear();
+      for (Index v : patch.vertex_origin) local.push_back(layout.embedding.surface.positions[v]);
+      if (model.simple && !model.rulings.empty()) place_model(model, local);
+      models[static_cast<std::size_t>(p)] = std::make_shared<const PatchModel>(std::move(model));
+    } catch (...) {
+      failures[static_cast<std::size_t>(p)] = std::current_exception();
+    }
+  }
+  for (const auto& failure : failures)
+    if (failure) std::rethrow_exception(failure);
+  std::vector<const PatchModel*> morphed(count);
+  for (std::size_t p = 0; p < count; ++p) {
+    if (!models[p]->simple || models[p]->rulings.empty() != layout.models[p]->rulings.empty()) return -1.0;
+    morphed[p] = models[p].get();
+  }
+  MorphResult morph = morph_layout(layout.embedding, layout.patches, morphed, isotropy_, options_.weights);
+  // Kept only within the bound the layout was judged by.
+  if (!(morph.max_displacement <= options_.emax * diagonal_)) return -1.0;
+  layout.models = std::move(models);
+  layout.morph = std::move(morph);
+  for (std::size_t p = 0; p < count; ++p) layout.reports[p].ruling_family = layout.models[p]->family;
+  return layout.morph.max_displacement / diagonal_;
+}
+
 }  // namespace devfab

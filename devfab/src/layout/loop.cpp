@@ -405,6 +405,15 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       }
     }
   }
+  if (options.reshape) {
+    const double moved = evaluator.reshape(current);
+    layout.reshaped = moved >= 0.0;
+    layout.reshape_displacement = std::max(moved, 0.0);
+    tell(layout.reshaped ? "reshaped: rulings chosen again on the morphed patches, morphed again by at most " +
+                               fraction(moved) + " of the diagonal"
+                         : std::string("not reshaped: on the morphed patches a patch has no rulings or overlaps "
+                                       "when flattened, or the second morph moves more than emax"));
+  }
   layout.features = features.size();
   layout.candidates = candidates.size();
   layout.seconds = evaluator.seconds();

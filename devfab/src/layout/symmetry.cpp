@@ -143,6 +143,11 @@ MirroredLayout mirror_layout(const TriangleSurface& half, const Curvature& half_
     active[a] = 1;
   }
   result.layout = half_layout;
+  if (options.reshape) {
+    const double moved = evaluator.reshape(current);
+    result.layout.reshaped = moved >= 0.0;
+    result.layout.reshape_displacement = std::max(moved, 0.0);
+  }
   result.layout.evaluations += evaluator.evaluations();
   result.layout.models_made += evaluator.models_made();
   for (const auto& [name, seconds] : evaluator.seconds().list()) result.layout.seconds.add(name, seconds);

@@ -7,6 +7,7 @@
 #include "patches/parametrisation_internal.h"
 
 #include "fabcore/constants.h"
+#include "fabcore/error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -355,6 +356,8 @@ private:
     const Index v = static_cast<Index>(model_.uv.size());
     model_.uv.push_back(model_.uv[a] + s * (model_.uv[b] - model_.uv[a]));
     model_.positions.push_back(model_.positions[a] + s * (model_.positions[b] - model_.positions[a]));
+    model_.split_ends.push_back({a, b});
+    model_.split_t.push_back(s);
     model_.base_vertex.push_back(invalid_index);
     std::array<Index, 2> ends{invalid_index, invalid_index};
     double t = 0.0;
@@ -518,6 +521,8 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
   model.base_vertex.resize(base_count);
   for (Index v = 0; v < base_count; ++v) model.base_vertex[v] = v;
   model.edge_ends.assign(base_count, {invalid_index, invalid_index});
+  model.split_ends.assign(base_count, {invalid_index, invalid_index});
+  model.split_t.assign(base_count, 0.0);
   model.edge_t.assign(base_count, 0.0);
   model.triangle_base.resize(patch.triangles.size());
   for (Index t = 0; t < patch.triangles.size(); ++t) model.triangle_base[t] = t;
@@ -559,6 +564,22 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
   }
   collect_sides(model, patch);
   return model;
+}
+
+void place_model(PatchModel& model, const std::vector<Eigen::Vector3d>& local_positions) {
+  const std::size_t count = model.positions.size();
+  std::size_t base = 0;
+  const bool whole = model.split_ends.size() == count && model.split_t.size() == count;
+  while (whole && base < count && model.split_ends[base][0] == invalid_index) ++base;
+  if (!whole || base != local_positions.size())
+    throw fabcore::InputError("place_model: " + std::to_string(local_positions.size()) + " positions for a model of " +
+                              std::to_string(base) + " patch vertices");
+  for (std::size_t v = 0; v < count; ++v) {
+    const auto& ends = model.split_ends[v];
+    model.positions[v] = ends[0] == invalid_index
+                             ? local_positions[v]
+                             : model.positions[ends[0]] + model.split_t[v] * (model.positions[ends[1]] - model.positions[ends[0]]);
+  }
 }
 
 }  // namespace devfab

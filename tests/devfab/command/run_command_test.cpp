@@ -234,6 +234,22 @@ TEST_F(DevfabRunCommand, ProceduralSurfacesGiveCheckedStripsWithinEmax) {
   }
 }
 
+// --reshape (thesis 4.2.5): the strips of the reshaped layout keep every guarantee, and the
+// report says the layout was reshaped.
+TEST_F(DevfabRunCommand, ReshapedLayoutGivesCheckedStrips) {
+  const std::string mesh = generated("ellipsoid");
+  const std::string out = path("reshaped");
+  const Result result = run({"run", mesh, "--emax", "0.02", "--reshape", "--out", out, "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::vector<std::string> failures;
+  check_result(mesh, out, 0.02, failures);
+  for (const auto& failure : failures) ADD_FAILURE() << failure;
+  const std::string json = read(out + "/report.json");
+  EXPECT_NE(json.find("\"reshaped\": true"), std::string::npos) << json;
+  EXPECT_GT(json_number(json, "reshape_displacement"), 0.0);
+  EXPECT_LE(json_number(json, "reshape_displacement"), json_number(json, "layout_emax"));
+}
+
 TEST_F(DevfabRunCommand, WritesEveryOutputAndTheReportsFields) {
   const std::string mesh = generated("cylinder");
   const std::string out = path("out");

@@ -210,6 +210,39 @@ TEST(DevfabLayout, ATrialJudgesEveryLayoutAsTheFullEvaluation) {
   EXPECT_GT(failing_before_the_morph, 0u);
 }
 
+// The final patch-shape optimisation (thesis 4.2.5, figure 4.15) on a closed surface of
+// positive curvature, where no ruling family fits without a morph: the reshaped layout keeps
+// every guarantee (its second morph within emax of the input), each model's targets are the
+// input's vertices and its rulings are new ones.
+TEST(DevfabLayout, ReshapedLayoutKeepsItsGuaranteesAndTargetsTheInput) {
+  devfab::LayoutOptions options = with_emax(0.02);
+  options.reshape = true;
+  const auto run = run_layout(devfab::make_ellipsoid(1.5, 1.0, 0.7, 4), options);
+  options.reshape = false;
+  const auto plain = run_layout(devfab::make_ellipsoid(1.5, 1.0, 0.7, 4), options);
+  const devfab::Layout& layout = run->layout;
+  ASSERT_TRUE(layout.reshaped);
+  EXPECT_FALSE(plain->layout.reshaped);
+  expect_viable(*run, options);
+  const devfab::LayoutEvaluation& result = layout.result;
+  std::printf("largest displacement: first morph %.5f, reshaped %.5f of the diagonal\n", result.max_displacement,
+              layout.reshape_displacement);
+  EXPECT_GT(layout.reshape_displacement, 0.0);
+  EXPECT_LE(layout.reshape_displacement, options.emax);
+  // The same loop, and so the same patches and first morph, with and without the reshape.
+  ASSERT_EQ(result.patches.patches.size(), plain->layout.result.patches.patches.size());
+  EXPECT_EQ(result.max_displacement, plain->layout.result.max_displacement);
+  std::size_t changed = 0;
+  for (std::size_t p = 0; p < result.patches.patches.size(); ++p) {
+    const devfab::Patch& patch = result.patches.patches[p];
+    const devfab::PatchModel& model = *result.models[p];
+    for (std::size_t v = 0; v < patch.vertex_origin.size(); ++v)
+      ASSERT_EQ(model.positions[v], result.embedding.surface.positions[patch.vertex_origin[v]]) << p << " " << v;
+    changed += model.positions.size() != plain->layout.result.models[p]->positions.size() ? 1 : 0;
+  }
+  EXPECT_GT(changed, 0u);  // rulings chosen on the morphed patches split other edges
+}
+
 TEST(DevfabLayout, IterationCapIsReported) {
   devfab::LayoutOptions options = with_emax(0.005);
   options.max_insertions = 1;

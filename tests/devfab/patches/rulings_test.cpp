@@ -6,6 +6,7 @@
 #include "devfab/embedding.h"
 #include "devfab/patches.h"
 #include "devfab_test_support.h"
+#include "fabcore/error.h"
 
 #include <gtest/gtest.h>
 
@@ -110,6 +111,36 @@ TEST(DevfabRulings, CylinderRulingsRunAlongTheAxis) {
   const auto chords = ruling_chords(m.models[0]);
   ASSERT_GE(chords.size(), 10u);
   for (const auto& [middle, direction] : chords) EXPECT_GT(std::abs(direction.z()), std::cos(pi / 180.0)) << middle.transpose();
+}
+
+// place_model moves the patch's own vertices where it is told and every ruling split to the
+// same parameter of its edge: on the cylinder's model moved by an affine map, each vertex is
+// the map of where it was (a split of an edge maps to the split of the mapped edge); placed
+// back, the model is where it was; a wrong count is refused.
+TEST(DevfabRulings, PlacedModelKeepsItsSplitsOnTheirEdges) {
+  const devfab::TriangleSurface s = prepared(devfab::make_cylinder(1.0, 3.0, around, rings));
+  const Modelled m = model_all(s, {vertex_curve(s, up_the_side(0), false, 0)}, 0.4);
+  ASSERT_EQ(m.models.size(), 1u);
+  const devfab::PatchModel& model = m.models[0];
+  const std::size_t base = m.layout.patches[0].vertex_origin.size();
+  ASSERT_GT(model.positions.size(), base);  // the rulings split edges
+  Eigen::Matrix3d linear;
+  linear << 1.2, 0.1, 0.0, -0.3, 0.9, 0.2, 0.05, 0.0, 1.1;
+  const Eigen::Vector3d shift(0.5, -1.0, 2.0);
+  std::vector<Eigen::Vector3d> moved, original;
+  for (std::size_t v = 0; v < base; ++v) {
+    original.push_back(model.positions[v]);
+    moved.push_back(linear * model.positions[v] + shift);
+  }
+  devfab::PatchModel placed = model;
+  devfab::place_model(placed, moved);
+  for (std::size_t v = 0; v < model.positions.size(); ++v)
+    EXPECT_LT((placed.positions[v] - (linear * model.positions[v] + shift)).norm(), 1e-12) << v;
+  devfab::place_model(placed, original);
+  for (std::size_t v = 0; v < model.positions.size(); ++v)
+    EXPECT_LT((placed.positions[v] - model.positions[v]).norm(), 1e-12) << v;
+  original.pop_back();
+  EXPECT_THROW(devfab::place_model(placed, original), fabcore::InputError);
 }
 
 // The flattened truncated cone is an annular sector, and the sweep between the chords of its
