@@ -5,4 +5,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake/install-deps.sh
+cmake/fetch-cgal-data.sh build/cgal-data   # CGAL's data meshes for the devfab tests on real meshes
 cmake --workflow --preset release

@@ -250,6 +250,30 @@ TEST_F(DevfabRunCommand, ReshapedLayoutGivesCheckedStrips) {
   EXPECT_LE(json_number(json, "reshape_displacement"), json_number(json, "layout_emax"));
 }
 
+// CGAL's data meshes (Debian's libcgal-demo, fetched by cmake/fetch-cgal-data.sh, which the
+// test command runs): a surface with a border, a scan-like closed blob, a genus-3 polyhedron
+// of 23 faces, each checked from its files alone; and a self-intersecting cow, refused with
+// one line naming two crossing faces and nothing written.
+TEST_F(DevfabRunCommand, CgalDataMeshesGiveCheckedStripsOrAReason) {
+  const char* source = std::getenv("FAB_SOURCE_DIR");
+  const fs::path meshes = fs::path(source != nullptr ? source : ".") / "build" / "cgal-data" / "meshes";
+  if (!fs::exists(meshes / "blobby.off"))
+    GTEST_SKIP() << "no CGAL data meshes in " << meshes << "; run cmake/fetch-cgal-data.sh build/cgal-data";
+  for (const char* name : {"mesh_with_border", "blobby", "3torus"}) {
+    const std::string mesh = (meshes / (std::string(name) + ".off")).string();
+    const std::string out = path(std::string("cgal_") + name);
+    const Result result = run({"run", mesh, "--emax", "0.02", "--out", out, "--quiet"});
+    ASSERT_EQ(result.status, 0) << name << ": " << result.err;
+    std::vector<std::string> failures;
+    check_result(mesh, out, 0.02, failures);
+    for (const auto& failure : failures) ADD_FAILURE() << name << ": " << failure;
+  }
+  const Result cow = run({"run", (meshes / "cow.off").string(), "--out", path("cow")});
+  expect_one_line_error(cow, 2, "cross");
+  EXPECT_FALSE(fs::exists(path("cow")));
+  EXPECT_FALSE(fs::exists(path("cow") + ".tmp"));
+}
+
 TEST_F(DevfabRunCommand, WritesEveryOutputAndTheReportsFields) {
   const std::string mesh = generated("cylinder");
   const std::string out = path("out");
