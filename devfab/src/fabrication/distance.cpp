@@ -51,7 +51,7 @@ double mean_distance(const TriangleSoup& from, const Tree& tree) {
   };
   const std::size_t count = from.triangles.size();
   std::vector<double> weighted(count, 0.0), areas(count, 0.0);
-  // The tree is built (accelerate_distance_queries) before the loop and only queried in it;
+  // The tree is built (build and accelerate_distance_queries) before the loop and only queried in it;
   // the sums are taken in triangle order after it, whatever the threads.
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < count; ++k) {
@@ -168,8 +168,12 @@ PartDistances part_distances(const std::vector<TriangleSoup>& parts, const Trian
   for (double d : out.away) out.total.hausdorff = std::max(out.total.hausdorff, d);
   Tree tree_all(faces(all_mesh).first, faces(all_mesh).second, all_mesh);
   Tree tree_to(faces(to_whole).first, faces(to_whole).second, to_whole);
-  tree_all.accelerate_distance_queries();
-  tree_to.accelerate_distance_queries();
+  // CGAL builds a tree at its first query unless told before: build both here, since the
+  // queries that follow run in parallel.
+  for (Tree* tree : {&tree_all, &tree_to}) {
+    tree->build();
+    tree->accelerate_distance_queries();
+  }
   out.total.mean = 0.5 * (mean_distance(all, tree_to) + mean_distance(to, tree_all));
   return out;
 }
