@@ -53,6 +53,14 @@ struct LayoutOptions {
   // of every layout from the start, never removed; candidates that run along them are not
   // inserted. A crease cannot be ruled across, so a polyhedron starts as its faces.
   std::vector<std::vector<Index>> features;
+  // Resuming a layout (thesis' loop continued where strips miss emax): the loop starts with
+  // these candidates (indices into the candidates given to build_layout, e.g. a Layout's
+  // `paths` and `inserted`) already inserted, and holds every patch over one of the faces of
+  // the surface marked in `tight_faces` within tight_emax (a fraction of the diagonal, at
+  // most emax) instead of emax.
+  std::vector<Index> start_paths;
+  std::vector<std::uint8_t> tight_faces;
+  double tight_emax = 0.0;
   // The final patch-shape optimisation (thesis 4.2.5, figure 4.15): once the loop has its
   // layout, the parametrisation and the rulings are chosen again on the morphed patches (each
   // boundary vertex first at the mean of its copies on the patches around it), and the morph
@@ -147,6 +155,9 @@ struct Layout {
   // displacement of its second morph from the input (fraction of the diagonal).
   bool reshaped = false;
   double reshape_displacement = 0.0;
+  // The candidates as the loop ended (those it was given, then those it traced from inside
+  // failing patches): with `inserted`, what a resumed layout starts from.
+  std::vector<TracedPath> paths;
   LayoutEvaluation result;
 };
 

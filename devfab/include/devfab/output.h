@@ -77,6 +77,8 @@ struct FabricationSummary {
   SurfaceDistance distance;  // fractions of the diagonal
   double layout_emax = 0.0;  // the share of emax the layout's morph was held within
   std::size_t refinements = 0;
+  std::size_t resumed = 0;   // layouts resumed with the patches that missed emax held tighter
+  double tight_emax = 0.0;   // the tighter bound of the last of them (0: none)
   std::size_t pages = 0;
   double scale = 0.0;  // millimetres per mesh unit on the blueprint
 };

@@ -24,7 +24,9 @@
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
+#include <algorithm>
 #include <map>
+#include <memory>
 #include <set>
 #include <omp.h>
 #include <ostream>
@@ -114,6 +116,15 @@ struct LayoutRun {
   LayoutOptions options;
   Layout layout;
   MirroredLayout mirrored;
+  // What a resumed layout runs on: the surface the loop ran on (the half, with symmetry),
+  // its curvature and its field graph (which points to that surface, so all three are kept
+  // together where they do not move).
+  struct LoopInputs {
+    TriangleSurface surface;
+    Curvature curvature;
+    std::unique_ptr<FieldGraph> graph;
+  };
+  std::shared_ptr<LoopInputs> inputs;
 };
 
 // The built-in example (the shipped examples/meshes/ellipsoid.obj) for a run with no mesh.
@@ -175,11 +186,14 @@ LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshDa
     run.centre = 0.5 * (low + high);
     half = clip_surface(surface, axis, run.centre, source);
   }
-  const TriangleSurface& working = axis >= 0 ? half : surface;
-  const Curvature curvature = [&] {
+  run.inputs = std::make_shared<LayoutRun::LoopInputs>();
+  run.inputs->surface = axis >= 0 ? half : surface;
+  const TriangleSurface& working = run.inputs->surface;
+  run.inputs->curvature = [&] {
     const fabcore::StageTimer timer(stages.slot("curvature"));
     return compute_curvature(working);
   }();
+  const Curvature& curvature = run.inputs->curvature;
   const CrossField field = [&] {
     const fabcore::StageTimer timer(stages.slot("field"));
     return compute_cross_field(working, curvature, arguments.field);
@@ -189,10 +203,11 @@ LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshDa
                          std::to_string(field.released_pairs) + " close pairs released, " +
                          std::to_string(field.merged_pairs) + " merged)";
   std::vector<TracedPath> candidates;
-  const FieldGraph graph = [&] {
+  run.inputs->graph = [&] {
     const fabcore::StageTimer timer(stages.slot("graph"));
-    return FieldGraph(working, field);
+    return std::make_unique<FieldGraph>(working, field);
   }();
+  const FieldGraph& graph = *run.inputs->graph;
   {
     const fabcore::StageTimer timer(stages.slot("trace"));
     candidates = filter_candidates(graph, trace_candidates(graph, arguments.paths, 4.0 * diagonal));
@@ -378,6 +393,8 @@ struct Fabrication {
   StripSet strips;
   SurfaceDistance distance;  // in mesh units
   std::size_t refinements = 0;
+  std::size_t resumed = 0;   // layouts resumed with the patches that missed emax held tighter
+  double tight_emax = 0.0;   // the tighter bound of the last of them
   StripChecks checks;
   Blueprint blueprint;
 };
@@ -399,6 +416,9 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
   std::size_t refinements = 0;
   double diagonal = 0.0, bound = 0.0;
   std::string failure_before;  // why the attempt before did not do
+  std::vector<std::uint8_t> tight_faces;  // of the loop's surface, held tighter when resumed
+  std::size_t resumed = 0;
+  double tight_emax = 0.0;
   double read_seconds = 0.0;
   const fabcore::MeshData data = read_input(arguments, read_seconds);
   for (std::size_t attempt = 0;; ++attempt) {
@@ -411,9 +431,27 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
                                       " s is reached");
       layout_arguments.layout.max_seconds = left;
     }
-    progress("preparing, field, paths and layout (morph within " + format("%.4g", layout_arguments.layout.emax) +
-             " of the diagonal)");
-    run = compute_layout(layout_arguments, data, attempt == 0 ? read_seconds : 0.0, err, true);
+    if (attempt == 0 || run.axis >= 0) {
+      progress("preparing, field, paths and layout (morph within " + format("%.4g", layout_arguments.layout.emax) +
+               " of the diagonal)");
+      run = compute_layout(layout_arguments, data, attempt == 0 ? read_seconds : 0.0, err, true);
+    } else {
+      // The loop resumed from its paths, the patches whose strips missed emax held within a
+      // tighter bound (thesis: the layout loop goes on with those patches marked failing).
+      LayoutOptions options = run.options;
+      options.start_paths = run.layout.inserted;
+      options.tight_faces = tight_faces;
+      options.tight_emax = shares[attempt] * emax;
+      options.max_seconds = layout_arguments.layout.max_seconds;
+      if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
+      progress("layout resumed from its " + std::to_string(options.start_paths.size()) + " paths, the patches over " +
+               std::to_string(std::count(tight_faces.begin(), tight_faces.end(), 1)) + " faces within " +
+               format("%.4g", options.tight_emax) + " of the diagonal");
+      const fabcore::StageTimer timer(run.stages.slot("layout"));
+      run.layout = build_layout(run.inputs->surface, run.inputs->curvature, *run.inputs->graph, run.layout.paths, options);
+      ++resumed;
+      tight_emax = options.tight_emax;
+    }
     diagonal = run.data_box.diagonal();
     bound = emax * diagonal;
     const TriangleSoup& input = run.report.repaired;
@@ -457,6 +495,13 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
       if (patches.empty())
         for (std::size_t p = 0; p < layout.result.reports.size(); ++p) patches.push_back(p);
       if (refinements >= arguments.refinements) {
+        // The faces a resumed layout holds tighter: those of the patches over the bound.
+        tight_faces.resize(run.inputs->surface.num_faces(), 0);
+        for (std::size_t p : patches)
+          for (Index f : layout.result.patches.patches[p].faces) {
+            const Index origin = layout.result.embedding.face_origin[f];
+            if (origin < tight_faces.size()) tight_faces[origin] = 1;
+          }
         failure = "the strips are " + format("%.4g", distance.hausdorff / diagonal) +
                   " of the diagonal from the input, more than emax " + format("%.4g", emax) + " after " +
                   std::to_string(refinements) + " refinements, with the layout's morph within " +
@@ -473,7 +518,8 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
     if (failure.empty()) break;
     if (attempt + 1 == std::size(shares)) throw fabcore::NumericalError(failure + "; try more --refinements or a larger --emax");
     failure_before = failure;
-    progress(failure + "; laying out again with a tighter morph");
+    progress(failure + (run.axis >= 0 ? "; laying out again with a tighter morph"
+                                      : "; resuming the layout with a tighter morph for those patches"));
   }
   const StripChecks checks = check_strips(strips);
   if (!checks.developable || !checks.bijective || !checks.watertight || checks.isometric_error > 1e-9)
@@ -495,6 +541,8 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
   result.strips = std::move(strips);
   result.distance = distance;
   result.refinements = refinements;
+  result.resumed = resumed;
+  result.tight_emax = tight_emax;
   result.checks = checks;
   result.blueprint = blueprint;
   return result;
@@ -518,6 +566,8 @@ int run_fabrication(const LayoutArguments& arguments, std::ostream& out, std::os
   summary.checks = checks;
   summary.distance = {distance.hausdorff / diagonal, distance.mean / diagonal};
   summary.refinements = refinements;
+  summary.resumed = fabrication.resumed;
+  summary.tight_emax = fabrication.tight_emax;
   summary.pages = blueprint.pages;
   summary.scale = blueprint.scale;
   const std::string patches_text = patches_obj(strips);

@@ -214,6 +214,8 @@ std::string fabrication_json(const FabricationSummary& summary, const Layout& la
   out += "  \"reshaped\": " + boolean(layout.reshaped) + ",\n";
   out += "  \"reshape_displacement\": " + number(layout.reshape_displacement) + ",\n";
   out += "  \"refinements\": " + std::to_string(summary.refinements) + ",\n";
+  out += "  \"resumed\": " + std::to_string(summary.resumed) + ",\n";
+  out += "  \"tight_emax\": " + number(summary.tight_emax) + ",\n";
   out += "  \"developable\": " + boolean(summary.checks.developable) + ",\n";
   out += "  \"isometric_error\": " + number(summary.checks.isometric_error) + ",\n";
   out += "  \"bijective\": " + boolean(summary.checks.bijective) + ",\n";

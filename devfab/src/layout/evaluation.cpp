@@ -129,16 +129,26 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
   fabcore::StageTimer morph(seconds_.slot("morph"));
   result.morph = morph_layout(result.embedding, result.patches, morphed, isotropy_, options_.weights);
   morph.stop();
-  const double limit = options_.emax * diagonal_;
   result.viable = true;
   for (std::size_t p = 0; p < count; ++p) {
     PatchReport& report = result.reports[p];
     if (morphed[p] != nullptr) {
+      // The patch's bound: emax, or tight_emax over a marked face.
+      double emax = options_.emax;
+      if (!options_.tight_faces.empty())
+        for (Index f : result.patches.patches[p].faces) {
+          const Index origin = result.embedding.face_origin[f];
+          if (origin < options_.tight_faces.size() && options_.tight_faces[origin]) {
+            emax = std::min(emax, options_.tight_emax);
+            break;
+          }
+        }
       report.max_displacement = result.morph.patch_displacement[p] / diagonal_;
       result.max_displacement = std::max(result.max_displacement, report.max_displacement);
-      if (result.morph.patch_displacement[p] > limit)
+      if (result.morph.patch_displacement[p] > emax * diagonal_)
         report.failure = "the morph moves a vertex by " + format_fraction(report.max_displacement) +
-                         " of the diagonal, more than emax " + format_fraction(options_.emax);
+                         " of the diagonal, more than " + (emax < options_.emax ? "the tighter bound " : "emax ") +
+                         format_fraction(emax);
     }
     report.viable = report.failure.empty();
     result.viable = result.viable && report.viable;

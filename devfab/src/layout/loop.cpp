@@ -241,10 +241,18 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
   Layout layout;
   double choice_seconds = 0.0;
   const fabcore::Clock::time_point start = fabcore::Clock::now();
-  LayoutEvaluation current = evaluator.evaluate(features);
-  tell(std::string(features.empty() ? "no path: " : std::to_string(features.size()) + " feature lines: ") +
-       summary(current));
   std::vector<std::uint8_t> inserted_flag(candidates.size(), 0);
+  for (Index id : options.start_paths)
+    if (id < candidates.size() && !inserted_flag[id]) {
+      layout.inserted.push_back(id);
+      inserted_flag[id] = 1;
+    }
+  LayoutEvaluation current = evaluator.evaluate(curves_of(layout.inserted));
+  tell(std::string(features.empty() ? "" : std::to_string(features.size()) + " feature lines") +
+       (layout.inserted.empty() ? std::string(features.empty() ? "no path" : "")
+                                : (features.empty() ? "" : ", ") + std::to_string(layout.inserted.size()) +
+                                      " paths to resume from") +
+       ": " + summary(current));
   while (!current.viable) {
     if (layout.insertions >= options.max_insertions)
       throw fabcore::NumericalError("layout: no viable layout within the cap of " +
@@ -416,6 +424,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
   }
   layout.features = features.size();
   layout.candidates = candidates.size();
+  layout.paths = std::move(candidates);
   layout.seconds = evaluator.seconds();
   layout.seconds.add("choice", choice_seconds);
   layout.evaluations = evaluator.evaluations();

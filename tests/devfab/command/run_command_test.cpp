@@ -274,6 +274,24 @@ TEST_F(DevfabRunCommand, CgalDataMeshesGiveCheckedStripsOrAReason) {
   EXPECT_FALSE(fs::exists(path("cow") + ".tmp"));
 }
 
+// Strips that one round of refinement cannot bring within emax: the layout is resumed from
+// its paths with the patches over the bound held tighter (not laid out again from the start),
+// and the result keeps every guarantee. A torus of 5 000 faces at emax 0.01 takes one resume.
+TEST_F(DevfabRunCommand, StripsOverTheBoundResumeTheLayoutWithThosePatchesHeldTighter) {
+  const std::string mesh = path("torus_5000.obj");
+  ASSERT_EQ(run({"generate", "torus", mesh, "--faces", "5000"}).status, 0);
+  const std::string out = path("resumed");
+  const Result result = run({"run", mesh, "--emax", "0.01", "--refinements", "1", "--out", out, "--quiet"});
+  ASSERT_EQ(result.status, 0) << result.err;
+  std::vector<std::string> failures;
+  check_result(mesh, out, 0.01, failures);
+  for (const auto& failure : failures) ADD_FAILURE() << failure;
+  const std::string json = read(out + "/report.json");
+  EXPECT_GE(json_number(json, "resumed"), 1.0) << json;
+  EXPECT_LT(json_number(json, "tight_emax"), json_number(json, "layout_emax"));
+  EXPECT_GT(json_number(json, "tight_emax"), 0.0);
+}
+
 TEST_F(DevfabRunCommand, WritesEveryOutputAndTheReportsFields) {
   const std::string mesh = generated("cylinder");
   const std::string out = path("out");

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -241,6 +242,66 @@ TEST(DevfabLayout, ReshapedLayoutKeepsItsGuaranteesAndTargetsTheInput) {
     changed += model.positions.size() != plain->layout.result.models[p]->positions.size() ? 1 : 0;
   }
   EXPECT_GT(changed, 0u);  // rulings chosen on the morphed patches split other edges
+}
+
+// Resuming (what devfab run does when strips miss emax): a patch over a face marked tight is
+// judged against the tighter bound and only it; the loop resumed from a viable layout's own
+// paths inserts nothing (and keeps a subset of them); resumed with one patch's faces held at a fraction of the
+// displacement it had, it inserts paths until every patch over them is within that bound.
+TEST(DevfabLayout, ResumedLoopHoldsTheMarkedPatchesWithinTheTighterBound) {
+  devfab::LayoutOptions options = with_emax(0.02);
+  const auto run = run_layout(devfab::make_capsule(1.0, 2.0, 0.15), options);
+  expect_viable(*run, options);
+  const devfab::LayoutEvaluation& viable = run->layout.result;
+  // The patch that moves most, and the faces of the surface under it.
+  std::size_t worst = 0;
+  for (std::size_t p = 0; p < viable.reports.size(); ++p)
+    if (viable.reports[p].max_displacement > viable.reports[worst].max_displacement) worst = p;
+  const double moved = viable.reports[worst].max_displacement;
+  ASSERT_GT(moved, 0.0);
+  std::vector<std::uint8_t> tight(run->surface.num_faces(), 0);
+  for (devfab::Index f : viable.patches.patches[worst].faces) tight[viable.embedding.face_origin[f]] = 1;
+
+  const std::vector<devfab::SurfaceCurve> curves = devfab::path_curves(run->surface, run->layout.paths);
+  std::vector<devfab::SurfaceCurve> kept;
+  for (devfab::Index id : run->layout.inserted) kept.push_back(curves[id]);
+  devfab::LayoutOptions held = options;
+  held.tight_faces = tight;
+  held.tight_emax = 0.5 * moved;
+  devfab::LayoutEvaluator evaluator(run->surface, run->curvature, held);
+  const devfab::LayoutEvaluation judged = evaluator.evaluate(kept);
+  ASSERT_EQ(judged.reports.size(), viable.reports.size());
+  EXPECT_FALSE(judged.viable);
+  for (std::size_t p = 0; p < judged.reports.size(); ++p) {
+    bool over_tight = false;
+    for (devfab::Index f : judged.patches.patches[p].faces) over_tight = over_tight || tight[judged.embedding.face_origin[f]];
+    const bool within = judged.reports[p].max_displacement <= (over_tight ? held.tight_emax : options.emax);
+    EXPECT_EQ(judged.reports[p].viable, within) << p << ": " << judged.reports[p].failure;
+    if (!within) {
+      EXPECT_NE(judged.reports[p].failure.find("tighter bound"), std::string::npos) << judged.reports[p].failure;
+    }
+  }
+
+  devfab::LayoutOptions resume = options;
+  resume.start_paths = run->layout.inserted;
+  const devfab::Layout same = devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  // Nothing to insert; the removals, now all tested with the final paths, may drop more.
+  EXPECT_TRUE(same.result.viable);
+  EXPECT_EQ(same.insertions, 0u);
+  for (devfab::Index id : same.inserted)
+    EXPECT_NE(std::find(run->layout.inserted.begin(), run->layout.inserted.end(), id), run->layout.inserted.end()) << id;
+
+  resume.tight_faces = tight;
+  resume.tight_emax = 0.5 * moved;
+  const devfab::Layout tighter = devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  ASSERT_TRUE(tighter.result.viable);
+  EXPECT_GT(tighter.insertions, 0u);
+  for (std::size_t p = 0; p < tighter.result.reports.size(); ++p) {
+    bool over_tight = false;
+    for (devfab::Index f : tighter.result.patches.patches[p].faces)
+      over_tight = over_tight || tight[tighter.result.embedding.face_origin[f]];
+    EXPECT_LE(tighter.result.reports[p].max_displacement, over_tight ? resume.tight_emax : options.emax) << p;
+  }
 }
 
 TEST(DevfabLayout, IterationCapIsReported) {
