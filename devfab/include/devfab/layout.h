@@ -38,8 +38,10 @@ struct LayoutOptions {
   double diagonal = 0.0;
   std::size_t max_arcs = 6;
   bool tjunctions = false;
-  // The iteration cap: insertions before the loop gives up; and the time cap in seconds of
-  // the insertions (0: none), so that a large or hard input ends with a reason in bounded time.
+  // The iteration cap: insertions before the loop gives up; and the time cap in seconds (0:
+  // none), so that a large or hard input ends in bounded time: an insertion past it is a
+  // failure with the reason, and past it no more paths are tested for removal (the layout is
+  // viable with them).
   std::size_t max_insertions = 80;
   double max_seconds = 0.0;
   // Distance between rulings in mean edge lengths of the surface.
@@ -145,6 +147,7 @@ struct Layout {
   std::vector<Index> inserted;  // candidate indices of the paths kept, in insertion order
   std::vector<Index> removed;   // candidate indices removed, in the order of removal
   std::size_t removed_arcs = 0;  // with T-junctions
+  bool removals_stopped = false;  // the time cap stopped the removals
   std::size_t insertions = 0;
   std::size_t candidates = 0;    // traced before the loop and during it
   std::size_t traced_later = 0;  // traced from inside failing patches no candidate reached

@@ -20,11 +20,11 @@
 #include "fabcore/mesh_io.h"
 #include "fabcore/stage_timer.h"
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
-#include <algorithm>
 #include <map>
 #include <memory>
 #include <set>
@@ -494,7 +494,9 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
         }
       if (patches.empty())
         for (std::size_t p = 0; p < layout.result.reports.size(); ++p) patches.push_back(p);
-      if (refinements >= arguments.refinements) {
+      const bool out_of_time =
+          arguments.layout.max_seconds > 0.0 && fabcore::seconds_since(start) > arguments.layout.max_seconds;
+      if (refinements >= arguments.refinements || out_of_time) {
         // The faces a resumed layout holds tighter: those of the patches over the bound.
         tight_faces.resize(run.inputs->surface.num_faces(), 0);
         for (std::size_t p : patches)
@@ -504,7 +506,10 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
           }
         failure = "the strips are " + format("%.4g", distance.hausdorff / diagonal) +
                   " of the diagonal from the input, more than emax " + format("%.4g", emax) + " after " +
-                  std::to_string(refinements) + " refinements, with the layout's morph within " +
+                  std::to_string(refinements) + " refinements" +
+                  (out_of_time ? " (the time cap of " + format("%.4g", arguments.layout.max_seconds) + " s is reached)"
+                               : std::string()) +
+                  ", with the layout's morph within " +
                   format("%.4g", layout_arguments.layout.emax) +
                   (failing.empty() ? std::string(" (the input is farther from the strips than they are from it)")
                                    : "; patches over the bound (distance): " + failing);
@@ -779,7 +784,8 @@ std::string usage() {
          "                          kept when within emax (the thesis' final patch-shape optimisation)\n"
          "      --symmetry x|y|z    lay out one half of a mirror-symmetric mesh and mirror it\n"
          "      --max-insertions N  the iteration cap (default 80)\n"
-         "      --max-seconds S     the time cap of the insertions (default none); reaching a cap is status 3\n"
+         "      --max-seconds S     the time cap (default none): an insertion or a refinement past it is\n"
+         "                          status 3; past it no more paths are tested for removal\n"
          "      --threads N         threads (default: all); the result does not depend on it\n"
          "      and --paths (default 200), --alignment, --smoothing-length, --target-edge, --remesh,\n"
          "      --no-remesh, --quiet as for devfab field\n"

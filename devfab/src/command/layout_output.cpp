@@ -148,6 +148,7 @@ std::string layout_json(const LayoutSummary& summary, const Layout& layout) {
   out += "  \"inserted\": " + json_list(layout.inserted, index) + ",\n";
   out += "  \"removed\": " + json_list(layout.removed, index) + ",\n";
   out += "  \"removed_arcs\": " + std::to_string(layout.removed_arcs) + ",\n";
+  out += "  \"removals_stopped\": " + std::string(layout.removals_stopped ? "true" : "false") + ",\n";
   out += "  \"reshaped\": " + std::string(layout.reshaped ? "true" : "false") + ",\n";
   out += "  \"reshape_displacement\": " + number(layout.reshape_displacement) + ",\n";
   out += "  \"patch_models\": " + std::to_string(layout.models_made) + ",\n";
@@ -215,6 +216,7 @@ std::string fabrication_json(const FabricationSummary& summary, const Layout& la
   out += "  \"reshape_displacement\": " + number(layout.reshape_displacement) + ",\n";
   out += "  \"refinements\": " + std::to_string(summary.refinements) + ",\n";
   out += "  \"resumed\": " + std::to_string(summary.resumed) + ",\n";
+  out += "  \"removals_stopped\": " + boolean(layout.removals_stopped) + ",\n";
   out += "  \"tight_emax\": " + number(summary.tight_emax) + ",\n";
   out += "  \"developable\": " + boolean(summary.checks.developable) + ",\n";
   out += "  \"isometric_error\": " + number(summary.checks.isometric_error) + ",\n";

@@ -368,8 +368,16 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
          summary(current));
   }
 
-  // Removal in reverse order of insertion.
+  // Removal in reverse order of insertion; past the time cap the paths not yet tested stay
+  // (the layout is viable with them).
+  auto out_of_time = [&] {
+    if (!(options.max_seconds > 0.0) || fabcore::seconds_since(start) <= options.max_seconds) return false;
+    if (!layout.removals_stopped) tell("time cap reached: the paths not yet tested for removal stay");
+    layout.removals_stopped = true;
+    return true;
+  };
   for (std::size_t k = layout.inserted.size(); k-- > 0;) {
+    if (out_of_time()) break;
     std::vector<Index> trial = layout.inserted;
     const Index id = trial[k];
     trial.erase(trial.begin() + static_cast<long>(k));
@@ -386,7 +394,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
     // Single arcs of the paths as traced, tested in reverse order of their path's insertion.
     const Embedding raw = embed_curves(surface, curves_of(layout.inserted), options.embedding);
     std::vector<std::uint8_t> active(raw.arcs.size(), 1);
-    for (std::size_t k = layout.inserted.size(); k-- > 0;) {
+    for (std::size_t k = layout.inserted.size(); k-- > 0 && !out_of_time();) {
       for (std::size_t a = 0; a < raw.arcs.size(); ++a) {
         if (raw.arcs[a].path != layout.inserted[k] || raw.arcs[a].closed) continue;
         active[a] = 0;

@@ -304,6 +304,29 @@ TEST(DevfabLayout, ResumedLoopHoldsTheMarkedPatchesWithinTheTighterBound) {
   }
 }
 
+// Past the time cap no more paths are tested for removal: a loop resumed from the paths it
+// kept and those it removed, with a cap already spent, keeps them all (the layout is viable
+// with them); without the cap it removes some of them again.
+TEST(DevfabLayout, TimeCapStopsTheRemovalsWithAViableLayout) {
+  devfab::LayoutOptions options = with_emax(0.02);
+  const auto run = run_layout(devfab::make_capsule(1.0, 2.0, 0.15), options);
+  ASSERT_FALSE(run->layout.removed.empty());
+  std::vector<devfab::Index> all = run->layout.inserted;
+  all.insert(all.end(), run->layout.removed.begin(), run->layout.removed.end());
+  devfab::LayoutOptions resume = options;
+  resume.start_paths = all;
+  const devfab::Layout free = devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  EXPECT_FALSE(free.removals_stopped);
+  EXPECT_LT(free.inserted.size(), all.size());
+  resume.max_seconds = 1e-9;
+  const devfab::Layout capped = devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  EXPECT_TRUE(capped.removals_stopped);
+  EXPECT_TRUE(capped.result.viable);
+  EXPECT_EQ(capped.insertions, 0u);
+  EXPECT_EQ(capped.inserted, all);
+  EXPECT_TRUE(capped.removed.empty());
+}
+
 TEST(DevfabLayout, IterationCapIsReported) {
   devfab::LayoutOptions options = with_emax(0.005);
   options.max_insertions = 1;
