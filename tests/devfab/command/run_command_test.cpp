@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -219,31 +220,35 @@ void check_result(const std::string& mesh_file, const fs::path& out, double emax
   }
 }
 
-class DevfabRunCommand : public CommandTest {};
+class DevfabRunCommand : public CommandTest {
+protected:
+  // devfab run MESH --emax E --out OUT --quiet and `more`, which must end with status 0, its
+  // result checked from its files alone; `label` names the case in failures.
+  void expect_checked_run(const std::string& mesh, const std::string& out, double emax, const std::string& label,
+                          const std::vector<std::string>& more = {}) {
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%g", emax);
+    std::vector<std::string> arguments{"run", mesh, "--emax", bound, "--out", out, "--quiet"};
+    arguments.insert(arguments.end(), more.begin(), more.end());
+    const Result result = run(arguments);
+    ASSERT_EQ(result.status, 0) << label << ": " << result.err;
+    std::vector<std::string> failures;
+    check_result(mesh, out, emax, failures);
+    for (const auto& failure : failures) ADD_FAILURE() << label << ": " << failure;
+    EXPECT_FALSE(fs::exists(out + ".tmp")) << label;
+  }
+};
 
 TEST_F(DevfabRunCommand, ProceduralSurfacesGiveCheckedStripsWithinEmax) {
-  for (const char* shape : {"cylinder", "cone", "saddle", "helicoid", "capsule", "torus"}) {
-    const std::string mesh = generated(shape);
-    const std::string out = path(std::string("out_") + shape);
-    const Result result = run({"run", mesh, "--emax", "0.02", "--out", out, "--quiet"});
-    ASSERT_EQ(result.status, 0) << shape << ": " << result.err;
-    std::vector<std::string> failures;
-    check_result(mesh, out, 0.02, failures);
-    for (const auto& failure : failures) ADD_FAILURE() << shape << ": " << failure;
-    EXPECT_FALSE(fs::exists(out + ".tmp")) << shape;
-  }
+  for (const char* shape : {"cylinder", "cone", "saddle", "helicoid", "capsule", "torus"})
+    expect_checked_run(generated(shape), path(std::string("out_") + shape), 0.02, shape);
 }
 
 // --reshape (thesis 4.2.5): the strips of the reshaped layout keep every guarantee, and the
 // report says the layout was reshaped.
 TEST_F(DevfabRunCommand, ReshapedLayoutGivesCheckedStrips) {
-  const std::string mesh = generated("ellipsoid");
   const std::string out = path("reshaped");
-  const Result result = run({"run", mesh, "--emax", "0.02", "--reshape", "--out", out, "--quiet"});
-  ASSERT_EQ(result.status, 0) << result.err;
-  std::vector<std::string> failures;
-  check_result(mesh, out, 0.02, failures);
-  for (const auto& failure : failures) ADD_FAILURE() << failure;
+  expect_checked_run(generated("ellipsoid"), out, 0.02, "ellipsoid, reshaped", {"--reshape"});
   const std::string json = read(out + "/report.json");
   EXPECT_NE(json.find("\"reshaped\": true"), std::string::npos) << json;
   EXPECT_GT(json_number(json, "reshape_displacement"), 0.0);
@@ -259,15 +264,8 @@ TEST_F(DevfabRunCommand, CgalDataMeshesGiveCheckedStripsOrAReason) {
   const fs::path meshes = fs::path(source != nullptr ? source : ".") / "build" / "cgal-data" / "meshes";
   if (!fs::exists(meshes / "blobby.off"))
     GTEST_SKIP() << "no CGAL data meshes in " << meshes << "; run cmake/fetch-cgal-data.sh build/cgal-data";
-  for (const char* name : {"mesh_with_border", "blobby", "3torus"}) {
-    const std::string mesh = (meshes / (std::string(name) + ".off")).string();
-    const std::string out = path(std::string("cgal_") + name);
-    const Result result = run({"run", mesh, "--emax", "0.02", "--out", out, "--quiet"});
-    ASSERT_EQ(result.status, 0) << name << ": " << result.err;
-    std::vector<std::string> failures;
-    check_result(mesh, out, 0.02, failures);
-    for (const auto& failure : failures) ADD_FAILURE() << name << ": " << failure;
-  }
+  for (const char* name : {"mesh_with_border", "blobby", "3torus"})
+    expect_checked_run((meshes / (std::string(name) + ".off")).string(), path(std::string("cgal_") + name), 0.02, name);
   const Result cow = run({"run", (meshes / "cow.off").string(), "--out", path("cow")});
   expect_one_line_error(cow, 2, "cross");
   EXPECT_FALSE(fs::exists(path("cow")));
@@ -281,11 +279,7 @@ TEST_F(DevfabRunCommand, StripsOverTheBoundResumeTheLayoutWithThosePatchesHeldTi
   const std::string mesh = path("torus_5000.obj");
   ASSERT_EQ(run({"generate", "torus", mesh, "--faces", "5000"}).status, 0);
   const std::string out = path("resumed");
-  const Result result = run({"run", mesh, "--emax", "0.01", "--refinements", "1", "--out", out, "--quiet"});
-  ASSERT_EQ(result.status, 0) << result.err;
-  std::vector<std::string> failures;
-  check_result(mesh, out, 0.01, failures);
-  for (const auto& failure : failures) ADD_FAILURE() << failure;
+  expect_checked_run(mesh, out, 0.01, "torus of 5 000 faces", {"--refinements", "1"});
   const std::string json = read(out + "/report.json");
   EXPECT_GE(json_number(json, "resumed"), 1.0) << json;
   EXPECT_LT(json_number(json, "tight_emax"), json_number(json, "layout_emax"));
