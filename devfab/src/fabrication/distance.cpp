@@ -87,34 +87,25 @@ SurfaceDistance surface_distance(const TriangleSoup& a, const TriangleSoup& b, d
 
 namespace {
 
-// The triangles of `soup` whose bounding boxes meet `box` (with their own copy of the points).
-TriangleSoup triangles_near(const TriangleSoup& soup, const Eigen::AlignedBox3d& box) {
-  TriangleSoup near;
+// The triangles k of `soup` with keep(k), with their own copy of the points they use.
+template <typename Keep>
+TriangleSoup select_triangles(const TriangleSoup& soup, Keep&& keep) {
+  TriangleSoup chosen;
   std::vector<Index> position(soup.positions.size(), invalid_index);
-  for (const auto& t : soup.triangles) {
-    Eigen::AlignedBox3d bounds(soup.positions[t[0]]);
-    bounds.extend(soup.positions[t[1]]).extend(soup.positions[t[2]]);
-    if (!bounds.intersects(box)) continue;
+  for (std::size_t k = 0; k < soup.triangles.size(); ++k) {
+    if (!keep(k)) continue;
     std::array<Index, 3> copy{};
     for (int i = 0; i < 3; ++i) {
-      if (position[t[i]] == invalid_index) {
-        position[t[i]] = static_cast<Index>(near.positions.size());
-        near.positions.push_back(soup.positions[t[i]]);
+      const Index v = soup.triangles[k][i];
+      if (position[v] == invalid_index) {
+        position[v] = static_cast<Index>(chosen.positions.size());
+        chosen.positions.push_back(soup.positions[v]);
       }
-      copy[i] = position[t[i]];
+      copy[i] = position[v];
     }
-    near.triangles.push_back(copy);
+    chosen.triangles.push_back(copy);
   }
-  return near;
-}
-
-// Triangles first .. last of `soup`.
-TriangleSoup triangle_run(const TriangleSoup& soup, std::size_t first, std::size_t last) {
-  TriangleSoup run;
-  run.positions = soup.positions;
-  run.triangles.assign(soup.triangles.begin() + static_cast<std::ptrdiff_t>(first),
-                       soup.triangles.begin() + static_cast<std::ptrdiff_t>(last));
-  return run;
+  return chosen;
 }
 
 double one_sided(const TriangleSoup& from, const Mesh& to, double error) {
@@ -143,7 +134,9 @@ PartDistances part_distances(const std::vector<TriangleSoup>& parts, const Trian
   for (std::size_t task = 0; task < tasks; ++task) {
     if (task < runs) {
       const std::size_t n = to.triangles.size();
-      toward[task] = all.triangles.empty() ? 0.0 : one_sided(triangle_run(to, n * task / runs, n * (task + 1) / runs), all_mesh, error);
+      const std::size_t first = n * task / runs, last = n * (task + 1) / runs;
+      const auto run = select_triangles(to, [&](std::size_t k) { return k >= first && k < last; });
+      toward[task] = all.triangles.empty() ? 0.0 : one_sided(run, all_mesh, error);
       continue;
     }
     const std::size_t p = task - runs;
@@ -155,7 +148,13 @@ PartDistances part_distances(const std::vector<TriangleSoup>& parts, const Trian
     const double reach = bound + error;
     box.min().array() -= reach;
     box.max().array() += reach;
-    const TriangleSoup near = triangles_near(to, box);
+    // The triangles of `to` whose bounding boxes meet the part's, widened by the reach.
+    const TriangleSoup near = select_triangles(to, [&](std::size_t k) {
+      const auto& t = to.triangles[k];
+      Eigen::AlignedBox3d bounds(to.positions[t[0]]);
+      bounds.extend(to.positions[t[1]]).extend(to.positions[t[2]]);
+      return bounds.intersects(box);
+    });
     double distance = near.triangles.empty() ? std::numeric_limits<double>::infinity()
                                              : one_sided(part, to_mesh(near), error);
     // Beyond bound + error the nearby triangles may not hold the nearest point: measure again

@@ -248,11 +248,10 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       inserted_flag[id] = 1;
     }
   LayoutEvaluation current = evaluator.evaluate(curves_of(layout.inserted));
-  tell(std::string(features.empty() ? "" : std::to_string(features.size()) + " feature lines") +
-       (layout.inserted.empty() ? std::string(features.empty() ? "no path" : "")
-                                : (features.empty() ? "" : ", ") + std::to_string(layout.inserted.size()) +
-                                      " paths to resume from") +
-       ": " + summary(current));
+  std::string start_text = features.empty() ? "" : std::to_string(features.size()) + " feature lines";
+  if (!layout.inserted.empty())
+    start_text += (start_text.empty() ? "" : ", ") + std::to_string(layout.inserted.size()) + " paths to resume from";
+  tell((start_text.empty() ? std::string("no path") : start_text) + ": " + summary(current));
   while (!current.viable) {
     if (layout.insertions >= options.max_insertions)
       throw fabcore::NumericalError("layout: no viable layout within the cap of " +
