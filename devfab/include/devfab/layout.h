@@ -70,7 +70,8 @@ struct LayoutOptions {
   // pulls towards the input, as the first does, since the bound is a distance to the input
   // (morphing the morphed mesh moved a 20 000-face torus by a further 0.027 of its diagonal,
   // more than the emax of 0.02 it was laid out for). The result is kept only when the second
-  // morph too stays within emax of the input; the reports keep the first morph's figures.
+  // morph too keeps every patch within its bound (emax, or tight_emax); the reports keep the
+  // first morph's figures.
   bool reshape = false;
   // Told a line of progress after each evaluation, when set.
   std::function<void(const std::string&)> progress;
@@ -114,8 +115,12 @@ public:
   // its models and morph replaced by those made on its morphed patches. Returns the largest
   // displacement of the second morph from the input (a fraction of the diagonal), or a
   // negative value, leaving `layout` as it is, when a morphed patch has no ruling family or
-  // overlaps itself when flattened, or the second morph moves a vertex by more than emax.
+  // overlaps itself when flattened, or the second morph moves a vertex of a patch by more
+  // than its bound (patch_emax).
   double reshape(LayoutEvaluation& layout);
+  // The bound patch p of `layout` is judged by (a fraction of the diagonal): emax, or
+  // tight_emax when it lies over a face marked in tight_faces.
+  double patch_emax(const LayoutEvaluation& layout, std::size_t p) const;
 
   std::size_t evaluations() const { return evaluations_; }
   std::size_t models_made() const { return models_made_; }

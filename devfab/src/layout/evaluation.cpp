@@ -27,6 +27,15 @@ LayoutEvaluator::LayoutEvaluator(const TriangleSurface& surface, const Curvature
   if (!(options_.rulings.spacing > 0.0)) options_.rulings.spacing = options.ruling_spacing * surface.mean_edge_length();
 }
 
+double LayoutEvaluator::patch_emax(const LayoutEvaluation& layout, std::size_t p) const {
+  if (options_.tight_faces.empty()) return options_.emax;
+  for (Index f : layout.patches.patches[p].faces) {
+    const Index origin = layout.embedding.face_origin[f];
+    if (origin < options_.tight_faces.size() && options_.tight_faces[origin]) return std::min(options_.emax, options_.tight_emax);
+  }
+  return options_.emax;
+}
+
 LayoutEvaluation LayoutEvaluator::evaluate(const std::vector<SurfaceCurve>& paths, bool trial) {
   fabcore::StageTimer timer(seconds_.slot("embedding"));
   const Embedding raw = embed_curves(*surface_, paths, options_.embedding);
@@ -133,16 +142,7 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
   for (std::size_t p = 0; p < count; ++p) {
     PatchReport& report = result.reports[p];
     if (morphed[p] != nullptr) {
-      // The patch's bound: emax, or tight_emax over a marked face.
-      double emax = options_.emax;
-      if (!options_.tight_faces.empty())
-        for (Index f : result.patches.patches[p].faces) {
-          const Index origin = result.embedding.face_origin[f];
-          if (origin < options_.tight_faces.size() && options_.tight_faces[origin]) {
-            emax = std::min(emax, options_.tight_emax);
-            break;
-          }
-        }
+      const double emax = patch_emax(result, p);
       report.max_displacement = result.morph.patch_displacement[p] / diagonal_;
       result.max_displacement = std::max(result.max_displacement, report.max_displacement);
       if (result.morph.patch_displacement[p] > emax * diagonal_)
@@ -200,8 +200,9 @@ double LayoutEvaluator::reshape(LayoutEvaluation& layout) {
     morphed[p] = models[p].get();
   }
   MorphResult morph = morph_layout(layout.embedding, layout.patches, morphed, isotropy_, options_.weights);
-  // Kept only within the bound the layout was judged by.
-  if (!(morph.max_displacement <= options_.emax * diagonal_)) return -1.0;
+  // Kept only within the bounds the layout was judged by.
+  for (std::size_t p = 0; p < count; ++p)
+    if (!(morph.patch_displacement[p] <= patch_emax(layout, p) * diagonal_)) return -1.0;
   layout.models = std::move(models);
   layout.morph = std::move(morph);
   for (std::size_t p = 0; p < count; ++p) layout.reports[p].ruling_family = layout.models[p]->family;

@@ -242,6 +242,19 @@ TEST(DevfabLayout, ReshapedLayoutKeepsItsGuaranteesAndTargetsTheInput) {
     changed += model.positions.size() != plain->layout.result.models[p]->positions.size() ? 1 : 0;
   }
   EXPECT_GT(changed, 0u);  // rulings chosen on the morphed patches split other edges
+  // The reshape keeps the bounds the layout is judged by: with every face held within a
+  // tenth of the second morph's displacement it is refused and the layout left as it was;
+  // held within emax it is made.
+  devfab::LayoutOptions held = options;
+  held.tight_faces.assign(run->surface.num_faces(), 1);
+  held.tight_emax = 0.1 * layout.reshape_displacement;
+  devfab::LayoutEvaluator evaluator(run->surface, run->curvature, held);
+  devfab::LayoutEvaluation first = plain->layout.result;
+  EXPECT_LT(evaluator.reshape(first), 0.0);
+  EXPECT_EQ(first.models, plain->layout.result.models);
+  held.tight_emax = options.emax;
+  devfab::LayoutEvaluator loose(run->surface, run->curvature, held);
+  EXPECT_EQ(loose.reshape(first), layout.reshape_displacement);
 }
 
 // Resuming (what devfab run does when strips miss emax): a patch over a face marked tight is
