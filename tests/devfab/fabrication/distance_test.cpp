@@ -48,7 +48,9 @@ TEST(DevfabDistance, PartsOnOffAndFarFromTheInputAtEveryBound) {
   EXPECT_NEAR(d.total.hausdorff, 0.05, error);
   // The parts and the input: half the area at 0, half at 0.05 from the strips' side; from the
   // input's side the right half at min(x - 0.5, 0.05), whose mean over the whole is 0.02375.
-  EXPECT_NEAR(d.total.mean, 0.5 * (0.025 + 0.02375), 2e-3);
+  // Both are linear on every triangle (the kink at x = 0.55 is a grid line), which the
+  // seven-point rule integrates exactly: the mean holds to rounding.
+  EXPECT_NEAR(d.total.mean, 0.5 * (0.025 + 0.02375), 1e-12);
 }
 
 TEST(DevfabDistance, ResultDoesNotDependOnTheThreadCount) {
