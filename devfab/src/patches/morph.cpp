@@ -179,9 +179,23 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
 
     // E_flat across the rulings: from each ruling vertex along the normal of its line to the
     // rulings of the lines before and after it.
+    // The isotropy at a vertex: the mean over the model triangles around it (of the input
+    // faces they lie in), so that it does not depend on which of them is named first.
+    std::vector<double> vertex_isotropy(count, 0.0);
+    {
+      std::vector<int> around(count, 0);
+      const Patch& patch = layout.patches[p];
+      for (std::size_t t = 0; t < model->triangles.size(); ++t) {
+        const double value = isotropy[embedding.face_origin[patch.faces[model->triangle_base[t]]]];
+        for (Index v : model->triangles[t]) {
+          vertex_isotropy[v] += value;
+          ++around[v];
+        }
+      }
+      for (std::size_t v = 0; v < count; ++v) vertex_isotropy[v] /= std::max(around[v], 1);
+    }
     std::unordered_map<Index, std::vector<std::size_t>> line_rulings;
     for (std::size_t r = 0; r < model->rulings.size(); ++r) line_rulings[model->ruling_line[r]].push_back(r);
-    const Patch& patch = layout.patches[p];
     for (std::size_t r = 0; r < model->rulings.size(); ++r) {
       const Index line = model->ruling_line[r];
       const Eigen::Vector2d& d = model->line_direction[line];
@@ -216,8 +230,7 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
         if (hits[0].a == invalid_index || hits[1].a == invalid_index) continue;
         if (!(hits[0].along * hits[1].along < 0.0)) continue;
         const double alpha = hits[1].along / (hits[1].along - hits[0].along);
-        const Index face = embedding.face_origin[patch.faces[model->vertex_triangle[v]]];
-        const double weight = weights.flat * isotropy[face];
+        const double weight = weights.flat * vertex_isotropy[v];
         const Row row{{id(hits[0].a), alpha * (1.0 - hits[0].mu)}, {id(hits[0].b), alpha * hits[0].mu},
                       {id(hits[1].a), (1.0 - alpha) * (1.0 - hits[1].mu)}, {id(hits[1].b), (1.0 - alpha) * hits[1].mu},
                       {id(v), -1.0}};
@@ -228,7 +241,7 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
     }
   }
 
-  // E_seams. Copies of one refined vertex (one per patch fan around it) are chained.
+  // E_seams. Copies of one refined vertex (one per patch fan around it) are held together.
   std::unordered_map<Index, std::vector<std::pair<std::size_t, Index>>> copies;  // refined vertex -> (patch, model vertex)
   std::unordered_map<std::uint64_t, std::vector<EdgeSide>> sides;  // refined edge -> its sides
   std::unordered_map<std::uint64_t, std::uint8_t> left_out_edges;
@@ -283,17 +296,20 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
     const Eigen::Vector3d& at = embedding.surface.positions[vertex];
-    std::size_t previous = list.size();
+    // Every two copies held together (a chain in the patches' order would make the morph
+    // depend on how the patches are numbered, and break a mirror-symmetric layout's symmetry).
+    std::size_t held = list.size();
     for (std::size_t k = 0; k < list.size(); ++k) {
       if (models[list[k].first] == nullptr) continue;
-      if (previous < list.size())
-        add({{unknown(list[previous].first, list[previous].second), 1.0}, {unknown(list[k].first, list[k].second), -1.0}},
-            Eigen::Vector3d::Zero(), weights.seams);
-      previous = k;
+      for (std::size_t j = 0; j < k; ++j)
+        if (models[list[j].first] != nullptr)
+          add({{unknown(list[j].first, list[j].second), 1.0}, {unknown(list[k].first, list[k].second), -1.0}},
+              Eigen::Vector3d::Zero(), weights.seams);
+      held = k;
     }
     const bool fixed_copy = std::any_of(list.begin(), list.end(), [&](const auto& c) { return models[c.first] == nullptr; });
-    if (fixed_copy && previous < list.size())
-      add({{unknown(list[previous].first, list[previous].second), 1.0}}, at, weights.seams);
+    if (fixed_copy && held < list.size())
+      add({{unknown(list[held].first, list[held].second), 1.0}}, at, weights.seams);
   }
   for (auto& [key, list] : sides) {
     if (list.size() != 2) continue;  // the surface's own boundary, or a patch left out
