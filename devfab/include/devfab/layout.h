@@ -73,6 +73,12 @@ struct LayoutOptions {
   // morph too keeps every patch within its bound (emax, or tight_emax); the reports keep the
   // first morph's figures.
   bool reshape = false;
+  // A layout of a surface that is its own mirror image in the plane where coordinate
+  // mirror_axis (0, 1, 2; -1: none) equals mirror_value: each evaluation makes its patch
+  // models each other's mirror images (mirror_models) before the morph, so that the morphed
+  // layout is symmetric too.
+  int mirror_axis = -1;
+  double mirror_value = 0.0;
   // Told a line of progress after each evaluation, when set.
   std::function<void(const std::string&)> progress;
 };
@@ -96,6 +102,8 @@ struct LayoutEvaluation {
   std::vector<PatchReport> reports;
   bool viable = false;
   double max_displacement = 0.0;  // fraction of the diagonal
+  // With LayoutOptions::mirror_axis: each patch's mirror image (invalid where it has none).
+  std::vector<Index> patch_mirror;
 };
 
 // Evaluates layouts of one surface, keeping the patch models it made.
@@ -187,6 +195,33 @@ struct MirroredLayout {
   std::size_t plane_arcs = 0;
   std::size_t merged = 0;   // arcs of the plane removed
 };
+
+// The models of a layout whose refined surface is its own mirror image in the plane
+// coordinate `axis` = `value` (within a millionth of the diagonal) made mirror images of
+// each other: of a patch and its image, the image's model becomes the mirror of the
+// patch's own (its flattening reflected, the same lines reflected); a patch that is its own
+// image is flattened symmetrically (its flattening averaged with its reflection about the
+// best-fitting axis) and ruled by the straightest family that is its own mirror image. A
+// patch whose vertices or faces have no images keeps its model.
+struct MirrorMap {
+  int axis = -1;
+  double value = 0.0;
+  std::size_t replaced = 0;         // models replaced
+  std::vector<Index> patch_image;   // per patch, its image (invalid where none was made)
+  // Per patch with an image, the image model's vertex at the image of each model vertex.
+  std::vector<std::vector<Index>> vertex_image;
+};
+MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& patches,
+                        std::vector<std::shared_ptr<const PatchModel>>& models, int axis, double value,
+                        double diagonal, const RulingOptions& options);
+
+// The morph of mirror-image models made exactly symmetric: each morphed vertex and its
+// image at the mean of the one and the other's reflection. The problem being symmetric, its
+// exact solution is, and the mean is no farther from it than the solve; what it removes is
+// rounding, which the straightness weight (1e5) amplifies to about 1e-6 of the diagonal.
+// The displacements are measured again.
+void symmetrise_morph(MorphResult& morph, const std::vector<std::shared_ptr<const PatchModel>>& models,
+                      const MirrorMap& map);
 
 // Throws fabcore::NumericalError when the mirrored layout is not viable (the morph now
 // holds the two halves together along the plane), fabcore::InputError when the half and its

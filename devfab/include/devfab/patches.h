@@ -102,10 +102,10 @@ struct PatchModel {
   std::vector<std::array<Index, 2>> split_ends;
   std::vector<double> split_t;
   std::vector<Index> triangle_base;    // the patch triangle each model triangle lies in
-  std::vector<Index> vertex_triangle;  // a patch triangle each vertex lies in
   // Rulings: chains of vertices along one line, with the line's index in its family.
   std::vector<std::vector<Index>> rulings;
   std::vector<Index> ruling_line;
+  std::vector<Eigen::Vector2d> line_point;      // per line of the family, a point of it in uv
   std::vector<Eigen::Vector2d> line_direction;  // per line of the family, unit, in uv
   // Boundary of the model (patch on the left), split into sides from corner to corner.
   std::vector<Index> boundary;
@@ -117,6 +117,29 @@ struct PatchModel {
 // simple, has no rulings.
 PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& local_positions,
                        const RulingOptions& options);
+
+// A ruling line in a patch's flattening.
+struct RulingLine {
+  Eigen::Vector2d point, direction;  // direction unit
+};
+
+// How rule_patch chooses the rulings: with `given`, `lines` (none: no rulings), named
+// `family`; otherwise the straightest candidate family, and with `symmetric` only among the
+// families that the reflection (u, v) -> (u, -v) maps onto themselves (each then made
+// exactly symmetric) and lines across and along the u axis, for a patch that is its own
+// mirror image flattened symmetrically.
+struct RulingChoice {
+  bool given = false;
+  std::vector<RulingLine> lines;
+  std::string family;
+  bool symmetric = false;
+};
+
+// The model of a disk patch from a given flattening `uv` (one point per local vertex),
+// as model_patch makes it from its own.
+PatchModel rule_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& local_positions,
+                      const std::vector<Eigen::Vector2d>& uv, const RulingOptions& options,
+                      const RulingChoice& choice = {});
 
 // The model's vertices moved: the patch's local vertices to `local_positions`, each vertex
 // of a ruling split to the same parameter between its two (parametrisation and rulings

@@ -494,6 +494,13 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
         }
       if (patches.empty())
         for (std::size_t p = 0; p < layout.result.reports.size(); ++p) patches.push_back(p);
+      // A symmetric layout refines a patch's mirror image with it (the measured distances are
+      // within a tolerance, so the two may fall either side of the bound).
+      const auto& mirror = layout.result.patch_mirror;
+      for (std::size_t k = 0, count = patches.size(); k < count; ++k)
+        if (patches[k] < mirror.size() && mirror[patches[k]] != invalid_index &&
+            std::find(patches.begin(), patches.end(), mirror[patches[k]]) == patches.end())
+          patches.push_back(mirror[patches[k]]);
       const bool out_of_time =
           arguments.layout.max_seconds > 0.0 && fabcore::seconds_since(start) > arguments.layout.max_seconds;
       if (refinements >= arguments.refinements || out_of_time) {

@@ -118,6 +118,10 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
     cache_[patch.key] = CachedModel{patch.vertex_origin.size(), patch.triangles.size(), result.models[p]};
   }
   models_made_ += missing.size();
+  MirrorMap mirror;
+  if (options_.mirror_axis >= 0)
+    mirror = mirror_models(result.embedding, result.patches, result.models, options_.mirror_axis, options_.mirror_value,
+                           diagonal_, options_.rulings);
   modelling.stop();
 
   std::vector<const PatchModel*> morphed(count, nullptr);
@@ -137,6 +141,8 @@ LayoutEvaluation LayoutEvaluator::evaluate(const Embedding& raw, const std::vect
   }
   fabcore::StageTimer morph(seconds_.slot("morph"));
   result.morph = morph_layout(result.embedding, result.patches, morphed, isotropy_, options_.weights);
+  symmetrise_morph(result.morph, result.models, mirror);
+  result.patch_mirror = mirror.patch_image;
   morph.stop();
   result.viable = true;
   for (std::size_t p = 0; p < count; ++p) {
@@ -194,12 +200,17 @@ double LayoutEvaluator::reshape(LayoutEvaluation& layout) {
   }
   for (const auto& failure : failures)
     if (failure) std::rethrow_exception(failure);
+  MirrorMap mirror;
+  if (options_.mirror_axis >= 0)
+    mirror = mirror_models(layout.embedding, layout.patches, models, options_.mirror_axis, options_.mirror_value,
+                           diagonal_, options_.rulings);
   std::vector<const PatchModel*> morphed(count);
   for (std::size_t p = 0; p < count; ++p) {
     if (!models[p]->simple || models[p]->rulings.empty() != layout.models[p]->rulings.empty()) return -1.0;
     morphed[p] = models[p].get();
   }
   MorphResult morph = morph_layout(layout.embedding, layout.patches, morphed, isotropy_, options_.weights);
+  symmetrise_morph(morph, models, mirror);
   // Kept only within the bounds the layout was judged by.
   for (std::size_t p = 0; p < count; ++p)
     if (!(morph.patch_displacement[p] <= patch_emax(layout, p) * diagonal_)) return -1.0;

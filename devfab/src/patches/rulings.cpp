@@ -165,6 +165,60 @@ std::vector<Family> candidate_families(const std::vector<Vector2>& corner, const
   return kept;
 }
 
+Vector2 reflected(const Vector2& p) { return Vector2(p.x(), -p.y()); }
+
+// The family made exactly symmetric under (u, v) -> (u, -v), or empty when the reflection
+// does not map it onto itself: each line's image must be a line of the family (within a
+// millionth of the spacing); the image of a line then replaces its partner, and a line that
+// is its own image is put exactly on the u axis or across it.
+Family symmetric_family(const Family& family, double spacing) {
+  const double tolerance = 1e-6 * spacing;
+  const std::size_t n = family.lines.size();
+  std::vector<std::size_t> partner(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Line image{reflected(family.lines[i].point), reflected(family.lines[i].direction)};
+    for (std::size_t j = 0; j < n && partner[i] == n; ++j) {
+      const Line& other = family.lines[j];
+      const double cross = image.direction.x() * other.direction.y() - image.direction.y() * other.direction.x();
+      if (std::abs(cross) <= 1e-9 && std::abs(normal_of(other.direction).dot(image.point - other.point)) <= tolerance)
+        partner[i] = j;
+    }
+    if (partner[i] == n) return {};
+  }
+  Family result{family.name + " (symmetric)", family.lines};
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = partner[i];
+    Line& line = result.lines[i];
+    if (j == i) {
+      if (std::abs(line.direction.x()) >= std::abs(line.direction.y())) {  // the axis itself
+        line.point = Vector2(line.point.x(), 0.0);
+        line.direction = Vector2(line.direction.x() > 0.0 ? 1.0 : -1.0, 0.0);
+      } else {  // across the axis
+        line.point = Vector2(line.point.x() - line.point.y() * line.direction.x() / line.direction.y(), 0.0);
+        line.direction = Vector2(0.0, line.direction.y() > 0.0 ? 1.0 : -1.0);
+      }
+    } else if (j > i) {
+      result.lines[j] = {reflected(line.point), reflected(line.direction)};
+    }
+  }
+  return result;
+}
+
+// The families of `candidates` that the reflection (u, v) -> (u, -v) maps onto themselves,
+// and lines across and along the u axis (the mirror plane) besides, each made exactly
+// symmetric.
+std::vector<Family> symmetric_families(std::vector<Family> candidates, const std::vector<Vector2>& polygon,
+                                       double spacing) {
+  candidates.push_back({"across the plane", parallel_lines(polygon, Vector2(0.0, 1.0), spacing)});
+  candidates.push_back({"along the plane", parallel_lines(polygon, Vector2(1.0, 0.0), spacing)});
+  std::vector<Family> kept;
+  for (const Family& family : candidates) {
+    Family symmetric = symmetric_family(family, spacing);
+    if (!symmetric.lines.empty()) kept.push_back(std::move(symmetric));
+  }
+  return kept;
+}
+
 // Which triangle of the flattened patch holds a point: a uniform grid of the triangles'
 // bounding boxes.
 class PlanarLocator {
@@ -321,7 +375,7 @@ public:
         int i = 0;
         while (!crossing[i]) ++i;
         const Index x = tri[i], y = tri[(i + 1) % 3], z = tri[(i + 2) % 3];
-        const Index p = split(x, y, base);
+        const Index p = split(x, y);
         emit(x, p, z);
         emit(p, y, z);
       } else {
@@ -329,7 +383,7 @@ public:
         int i = 0;
         while (!(crossing[i] && crossing[(i + 2) % 3])) ++i;
         const Index a = tri[i], b = tri[(i + 1) % 3], c = tri[(i + 2) % 3];
-        const Index p = split(a, b, base), q = split(c, a, base);
+        const Index p = split(a, b), q = split(c, a);
         emit(a, p, q);
         if ((model_.uv[p] - model_.uv[c]).squaredNorm() <= (model_.uv[b] - model_.uv[q]).squaredNorm()) {
           emit(p, b, c);
@@ -347,7 +401,7 @@ public:
 
 private:
   // The new vertex where edge (x, y) crosses the line (one per edge, whichever triangle asks).
-  Index split(Index x, Index y, Index base) {
+  Index split(Index x, Index y) {
     const std::uint64_t key = undirected(x, y);
     const auto found = splits_.find(key);
     if (found != splits_.end()) return found->second;
@@ -365,7 +419,6 @@ private:
     if (on_base_edge(a, b, ends, ta, tb)) t = ta + s * (tb - ta);
     model_.edge_ends.push_back(ends);
     model_.edge_t.push_back(t);
-    model_.vertex_triangle.push_back(base);
     side_.push_back(0);
     offset_.push_back(0.0);
     splits_.emplace(key, v);
@@ -511,6 +564,17 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
     return model;
   }
   internal::as_rigid_as_possible(local_positions, patch.triangles, uv, options.arap_iterations);
+  return rule_patch(patch, local_positions, uv, options);
+}
+
+PatchModel rule_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& local_positions,
+                      const std::vector<Eigen::Vector2d>& uv, const RulingOptions& options, const RulingChoice& choice) {
+  PatchModel model;
+  model.family = "none";
+  if (!patch.disk || patch.boundary_loops.empty()) return model;
+  if (uv.size() != local_positions.size())
+    throw fabcore::InputError("rule_patch: " + std::to_string(uv.size()) + " flattened points for a patch of " +
+                              std::to_string(local_positions.size()) + " vertices");
   std::vector<Vector2> polygon;
   for (Index v : patch.boundary_loops.front()) polygon.push_back(uv[v]);
   model.simple = internal::is_simple_polygon(polygon);
@@ -526,9 +590,6 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
   model.edge_t.assign(base_count, 0.0);
   model.triangle_base.resize(patch.triangles.size());
   for (Index t = 0; t < patch.triangles.size(); ++t) model.triangle_base[t] = t;
-  model.vertex_triangle.assign(base_count, 0);
-  for (Index t = 0; t < patch.triangles.size(); ++t)
-    for (Index v : patch.triangles[t]) model.vertex_triangle[v] = t;
   if (!model.simple) {
     collect_sides(model, patch);
     return model;
@@ -536,31 +597,40 @@ PatchModel model_patch(const Patch& patch, const std::vector<Eigen::Vector3d>& l
 
   const double edge = mean_edge_length(uv, patch.triangles);
   const double spacing = options.spacing > 0.0 ? options.spacing : 3.0 * edge;
-  std::vector<Vector2> corners;
-  for (std::size_t k : patch.corners) corners.push_back(uv[patch.boundary_loops.front()[k]]);
-  const std::vector<Family> families = candidate_families(corners, polygon, spacing, options.regular_directions);
-  const PlanarLocator locator(uv, patch.triangles, edge);
-  const double step = spacing / std::max(1, options.straightness_samples);
-  std::size_t best = 0;
-  double best_score = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < families.size(); ++f) {
-    const double score = largest_sagitta(families[f], locator, polygon, local_positions, patch.triangles, step);
-    if (score < best_score) {
-      best_score = score;
-      best = f;
+  Family kept;
+  if (choice.given) {
+    kept.name = choice.family;
+    for (const RulingLine& line : choice.lines) kept.lines.push_back({line.point, line.direction});
+  } else {
+    std::vector<Vector2> corners;
+    for (std::size_t k : patch.corners) corners.push_back(uv[patch.boundary_loops.front()[k]]);
+    std::vector<Family> families = candidate_families(corners, polygon, spacing, options.regular_directions);
+    if (choice.symmetric) families = symmetric_families(std::move(families), polygon, spacing);
+    const PlanarLocator locator(uv, patch.triangles, edge);
+    const double step = spacing / std::max(1, options.straightness_samples);
+    std::size_t best = 0;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < families.size(); ++f) {
+      const double score = largest_sagitta(families[f], locator, polygon, local_positions, patch.triangles, step);
+      if (score < best_score) {
+        best_score = score;
+        best = f;
+      }
     }
+    if (families.empty() || !std::isfinite(best_score)) {
+      model.family = "none";
+      collect_sides(model, patch);
+      return model;
+    }
+    kept = std::move(families[best]);
+    model.sagitta = best_score;
   }
-  if (families.empty() || !std::isfinite(best_score)) {
-    model.family = "none";
-    collect_sides(model, patch);
-    return model;
-  }
-  model.family = families[best].name;
-  model.sagitta = best_score;
+  model.family = kept.name;
   Refiner refiner(model, patch, 0.05 * edge);
-  for (std::size_t l = 0; l < families[best].lines.size(); ++l) {
-    refiner.cut(families[best].lines[l], static_cast<Index>(l));
-    model.line_direction.push_back(families[best].lines[l].direction);
+  for (std::size_t l = 0; l < kept.lines.size(); ++l) {
+    refiner.cut(kept.lines[l], static_cast<Index>(l));
+    model.line_point.push_back(kept.lines[l].point);
+    model.line_direction.push_back(kept.lines[l].direction);
   }
   collect_sides(model, patch);
   return model;

@@ -6,12 +6,15 @@
 #include "devfab_test_support.h"
 
 #include "fabcore/error.h"
+#include "fabcore/kd_tree.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -375,8 +378,10 @@ TEST(DevfabLayout, ResultDoesNotDependOnTheThreadCount) {
 }
 
 // A torus is mirror-symmetric in x = 0: laid out with symmetry, its layout is its own mirror
-// image (each refined vertex has its image among the vertices, each patch's vertices are
-// another patch's images) within 1e-6, and it is viable.
+// image within 1e-6 (each refined vertex has its image among the vertices, each patch's
+// vertices are another patch's images), and so is its morph (each model vertex, the rulings'
+// splits included, has its image in the image patch's model, and they are morphed to each
+// other's images), and it is viable.
 TEST(DevfabLayout, SymmetricInputGivesASymmetricLayout) {
   const devfab::LayoutOptions options = with_emax(0.02);
   devfab::PrepareOptions prepare;
@@ -396,35 +401,62 @@ TEST(DevfabLayout, SymmetricInputGivesASymmetricLayout) {
   const devfab::LayoutEvaluation& result = mirrored.layout.result;
   ASSERT_TRUE(result.viable);
   EXPECT_GE(mirrored.plane_arcs, 2u);  // the plane crosses the tube twice
-  const auto& positions = result.embedding.surface.positions;
-  // Vertices by position, rounded to 1e-6.
-  auto key = [](const Eigen::Vector3d& p) {
-    return std::array<long long, 3>{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+  EXPECT_GE(mirrored.merged, 1u);      // so that some patch is its own image
+  auto mirror = [](const Eigen::Vector3d& p) { return Eigen::Vector3d(-p.x(), p.y(), p.z()); };
+  // The nearest of `points` to the image of each of `of`, and how far the farthest is.
+  auto images = [&](const std::vector<Eigen::Vector3d>& of, const std::vector<Eigen::Vector3d>& points, double& farthest) {
+    const fabcore::KdTree tree(points);
+    std::vector<devfab::Index> result(of.size());
+    for (std::size_t v = 0; v < of.size(); ++v) {
+      const auto nearest = tree.knn(mirror(of[v]), 1);
+      result[v] = nearest.front().index;
+      farthest = std::max(farthest, std::sqrt(nearest.front().squared_distance));
+    }
+    return result;
   };
-  std::map<std::array<long long, 3>, devfab::Index> at;
-  for (devfab::Index v = 0; v < positions.size(); ++v) at[key(positions[v])] = v;
+  const auto& positions = result.embedding.surface.positions;
+  double surface_asymmetry = 0.0;
+  const std::vector<devfab::Index> image = images(positions, positions, surface_asymmetry);
+  EXPECT_LE(surface_asymmetry, 1e-6);
   std::vector<std::set<devfab::Index>> patch_vertices(result.patches.patches.size());
   for (std::size_t p = 0; p < result.patches.patches.size(); ++p)
     for (devfab::Index v : result.patches.patches[p].vertex_origin) patch_vertices[p].insert(v);
-  std::size_t unmatched = 0;
-  std::vector<devfab::Index> image(positions.size(), devfab::invalid_index);
-  for (devfab::Index v = 0; v < positions.size(); ++v) {
-    const Eigen::Vector3d mirrored_point(-positions[v].x(), positions[v].y(), positions[v].z());
-    const auto found = at.find(key(mirrored_point));
-    if (found == at.end() || (positions[found->second] - mirrored_point).norm() > 1e-6) {
-      ++unmatched;
+  std::size_t unmatched_patches = 0, self_images = 0;
+  double model_asymmetry = 0.0, morph_asymmetry = 0.0;
+  std::size_t compared = 0;
+  for (std::size_t p = 0; p < patch_vertices.size(); ++p) {
+    std::set<devfab::Index> vertex_images;
+    for (devfab::Index v : patch_vertices[p]) vertex_images.insert(image[v]);
+    const auto found = std::find(patch_vertices.begin(), patch_vertices.end(), vertex_images);
+    if (found == patch_vertices.end()) {
+      ++unmatched_patches;
       continue;
     }
-    image[v] = found->second;
-  }
-  EXPECT_EQ(unmatched, 0u);
-  std::size_t unmatched_patches = 0;
-  for (const auto& vertices : patch_vertices) {
-    std::set<devfab::Index> images;
-    for (devfab::Index v : vertices) images.insert(image[v]);
-    unmatched_patches += std::count(patch_vertices.begin(), patch_vertices.end(), images) == 0 ? 1 : 0;
+    const std::size_t q = static_cast<std::size_t>(found - patch_vertices.begin());
+    self_images += q == p ? 1 : 0;
+    ASSERT_NE(result.models[p], nullptr);
+    ASSERT_NE(result.models[q], nullptr);
+    const devfab::PatchModel& model = *result.models[p];
+    EXPECT_EQ(model.rulings.size(), result.models[q]->rulings.size()) << p;
+    // A vertex where the patch's boundary meets itself has several copies at one position;
+    // its image is the nearest copy at the image position.
+    const fabcore::KdTree tree(result.models[q]->positions);
+    for (std::size_t w = 0; w < model.positions.size(); ++w) {
+      const std::vector<fabcore::Neighbour> nearest = tree.knn(mirror(model.positions[w]), 8);
+      model_asymmetry = std::max(model_asymmetry, std::sqrt(nearest.front().squared_distance));
+      double closest = std::numeric_limits<double>::infinity();
+      for (const fabcore::Neighbour& n : nearest)
+        if (n.squared_distance <= nearest.front().squared_distance + 1e-18)
+          closest = std::min(closest, (mirror(result.morph.positions[p][w]) - result.morph.positions[q][n.index]).norm());
+      morph_asymmetry = std::max(morph_asymmetry, closest);
+      ++compared;
+    }
   }
   EXPECT_EQ(unmatched_patches, 0u);
+  EXPECT_GE(self_images, 1u);
+  EXPECT_LE(model_asymmetry, 1e-6);
+  EXPECT_GT(compared, positions.size());
+  EXPECT_LE(morph_asymmetry, 1e-6);
   EXPECT_LE(result.max_displacement, options.emax);
 }
 
