@@ -196,13 +196,7 @@ struct MirroredLayout {
   std::size_t merged = 0;   // arcs of the plane removed
 };
 
-// The models of a layout whose refined surface is its own mirror image in the plane
-// coordinate `axis` = `value` (within a millionth of the diagonal) made mirror images of
-// each other: of a patch and its image, the image's model becomes the mirror of the
-// patch's own (its flattening reflected, the same lines reflected); a patch that is its own
-// image is flattened symmetrically (its flattening averaged with its reflection about the
-// best-fitting axis) and ruled by the straightest family that is its own mirror image. A
-// patch whose vertices or faces have no images keeps its model.
+// Which patch and model vertex is the mirror image of which (see mirror_models).
 struct MirrorMap {
   int axis = -1;
   double value = 0.0;
@@ -211,6 +205,14 @@ struct MirrorMap {
   // Per patch with an image, the image model's vertex at the image of each model vertex.
   std::vector<std::vector<Index>> vertex_image;
 };
+
+// The models of a layout whose refined surface is its own mirror image in the plane
+// coordinate `axis` = `value` (within a millionth of the diagonal) made mirror images of
+// each other: of a patch and its image, the image's model becomes the mirror of the
+// patch's own (its flattening reflected, the same lines reflected); a patch that is its own
+// image is flattened symmetrically (its flattening averaged with its reflection about the
+// best-fitting axis) and ruled by the straightest family that is its own mirror image. A
+// patch whose vertices or faces have no images keeps its model.
 MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& patches,
                         std::vector<std::shared_ptr<const PatchModel>>& models, int axis, double value,
                         double diagonal, const RulingOptions& options);

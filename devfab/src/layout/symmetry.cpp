@@ -308,6 +308,11 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
     }
     local[p] = std::move(image);
   }
+  // A pair is mirrored when the later of the two (or a patch that is its own image) was made
+  // again from the other.
+  std::vector<std::uint8_t> mirrored(count, 0);
+  for (std::size_t p = 0; p < count; ++p)
+    mirrored[p] = !local[p].empty() && replaced[std::max<std::size_t>(p, patch_image[p])] != nullptr;
   for (std::size_t p = 0; p < count; ++p)
     if (replaced[p] != nullptr) {
       models[p] = std::move(replaced[p]);
@@ -317,7 +322,7 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
   // through the two vertices it splits (an edge is split once, whichever line splits it).
   for (std::size_t p = 0; p < count; ++p) {
     const Index q = patch_image[p];
-    if (local[p].empty() || local[q].empty() || models[p] == nullptr || models[q] == nullptr) continue;
+    if (!mirrored[p] || !mirrored[q]) continue;
     const PatchModel& model = *models[p];
     const PatchModel& other = *models[q];
     const std::size_t base = local[p].size();
@@ -356,7 +361,8 @@ void symmetrise_morph(MorphResult& morph, const std::vector<std::shared_ptr<cons
   morph.max_displacement = 0.0;
   for (std::size_t p = 0; p < morph.positions.size(); ++p) {
     const Index q = map.patch_image[p];
-    if (q != invalid_index && map.patch_image[q] == p && solved[p].size() == map.vertex_image[p].size())
+    if (q != invalid_index && map.patch_image[q] == p && solved[p].size() == map.vertex_image[p].size() &&
+        solved[q].size() == solved[p].size())
       for (std::size_t v = 0; v < solved[p].size(); ++v)
         morph.positions[p][v] = 0.5 * (solved[p][v] + reflect(solved[q][map.vertex_image[p][v]]));
     if (models[p] == nullptr) continue;
