@@ -50,15 +50,30 @@ class PointRegistry {
 public:
   explicit PointRegistry(double merge) : merge_(merge) {}
 
+  // A point of an edge merged with others lies at the mean of their parameters, so that
+  // neither depends on the order they come in (a mirror-symmetric layout's strips stay
+  // symmetric whatever the patches' numbering).
   Index add(const Location& at) {
     const Index found = find(at);
-    if (found != none) return found;
+    if (found != none) {
+      if (at.b != none) {
+        auto& list = edges_[undirected(at.a, at.b)];
+        auto& [sum, count] = merged_[found];
+        sum += at.t;
+        ++count;
+        for (auto& entry : list)
+          if (entry.second == found) entry.first = sum / count;
+        std::sort(list.begin(), list.end());
+      }
+      return found;
+    }
     const Index id = count_++;
     if (at.b == none) {
       vertices_.emplace(at.a, id);
     } else {
       auto& list = edges_[undirected(at.a, at.b)];
       list.insert(std::lower_bound(list.begin(), list.end(), std::make_pair(at.t, Index(0))), {at.t, id});
+      merged_[id] = {at.t, 1};
     }
     return id;
   }
@@ -95,6 +110,7 @@ private:
   Index count_ = 0;
   std::unordered_map<Index, Index> vertices_;
   std::unordered_map<std::uint64_t, std::vector<std::pair<double, Index>>> edges_;
+  std::unordered_map<Index, std::pair<double, int>> merged_;  // point of an edge -> sum and count of its parameters
 };
 
 // The refined edge a model boundary edge (v, w) lies on, and the parameters of v and w along it.

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -429,6 +430,28 @@ TEST_F(DevfabRunCommand, CompareRunsTheShapeApproximationBeside) {
 }
 
 // The same mesh gives the same strips and blueprint, byte for byte, on one thread and on two.
+// --symmetry z on a torus (its own mirror image in z = 0): the strips are checked as every
+// run's, and they are their own mirror image, each vertex's image a vertex within 1e-9 of the
+// diagonal, also where the strips over the bound were refined (points that two patches put
+// on a shared arc merged whatever the patches' order).
+TEST_F(DevfabRunCommand, SymmetricLayoutGivesSymmetricStrips) {
+  const std::string out = path("symmetric");
+  expect_checked_run(generated("torus"), out, 0.02, "torus, symmetric in z", {"--symmetry", "z"});
+  const std::string json = read(out + "/report.json");
+  EXPECT_GE(json_number(json, "refinements"), 1.0);
+  const ObjStrips strips = read_strips(fs::path(out) / "patches.obj");
+  ASSERT_FALSE(strips.v.empty());
+  const double diagonal = json_number(json, "diagonal");
+  double farthest = 0.0;
+  for (const Eigen::Vector3d& p : strips.v) {
+    const Eigen::Vector3d image(p.x(), p.y(), -p.z());
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& q : strips.v) nearest = std::min(nearest, (q - image).norm());
+    farthest = std::max(farthest, nearest);
+  }
+  EXPECT_LE(farthest, 1e-9 * diagonal);
+}
+
 TEST_F(DevfabRunCommand, ResultDoesNotDependOnTheThreadCount) {
   const std::string mesh = generated("ellipsoid");
   ASSERT_EQ(run({"run", mesh, "--out", path("one"), "--threads", "1", "--quiet"}).status, 0);
