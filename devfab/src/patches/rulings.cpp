@@ -127,6 +127,13 @@ Family fan(const std::vector<Vector2>& corner, std::size_t i, std::size_t apex_i
   }
   const double step = angles.size() > 1 ? (angles.back() - angles.front()) / (angles.size() - 1)
                                         : spacing / std::max(middle.norm(), spacing);
+  // A side seen edge-on from the apex (its corners and the apex in a line, as on a
+  // polyhedron's face) gives lines that all but coincide, and stepping on at that angle
+  // across the patch would make millions of them: no family, when neighbouring lines are
+  // closer than a twentieth of the spacing even where they are farthest apart.
+  double reach = 0.0;
+  for (const Vector2& p : polygon) reach = std::max(reach, (p - apex).norm());
+  if (!(step * reach >= 0.05 * spacing)) return {};
   std::vector<double> all;
   for (double a = angles.front() - step; a > low && step > 0.0; a -= step) all.push_back(a);
   std::reverse(all.begin(), all.end());
