@@ -200,7 +200,6 @@ struct MirroredLayout {
 struct MirrorMap {
   int axis = -1;
   double value = 0.0;
-  std::size_t replaced = 0;         // models replaced
   std::vector<Index> patch_image;   // per patch, its image (invalid where none was made)
   // Per patch with an image, the image model's vertex at the image of each model vertex.
   std::vector<std::vector<Index>> vertex_image;

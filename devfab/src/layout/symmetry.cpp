@@ -24,6 +24,15 @@ std::string summary(const LayoutEvaluation& evaluation) {
 }
 
 
+Eigen::Vector3d reflected(Eigen::Vector3d p, int axis, double value) {
+  p[axis] = 2.0 * value - p[axis];
+  return p;
+}
+
+std::uint64_t edge_key(Index a, Index b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint64_t>(std::max(a, b));
+}
+
 // Each local vertex of `patch` (triangles in the order of its faces) matched with the local
 // vertex of `image` at the mirror image of its refined vertex, through the faces' images;
 // empty when some vertex has no consistent match.
@@ -227,9 +236,7 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
   std::vector<Index> vertex_image(vertex_count, invalid_index);
   std::vector<fabcore::Neighbour> nearest;
   for (Index v = 0; v < vertex_count; ++v) {
-    Eigen::Vector3d p = surface.positions[v];
-    p[axis] = 2.0 * value - p[axis];
-    tree.knn(p, 1, nearest);
+    tree.knn(reflected(surface.positions[v], axis, value), 1, nearest);
     if (!nearest.empty() && nearest.front().squared_distance <= tolerance * tolerance)
       vertex_image[v] = nearest.front().index;
   }
@@ -314,10 +321,7 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
   for (std::size_t p = 0; p < count; ++p)
     mirrored[p] = !local[p].empty() && replaced[std::max<std::size_t>(p, patch_image[p])] != nullptr;
   for (std::size_t p = 0; p < count; ++p)
-    if (replaced[p] != nullptr) {
-      models[p] = std::move(replaced[p]);
-      ++map.replaced;
-    }
+    if (replaced[p] != nullptr) models[p] = std::move(replaced[p]);
   // The model vertices' images: a patch vertex's through its refined vertex, a split's
   // through the two vertices it splits (an edge is split once, whichever line splits it).
   for (std::size_t p = 0; p < count; ++p) {
@@ -329,7 +333,7 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
     std::unordered_map<std::uint64_t, Index> split_at;
     for (Index v = static_cast<Index>(base); v < other.positions.size(); ++v) {
       const auto& ends = other.split_ends[v];
-      split_at.emplace((static_cast<std::uint64_t>(std::min(ends[0], ends[1])) << 32) | std::max(ends[0], ends[1]), v);
+      split_at.emplace(edge_key(ends[0], ends[1]), v);
     }
     std::vector<Index> image(model.positions.size(), invalid_index);
     bool whole = other.positions.size() == model.positions.size();
@@ -339,7 +343,7 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
         continue;
       }
       const Index a = image[model.split_ends[v][0]], b = image[model.split_ends[v][1]];
-      const auto found = split_at.find((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+      const auto found = split_at.find(edge_key(a, b));
       whole = found != split_at.end();
       if (whole) image[v] = found->second;
     }
@@ -353,10 +357,6 @@ MirrorMap mirror_models(const Embedding& embedding, const PatchLayout& layout,
 void symmetrise_morph(MorphResult& morph, const std::vector<std::shared_ptr<const PatchModel>>& models,
                       const MirrorMap& map) {
   if (map.axis < 0) return;
-  auto reflect = [&](Eigen::Vector3d p) {
-    p[map.axis] = 2.0 * map.value - p[map.axis];
-    return p;
-  };
   const std::vector<std::vector<Eigen::Vector3d>> solved = morph.positions;
   morph.max_displacement = 0.0;
   for (std::size_t p = 0; p < morph.positions.size(); ++p) {
@@ -364,7 +364,7 @@ void symmetrise_morph(MorphResult& morph, const std::vector<std::shared_ptr<cons
     if (q != invalid_index && map.patch_image[q] == p && solved[p].size() == map.vertex_image[p].size() &&
         solved[q].size() == solved[p].size())
       for (std::size_t v = 0; v < solved[p].size(); ++v)
-        morph.positions[p][v] = 0.5 * (solved[p][v] + reflect(solved[q][map.vertex_image[p][v]]));
+        morph.positions[p][v] = 0.5 * (solved[p][v] + reflected(solved[q][map.vertex_image[p][v]], map.axis, map.value));
     if (models[p] == nullptr) continue;
     morph.patch_displacement[p] = 0.0;
     for (std::size_t v = 0; v < morph.positions[p].size(); ++v)
