@@ -39,11 +39,17 @@ struct LayoutOptions {
   std::size_t max_arcs = 6;
   bool tjunctions = false;
   // The iteration cap: insertions before the loop gives up; and the time cap in seconds (0:
-  // none), so that a large or hard input ends in bounded time: an insertion past it is a
-  // failure with the reason, and past it no more paths are tested for removal (the layout is
-  // viable with them).
+  // none), so that a large or hard input ends in bounded time. It counts from `time_origin`
+  // (the command's start; the loop's own start when left at its default), and the loop keeps
+  // `reserve_seconds` of it for what its caller does after it (devfab run's strips and their
+  // distance): an evaluation is begun only when, taking as long as the last one, it ends by
+  // max_seconds - reserve_seconds. An insertion that cannot be begun is a failure
+  // with the reason; a removal that cannot, ends the removals (the layout is viable with the
+  // paths not yet tested).
   std::size_t max_insertions = 80;
   double max_seconds = 0.0;
+  fabcore::Clock::time_point time_origin{};
+  double reserve_seconds = 0.0;
   // Distance between rulings in mean edge lengths of the surface.
   double ruling_spacing = 3.0;
   EmbeddingOptions embedding;

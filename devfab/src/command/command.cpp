@@ -216,6 +216,17 @@ LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshDa
   LayoutOptions& options = run.options;
   options = arguments.layout;
   options.diagonal = run.data_box.diagonal();
+  // The time cap counts from the command's start, the stages above included.
+  if (options.time_origin == fabcore::Clock::time_point{}) options.time_origin = run.start;
+  // devfab run measures its strips' distance to the repaired input after the loop. Per face,
+  // a pass took 4.8 to 6.9 times what the curvature stage took per face of the surface it
+  // works on (tori of 20 000 to 200 000 faces, CGAL's knot2 and bear_bis; the machine's own
+  // speed, measured in this run): the loop keeps 8 times the curvature stage, scaled to the
+  // repaired input's faces where they are more, for it.
+  if (keep_repaired && options.max_seconds > 0.0)
+    options.reserve_seconds = 8.0 * stages.slot("curvature") *
+                              std::max(1.0, static_cast<double>(run.report.repaired.triangles.size()) /
+                                                static_cast<double>(std::max<std::size_t>(working.num_faces(), 1)));
   {
     const fabcore::StageTimer timer(stages.slot("features"));
     // A remeshed surface has feature lines only where the preparation kept sharp edges (it
@@ -424,13 +435,11 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
   for (std::size_t attempt = 0;; ++attempt) {
     LayoutArguments layout_arguments = arguments;
     layout_arguments.layout.emax = shares[attempt] * emax;
-    if (arguments.layout.max_seconds > 0.0) {
-      const double left = arguments.layout.max_seconds - fabcore::seconds_since(start);
-      if (left <= 0.0)
-        throw fabcore::NumericalError(failure_before + "; the time cap of " + format("%.4g", arguments.layout.max_seconds) +
-                                      " s is reached");
-      layout_arguments.layout.max_seconds = left;
-    }
+    // The time cap counts from this command's start, through every attempt.
+    layout_arguments.layout.time_origin = start;
+    if (arguments.layout.max_seconds > 0.0 && fabcore::seconds_since(start) >= arguments.layout.max_seconds)
+      throw fabcore::NumericalError((failure_before.empty() ? "reading the mesh" : failure_before) + "; the time cap of " +
+                                    format("%.4g", arguments.layout.max_seconds) + " s is reached");
     if (attempt == 0 || run.axis >= 0) {
       progress("preparing, field, paths and layout (morph within " + format("%.4g", layout_arguments.layout.emax) +
                " of the diagonal)");
@@ -442,7 +451,6 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
       options.start_paths = run.layout.inserted;
       options.tight_faces = tight_faces;
       options.tight_emax = shares[attempt] * emax;
-      options.max_seconds = layout_arguments.layout.max_seconds;
       if (show_progress) options.progress = [&err](const std::string& line) { err << "  " << line << "\n" << std::flush; };
       progress("layout resumed from its " + std::to_string(options.start_paths.size()) + " paths, the patches over " +
                std::to_string(std::count(tight_faces.begin(), tight_faces.end(), 1)) + " faces within " +
@@ -462,6 +470,7 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
     refinements = 0;
     std::string failure;
     for (;;) {
+      const fabcore::Clock::time_point pass_start = fabcore::Clock::now();
       progress("strips (" + std::to_string(layout.result.reports.size()) + " patches)" +
                (refinements > 0 ? ", refinement " + std::to_string(refinements) : ""));
       {
@@ -501,8 +510,10 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
         if (patches[k] < mirror.size() && mirror[patches[k]] != invalid_index &&
             std::find(patches.begin(), patches.end(), mirror[patches[k]]) == patches.end())
           patches.push_back(mirror[patches[k]]);
-      const bool out_of_time =
-          arguments.layout.max_seconds > 0.0 && fabcore::seconds_since(start) > arguments.layout.max_seconds;
+      // Another pass, as long as this one, would end past the time cap.
+      const bool out_of_time = arguments.layout.max_seconds > 0.0 &&
+                               fabcore::seconds_since(start) + fabcore::seconds_since(pass_start) >
+                                   arguments.layout.max_seconds;
       if (refinements >= arguments.refinements || out_of_time) {
         // The faces a resumed layout holds tighter: those of the patches over the bound.
         tight_faces.resize(run.inputs->surface.num_faces(), 0);
@@ -791,8 +802,9 @@ std::string usage() {
          "                          kept when within emax (the thesis' final patch-shape optimisation)\n"
          "      --symmetry x|y|z    lay out one half of a mirror-symmetric mesh and mirror it\n"
          "      --max-insertions N  the iteration cap (default 80)\n"
-         "      --max-seconds S     the time cap (default none): an insertion or a refinement past it is\n"
-         "                          status 3; past it no more paths are tested for removal\n"
+         "      --max-seconds S     the time cap on the whole command (default none): an insertion or a\n"
+         "                          refinement that would end past it is status 3; no more paths are\n"
+         "                          tested for removal then\n"
          "      --threads N         threads (default: all); the result does not depend on it\n"
          "      and --paths (default 200), --alignment, --smoothing-length, --target-edge, --remesh,\n"
          "      --no-remesh, --quiet as for devfab field\n"

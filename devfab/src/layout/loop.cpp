@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <queue>
+#include <utility>
 
 namespace devfab {
 namespace {
@@ -240,14 +241,39 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
 
   Layout layout;
   double choice_seconds = 0.0;
-  const fabcore::Clock::time_point start = fabcore::Clock::now();
+  const fabcore::Clock::time_point start =
+      options.time_origin == fabcore::Clock::time_point{} ? fabcore::Clock::now() : options.time_origin;
+  double last_evaluation = 0.0;  // seconds
+  auto evaluate = [&](auto&&... arguments) {
+    const fabcore::Clock::time_point begun = fabcore::Clock::now();
+    LayoutEvaluation evaluation = evaluator.evaluate(std::forward<decltype(arguments)>(arguments)...);
+    last_evaluation = fabcore::seconds_since(begun);
+    return evaluation;
+  };
+  // Whether an evaluation begun now, as long as the last one, would end past the time the
+  // loop has (the cap less what its caller keeps for after it). The next layout differs from
+  // the last by one path; the first, often one patch over the whole surface, is no guide.
+  auto no_time_for_evaluation = [&] {
+    return options.max_seconds > 0.0 &&
+           fabcore::seconds_since(start) + last_evaluation > options.max_seconds - options.reserve_seconds;
+  };
+  auto cap_text = [&] {
+    char text[96];
+    if (options.reserve_seconds > 0.0)
+      std::snprintf(text, sizeof text, "%.4g s, %.3g s of it kept for the stages after the layout", options.max_seconds,
+                    options.reserve_seconds);
+    else
+      std::snprintf(text, sizeof text, "%.4g s", options.max_seconds);
+    return std::string(text);
+  };
   std::vector<std::uint8_t> inserted_flag(candidates.size(), 0);
   for (Index id : options.start_paths)
     if (id < candidates.size() && !inserted_flag[id]) {
       layout.inserted.push_back(id);
       inserted_flag[id] = 1;
     }
-  LayoutEvaluation current = evaluator.evaluate(curves_of(layout.inserted));
+  // The first evaluation is always made: a layout viable from the start needs no other.
+  LayoutEvaluation current = evaluate(curves_of(layout.inserted));
   std::string start_text = features.empty() ? "" : std::to_string(features.size()) + " feature lines";
   if (!layout.inserted.empty())
     start_text += (start_text.empty() ? "" : ", ") + std::to_string(layout.inserted.size()) + " paths to resume from";
@@ -257,13 +283,11 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       throw fabcore::NumericalError("layout: no viable layout within the cap of " +
                                     std::to_string(options.max_insertions) + " path insertions; " +
                                     first_failure(current) + " (raise emax or max-arcs)");
-    if (options.max_seconds > 0.0 && fabcore::seconds_since(start) > options.max_seconds) {
-      char limit[32];
-      std::snprintf(limit, sizeof limit, "%.4g", options.max_seconds);
-      throw fabcore::NumericalError("layout: no viable layout within the time cap of " + std::string(limit) + " s (" +
-                                    std::to_string(layout.insertions) + " path insertions); " + first_failure(current) +
+    if (no_time_for_evaluation())
+      throw fabcore::NumericalError("layout: no viable layout within the time cap of " + cap_text() + ": " +
+                                    std::to_string(layout.insertions) + " path insertions, and the next evaluation, " +
+                                    "as long as the last, would end past it; " + first_failure(current) +
                                     " (raise emax, max-arcs or the time cap)");
-    }
     auto choose = [&]() -> Index {
       const Embedding& embedding = current.embedding;
       const PatchSampler sampler(surface, current);
@@ -362,7 +386,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
     layout.inserted.push_back(best);
     inserted_flag[best] = 1;
     ++layout.insertions;
-    current = evaluator.evaluate(curves_of(layout.inserted));
+    current = evaluate(curves_of(layout.inserted));
     tell("insert path " + std::to_string(best) + (candidates[best].loop ? " (loop)" : " (border to border)") + ": " +
          summary(current));
   }
@@ -370,8 +394,9 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
   // Removal in reverse order of insertion; past the time cap the paths not yet tested stay
   // (the layout is viable with them).
   auto out_of_time = [&] {
-    if (!(options.max_seconds > 0.0) || fabcore::seconds_since(start) <= options.max_seconds) return false;
-    if (!layout.removals_stopped) tell("time cap reached: the paths not yet tested for removal stay");
+    if (!no_time_for_evaluation()) return false;
+    if (!layout.removals_stopped)
+      tell("time cap reached (" + cap_text() + "): the paths not yet tested for removal stay");
     layout.removals_stopped = true;
     return true;
   };
@@ -380,7 +405,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
     std::vector<Index> trial = layout.inserted;
     const Index id = trial[k];
     trial.erase(trial.begin() + static_cast<long>(k));
-    LayoutEvaluation evaluation = evaluator.evaluate(curves_of(trial), true);
+    LayoutEvaluation evaluation = evaluate(curves_of(trial), true);
     if (evaluation.viable) {
       layout.inserted = trial;
       layout.removed.push_back(id);
@@ -408,7 +433,7 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
         for (Index node : raw.nodes)
           dangling = dangling || (valence[node] == 1 && !raw.surface.vertex_on_boundary[node]);
         if (!dangling) {
-          LayoutEvaluation evaluation = evaluator.evaluate(raw, active, true);
+          LayoutEvaluation evaluation = evaluate(raw, active, true);
           if (evaluation.viable) {
             current = std::move(evaluation);
             ++layout.removed_arcs;
@@ -420,7 +445,9 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
       }
     }
   }
-  if (options.reshape) {
+  if (options.reshape && no_time_for_evaluation()) {
+    tell("not reshaped: the time cap (" + cap_text() + ") leaves no time for it");
+  } else if (options.reshape) {
     const double moved = evaluator.reshape(current);
     layout.reshaped = moved >= 0.0;
     layout.reshape_displacement = std::max(moved, 0.0);

@@ -74,7 +74,7 @@ TEST_F(DevfabLayoutCommand, TimeCapReachedIsStatusThreeAndWritesNothing) {
   const std::string out = path("out");
   // The torus needs insertions; a cap of a microsecond stops the loop before the first.
   const Result result = run({"layout", mesh, "--emax", "0.005", "--out", out, "--max-seconds", "1e-6"});
-  expect_one_line_error(result, 3, "time cap of 1e-06 s (0 path insertions)");
+  expect_one_line_error(result, 3, "time cap of 1e-06 s: 0 path insertions");
   EXPECT_FALSE(fs::exists(out));
   expect_one_line_error(run({"layout", mesh, "--emax", "0.005", "--out", out, "--max-seconds", "0"}), 2, "--max-seconds");
 }

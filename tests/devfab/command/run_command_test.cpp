@@ -343,6 +343,10 @@ TEST_F(DevfabRunCommand, RefusalsLeaveThePreviousResultOrNone) {
   const std::string torus = generated("torus");
   expect_one_line_error(run({"run", torus, "--out", out, "--emax", "0.005", "--max-insertions", "1"}), 3, "cap");
   EXPECT_EQ(read(fs::path(out) / "report.json"), before);
+  // The time cap counts from the command's start: a microsecond is spent reading the mesh.
+  expect_one_line_error(run({"run", torus, "--out", out, "--max-seconds", "1e-6"}), 3,
+                        "reading the mesh; the time cap of 1e-06 s is reached");
+  EXPECT_EQ(read(fs::path(out) / "report.json"), before);
 }
 
 TEST_F(DevfabRunCommand, SweepWritesErrorAndPatchesAgainstSeconds) {

@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -322,7 +323,8 @@ TEST(DevfabLayout, ResumedLoopHoldsTheMarkedPatchesWithinTheTighterBound) {
 
 // Past the time cap no more paths are tested for removal: a loop resumed from the paths it
 // kept and those it removed, with a cap already spent, keeps them all (the layout is viable
-// with them); without the cap it removes some of them again.
+// with them); without the cap it removes some of them again. The cap is spent as well when
+// it counts from an hour ago, or when the caller keeps all of it for after the loop.
 TEST(DevfabLayout, TimeCapStopsTheRemovalsWithAViableLayout) {
   devfab::LayoutOptions options = with_emax(0.02);
   const auto run = run_layout(devfab::make_capsule(1.0, 2.0, 0.15), options);
@@ -341,6 +343,22 @@ TEST(DevfabLayout, TimeCapStopsTheRemovalsWithAViableLayout) {
   EXPECT_EQ(capped.insertions, 0u);
   EXPECT_EQ(capped.inserted, all);
   EXPECT_TRUE(capped.removed.empty());
+
+  resume.max_seconds = 600.0;
+  resume.time_origin = fabcore::Clock::now() - std::chrono::hours(1);
+  const devfab::Layout late = devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  EXPECT_TRUE(late.removals_stopped);
+  EXPECT_EQ(late.inserted, all);
+  resume.time_origin = fabcore::Clock::now();
+  resume.reserve_seconds = 600.0;
+  const devfab::Layout reserved =
+      devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  EXPECT_TRUE(reserved.removals_stopped);
+  EXPECT_EQ(reserved.inserted, all);
+  resume.reserve_seconds = 0.0;
+  const devfab::Layout in_time = devfab::build_layout(run->surface, run->curvature, *run->graph, run->layout.paths, resume);
+  EXPECT_FALSE(in_time.removals_stopped);
+  EXPECT_EQ(in_time.inserted, free.inserted);
 }
 
 TEST(DevfabLayout, IterationCapIsReported) {
