@@ -666,7 +666,10 @@ StripChecks check_strips(const StripSet& set) {
   checks.developable = true;
   checks.bijective = true;
   checks.watertight = true;
-  std::unordered_map<std::uint64_t, int> seam_edges;  // directed (shared points) -> uses
+  // Directed edge between shared points -> uses. One 3D edge may carry two seams (a patch
+  // glued to itself, split along a ruling that runs beside its own seam): it is closed when
+  // used as many times each way.
+  std::unordered_map<std::uint64_t, int> seam_edges;
   for (const Strip& strip : set.strips) {
     std::unordered_map<std::uint64_t, int> uses;
     for (const auto& t : strip.triangles) {
@@ -705,7 +708,7 @@ StripChecks check_strips(const StripSet& set) {
   }
   for (const auto& [key, n] : seam_edges) {
     const auto twin = seam_edges.find((key << 32) | (key >> 32));
-    if (n != 1 || twin == seam_edges.end() || twin->second != 1) checks.watertight = false;
+    if (twin == seam_edges.end() || twin->second != n) checks.watertight = false;
   }
   return checks;
 }

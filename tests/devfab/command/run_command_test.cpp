@@ -157,7 +157,8 @@ void check_result(const std::string& mesh_file, const fs::path& out, double emax
   }
   if (isometric > 1e-9) failures.push_back("isometric error " + std::to_string(isometric));
   // Watertight: every boundary edge of a strip is another strip's boundary edge, reversed,
-  // unless it lies on the input's own boundary.
+  // unless it lies on the input's own boundary (an edge that carries two seams, as many
+  // times each way).
   const devfab::TriangleSurface surface = [&] {
     devfab::PrepareOptions prepare;
     prepare.allow_remesh = false;
@@ -165,7 +166,7 @@ void check_result(const std::string& mesh_file, const fs::path& out, double emax
   }();
   for (const auto& [edge, count] : seams) {
     const auto twin = seams.find({edge.second, edge.first});
-    if (count == 1 && twin != seams.end() && twin->second == 1) continue;
+    if (twin != seams.end() && twin->second == count) continue;
     bool on_input_boundary = false;
     for (const auto& [p, q] : point_id)
       if (q == edge.first) {
@@ -393,6 +394,14 @@ TEST_F(DevfabRunCommand, ExtremeCasesEndCheckedOrRefused) {
   const std::string ellipsoid = generated("ellipsoid");
   ASSERT_EQ(run({"run", ellipsoid, "--emax", "0.5", "--out", path("loose"), "--quiet"}).status, 0);
   check_result(ellipsoid, path("loose"), 0.5, failures);
+  // A torus at that bound is one patch glued to itself along both its paths, split along
+  // its rulings when unfolded: one of the cuts runs along the patch's own seam, so that a
+  // 3D edge carries two seams, each of which must close (they were taken for an open seam,
+  // status 3, at every emax from 0.15 to 0.5).
+  const std::string torus = generated("torus");
+  ASSERT_EQ(run({"run", torus, "--emax", "0.5", "--out", path("loose_torus"), "--quiet"}).status, 0);
+  check_result(torus, path("loose_torus"), 0.5, failures);
+  EXPECT_GT(json_number(read(path("loose_torus") + "/report.json"), "patches"), 1.0);
   for (const auto& failure : failures) ADD_FAILURE() << failure;
   // A bound tighter than the strips' chords meet without refinement: status 3 naming the
   // patches and their distances, nothing written.
