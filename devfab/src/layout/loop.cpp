@@ -252,7 +252,9 @@ Layout build_layout(const TriangleSurface& surface, const Curvature& curvature, 
   };
   // Whether an evaluation begun now, as long as the last one, would end past the time the
   // loop has (the cap less what its caller keeps for after it). The next layout differs from
-  // the last by one path; the first, often one patch over the whole surface, is no guide.
+  // the last by one path; the longest so far would be a poor guide, since the first, often
+  // one patch over the whole surface, is usually the longest (it stopped a 200 000-face
+  // torus after two insertions with more than half its cap left).
   auto no_time_for_evaluation = [&] {
     return options.max_seconds > 0.0 &&
            fabcore::seconds_since(start) + last_evaluation > options.max_seconds - options.reserve_seconds;
