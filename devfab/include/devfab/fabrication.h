@@ -67,7 +67,7 @@ struct StripChecks {
   double isometric_error = 0.0;  // largest relative difference of a 2D edge from its 3D length
   bool developable = false;      // every strip vertex on its strip's boundary, every strip a disk
   bool bijective = false;        // every flattened triangle positively oriented, every outline simple
-  bool watertight = false;       // every seam edge shared by exactly two strips, point for point
+  bool watertight = false;       // every seam edge used as often each way, on the same arcs (matching labels)
   double seam_length = 0.0;      // total length of the seams (each counted once)
 };
 

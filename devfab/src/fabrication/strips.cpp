@@ -390,6 +390,12 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
     for (std::size_t k = 0; k + 1 < vertices.size(); ++k) edge_arc[undirected(vertices[k], vertices[k + 1])] = a;
   }
   Index next_cut = static_cast<Index>(layout.embedding.arcs.size());
+  // The arc a model boundary edge (v, w) lies on, none on the surface's own boundary.
+  auto arc_of = [&edge_arc](const EdgeSpan& span) {
+    if (span.a == none) return none;
+    const auto found = edge_arc.find(undirected(span.a, span.b));
+    return found == edge_arc.end() ? none : found->second;
+  };
 
   PointRegistry registry(options.merge);
   std::vector<std::vector<Location>> locations(count);
@@ -408,6 +414,18 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
         registry.add(locations[p][v]);
         ++added;
       }
+    // Where the boundary passes from one arc to the next (an end of both, which need not be
+    // a corner of the patch's sides: an arc split where it crosses a mirror plane), so that
+    // no strip edge runs across two arcs and the seam labels on its two sides agree.
+    const std::size_t length = model.boundary.size();
+    for (std::size_t k = 0; k < length; ++k) {
+      const Index u = model.boundary[(k + length - 1) % length], v = model.boundary[k], w = model.boundary[(k + 1) % length];
+      if (locations[p][v].a == none) continue;
+      if (arc_of(span_of(locations[p][u], locations[p][v])) != arc_of(span_of(locations[p][v], locations[p][w]))) {
+        registry.add(locations[p][v]);
+        ++added;
+      }
+    }
     // A patch with too few points of its own (a disk bounded by one smooth arc and no
     // ruling across it) takes eight, evenly along its boundary.
     if (added < 3) {
@@ -470,11 +488,7 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
     for (std::size_t k = 0; k < n; ++k) {
       const Index v = model.boundary[k], w = model.boundary[(k + 1) % n];
       const EdgeSpan span = span_of(loc[v], loc[w]);
-      Index arc = none;
-      if (span.a != none) {
-        const auto found = edge_arc.find(undirected(span.a, span.b));
-        if (found != edge_arc.end()) arc = found->second;
-      }
+      const Index arc = arc_of(span);
       const Index own = registry.find(loc[v]);
       if (own != none) cycle.points.push_back({own, x[v], model.uv[v], v, arc});
       if (span.a == none) continue;
@@ -666,10 +680,10 @@ StripChecks check_strips(const StripSet& set) {
   checks.developable = true;
   checks.bijective = true;
   checks.watertight = true;
-  // Directed edge between shared points -> uses. One 3D edge may carry two seams (a patch
-  // glued to itself, split along a ruling that runs beside its own seam): it is closed when
-  // used as many times each way.
-  std::unordered_map<std::uint64_t, int> seam_edges;
+  // Directed edge between shared points -> the arcs of its uses. One 3D edge may carry two
+  // seams (a patch glued to itself, split along a ruling that runs beside its own seam): it
+  // is closed when used each way on the same arcs, so that the labels match across it.
+  std::unordered_map<std::uint64_t, std::vector<Index>> seam_edges;
   for (const Strip& strip : set.strips) {
     std::unordered_map<std::uint64_t, int> uses;
     for (const auto& t : strip.triangles) {
@@ -702,13 +716,14 @@ StripChecks check_strips(const StripSet& set) {
     for (std::size_t k = 0; k < strip.outline.size(); ++k) {
       if (strip.outline_arc[k] == none) continue;
       const Index a = strip.points[strip.outline[k]], b = strip.points[strip.outline[(k + 1) % strip.outline.size()]];
-      ++seam_edges[directed(a, b)];
+      seam_edges[directed(a, b)].push_back(strip.outline_arc[k]);
       checks.seam_length += 0.5 * (set.points[a] - set.points[b]).norm();
     }
   }
-  for (const auto& [key, n] : seam_edges) {
+  for (auto& entry : seam_edges) std::sort(entry.second.begin(), entry.second.end());
+  for (const auto& [key, arcs] : seam_edges) {
     const auto twin = seam_edges.find((key << 32) | (key >> 32));
-    if (twin == seam_edges.end() || twin->second != n) checks.watertight = false;
+    if (twin == seam_edges.end() || twin->second != arcs) checks.watertight = false;
   }
   return checks;
 }

@@ -215,6 +215,14 @@ void check_result(const std::string& mesh_file, const fs::path& out, double emax
   std::size_t outlines = 0;
   for (std::size_t at = svg.find("class=\"outline\""); at != std::string::npos; at = svg.find("class=\"outline\"", at + 1)) ++outlines;
   if (outlines != obj.patches.size()) failures.push_back("blueprint outlines " + std::to_string(outlines));
+  // Every seam label on both sides of its cut: a label printed once has nothing to be glued to.
+  std::map<std::string, int> labels;
+  for (std::size_t at = svg.find("class=\"seam\""); at != std::string::npos; at = svg.find("class=\"seam\"", at + 1)) {
+    const std::size_t open = svg.find('>', at), close = svg.find("</text>", at);
+    if (open != std::string::npos && close != std::string::npos && open < close) ++labels[svg.substr(open + 1, close - open - 1)];
+  }
+  for (const auto& [label, count] : labels)
+    if (count < 2) failures.push_back("seam label " + label + " on one side only");
   for (std::size_t k = 0; k < obj.patches.size(); ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "patch_%03zu.svg", k);
