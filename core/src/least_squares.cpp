@@ -33,8 +33,8 @@ std::string count_text(Eigen::Index count, const char* what) {
 
 }  // namespace
 
-LeastSquares::LeastSquares(Eigen::Index unknowns, Eigen::Index columns)
-    : unknowns_(unknowns), columns_(columns) {
+LeastSquares::LeastSquares(Eigen::Index unknowns, Eigen::Index columns, const CholeskyOptions& options)
+    : unknowns_(unknowns), columns_(columns), solver_(options) {
   if (unknowns < 0) {
     throw InputError("LeastSquares: the number of unknowns is " + std::to_string(unknowns) +
                      "; it must be zero or more");

@@ -127,6 +127,35 @@ TEST(LeastSquaresTest, LaplacianSmoothingReproducesLinearFunctions) {
   EXPECT_LT(problem.energy(x), 1e-20);
 }
 
+// The solver options reach the factorisation: the ordering asked for is the one used, and
+// the minimiser does not depend on it.
+TEST(LeastSquaresTest, SolverOptionsChooseTheOrdering) {
+  const Grid grid = jittered_grid(20, 5);
+  const auto weights = cotangent_weights(grid);
+  const Eigen::Index count = static_cast<Eigen::Index>(grid.positions.size());
+  Eigen::MatrixXd first;
+  for (const auto ordering : {fabcore::CholeskyOrdering::amd, fabcore::CholeskyOrdering::natural}) {
+    fabcore::CholeskyOptions options;
+    options.ordering = ordering;
+    fabcore::LeastSquares problem(count, 1, options);
+    for (Eigen::Index i = 0; i < count; ++i) {
+      Row row;
+      double diagonal = 0.0;
+      for (const auto& [j, w] : weights[i]) {
+        row.emplace_back(j, -w);
+        diagonal += w;
+      }
+      row.emplace_back(i, diagonal);
+      problem.add_row(row, values({grid.boundary[i] ? 1.0 : 0.0}));
+      problem.add_row({{i, 1.0}}, values({grid.positions[i].x()}), 1e-3);
+    }
+    const Eigen::MatrixXd x = problem.solve();
+    EXPECT_EQ(problem.solver().ordering_used(), ordering);
+    if (first.size() == 0) first = x;
+    else EXPECT_LT((x - first).cwiseAbs().maxCoeff(), 1e-10);
+  }
+}
+
 TEST(LeastSquaresTest, DirichletEnergyReproducesQuadraticHarmonicOnRegularGrid) {
   // On a regular grid of right isosceles triangles the cotangent weights are 1 on axis
   // edges and 0 on diagonals: minimising the Dirichlet energy sum w_ij (u_i - u_j)^2 gives

@@ -17,9 +17,10 @@ namespace fabcore {
 
 class LeastSquares {
 public:
-  // n unknowns, each with `columns` components (solved independently, same matrix).
+  // n unknowns, each with `columns` components (solved independently, same matrix),
+  // factorised with `options` (CHOLMOD's choice of ordering by default).
   // Throws InputError for a negative count or zero columns.
-  LeastSquares(Eigen::Index unknowns, Eigen::Index columns);
+  LeastSquares(Eigen::Index unknowns, Eigen::Index columns, const CholeskyOptions& options = {});
 
   // Adds the residual sqrt(weight) * (sum_j coeff_j x_{index_j} - rhs). rhs has `columns`
   // entries; repeated indices in one row are summed; weight >= 0. Returns the row index.

@@ -72,7 +72,14 @@ MorphResult morph_layout(const Embedding& embedding, const PatchLayout& layout,
   result.positions.resize(patch_count);
   result.patch_displacement.assign(patch_count, 0.0);
   if (unknowns == 0) return result;
-  fabcore::LeastSquares problem(unknowns, 3);
+  // AMD alone: CHOLMOD's default also tries METIS on a system this large and keeps METIS's
+  // sparser factor (15.8 million entries against AMD's 22.1 on an 80 000-face torus), but
+  // the analysis costs more than the denser factor: devfab run on that torus at emax 0.02
+  // took 22.2 s with the default, 20.0 s with AMD alone (morph 13.2 s to 10.9 s); at 0.01,
+  // 42.6 s to 38.6 s; the same strips to the last digit of the report.
+  fabcore::CholeskyOptions amd;
+  amd.ordering = fabcore::CholeskyOrdering::amd;
+  fabcore::LeastSquares problem(unknowns, 3, amd);
   auto add = [&](const Row& row, const Eigen::Vector3d& rhs, double weight) {
     if (weight > 0.0) problem.add_row(row, rhs.transpose(), weight);
   };
