@@ -14,6 +14,7 @@
 #include <complex>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <new>
 #include <string>
 #include <vector>
@@ -41,6 +42,18 @@ public:
 private:
   int previous_;
 };
+
+// The BLAS the supernodal factorisation and solves call need not be safe to call from two
+// threads at once: Debian's single-threaded OpenBLAS (libopenblas0-serial, "SINGLE_THREADED"
+// in its configuration) shares its work buffers without a lock. Two supernodal solvers of a
+// 4 096-unknown grid Laplacian in two threads gave solutions off by up to 0.85 (five runs of
+// five; test SupernodalSolversInTwoThreadsMatchOneAtATime), and two of devfab's morphs
+// factorised side by side came out singular. Supernodal factorisations and solves therefore
+// take turns; simplicial ones (no BLAS) do not wait.
+std::mutex& blas_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 // The exception for a failed CHOLMOD call at `stage`, from common.status.
 [[noreturn]] void throw_cholmod_failure(const cholmod_common& common, const char* stage) {
@@ -331,8 +344,11 @@ void SparseCholesky::factorise_matrix(const Eigen::SparseMatrix<Scalar, Eigen::C
   if (impl.size > 0) {
     cholmod_sparse view = impl.lower_view(true);
     impl.common.status = CHOLMOD_OK;
+    std::unique_lock<std::mutex> blas(blas_mutex(), std::defer_lock);
+    if (impl.factor->is_super) blas.lock();
     const SerialOpenMP serial;
     const int ok = cholmod_factorize(&view, impl.factor, &impl.common);
+    blas = {};
     if (!ok || impl.common.status < CHOLMOD_OK) impl.throw_library_failure("factorisation");
     const size_t minor = impl.factor->minor;
     if (impl.common.status == CHOLMOD_NOT_POSDEF || minor < static_cast<size_t>(impl.size)) {
@@ -381,7 +397,10 @@ void cholmod_solve_into(cholmod_factor* factor, cholmod_common& common, const do
   view.xtype = complex_values ? CHOLMOD_COMPLEX : CHOLMOD_REAL;
   view.dtype = CHOLMOD_DOUBLE;
   common.status = CHOLMOD_OK;
+  std::unique_lock<std::mutex> blas(blas_mutex(), std::defer_lock);
+  if (factor->is_super) blas.lock();
   cholmod_dense* result = cholmod_solve(CHOLMOD_A, factor, &view, &common);
+  blas = {};
   if (result == nullptr) throw_cholmod_failure(common, "solve");
   std::memcpy(out, result->x,
               sizeof(double) * static_cast<size_t>(rows * columns) * (complex_values ? 2 : 1));

@@ -237,6 +237,33 @@ TEST(SparseCholeskyTest, FactorisationStartsNoThreadsAndLeavesTheCallersParallel
   EXPECT_EQ(team, 2);
 }
 
+// Two supernodal factorisations and solves at once, in two threads, give what each gives
+// alone, bit for bit: the BLAS they call may be one that is not safe from two threads
+// (Debian's single-threaded OpenBLAS), so they take turns in it.
+TEST(SparseCholeskyTest, SupernodalSolversInTwoThreadsMatchOneAtATime) {
+  const SparseMatrix matrix = grid_laplacian_3d(16);
+  const Eigen::MatrixXd rhs = random_matrix(matrix.rows(), 3, 11);
+  const fabcore::CholeskyOptions supernodal{fabcore::CholeskyOrdering::automatic, fabcore::CholeskyMethod::supernodal};
+  fabcore::SparseCholesky alone(supernodal);
+  alone.compute(matrix);
+  ASSERT_TRUE(alone.supernodal());
+  const Eigen::MatrixXd expected = alone.solve(rhs);
+  std::array<double, 2> largest{0.0, 0.0};
+#pragma omp parallel num_threads(2)
+  {
+    const int thread = omp_get_thread_num();
+    for (int round = 0; round < 6; ++round) {
+      fabcore::SparseCholesky solver(supernodal);
+      solver.compute(matrix);
+      const Eigen::MatrixXd x = solver.solve(rhs);
+      largest[static_cast<std::size_t>(thread)] =
+          std::max(largest[static_cast<std::size_t>(thread)], (x - expected).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_EQ(largest[0], 0.0);
+  EXPECT_EQ(largest[1], 0.0);
+}
+
 TEST(SparseCholeskyTest, RefactorisationMatchesFreshFactorisation) {
   // Level 3 is factorised by CHOLMOD's simplicial method, level 4 by the supernodal one.
   for (const int level : {3, 4}) {
