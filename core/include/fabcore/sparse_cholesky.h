@@ -38,7 +38,9 @@ struct CholeskyOptions {
 
 // One object holds one factorisation; it is movable, not copyable. solve() is const but
 // uses CHOLMOD workspace inside the object, so one object must not be solved from several
-// threads at once (use one object per thread).
+// threads at once (use one object per thread). Objects in different threads may be used at
+// once; their supernodal factorisations and solves take turns in the BLAS, which need not
+// be safe from two threads (Debian's single-threaded OpenBLAS is not).
 class SparseCholesky {
 public:
   SparseCholesky();
