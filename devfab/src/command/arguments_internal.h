@@ -42,6 +42,7 @@ struct LayoutArguments {
   FieldOptions field;
   LayoutOptions layout;
   // devfab run only.
+  double result_emax = 0.0;  // the bound of the strips, of which layout.emax is a share
   BlueprintOptions blueprint;
   std::size_t refinements = 4;
 };

@@ -184,6 +184,20 @@ LayoutRun compute_layout(const LayoutArguments& arguments, const fabcore::MeshDa
       high = std::max(high, p[axis]);
     }
     run.centre = 0.5 * (low + high);
+    // The layout is made symmetric, so it can be within emax of the surface only where the
+    // surface is within emax of its own mirror image: refused here, not after the layout.
+    TriangleSoup original{surface.positions, surface.triangles};
+    TriangleSoup image = original;
+    for (auto& p : image.positions) p[axis] = 2.0 * run.centre - p[axis];
+    const double emax = arguments.result_emax > 0.0 ? arguments.result_emax : arguments.layout.emax;
+    const double bound = emax * run.data_box.diagonal();
+    const double error = 0.1 * bound;
+    const double apart = surface_distance(original, image, error).hausdorff;
+    if (apart - error > bound)
+      throw fabcore::InputError(source + ": --symmetry " + arguments.symmetry + ": the surface is not mirror-symmetric about " +
+                                arguments.symmetry + " = " + format("%.6g", run.centre) + ": its mirror image lies " +
+                                format("%.4g", apart / run.data_box.diagonal()) + " of the diagonal from it, more than emax " +
+                                format("%.4g", emax) + "; lay it out without --symmetry");
     half = clip_surface(surface, axis, run.centre, source);
   }
   run.inputs = std::make_shared<LayoutRun::LoopInputs>();
@@ -435,6 +449,7 @@ Fabrication compute_fabrication(const LayoutArguments& arguments, std::ostream& 
   for (std::size_t attempt = 0;; ++attempt) {
     LayoutArguments layout_arguments = arguments;
     layout_arguments.layout.emax = shares[attempt] * emax;
+    layout_arguments.result_emax = emax;
     // The time cap counts from this command's start, through every attempt.
     layout_arguments.layout.time_origin = start;
     if (arguments.layout.max_seconds > 0.0 && fabcore::seconds_since(start) >= arguments.layout.max_seconds)

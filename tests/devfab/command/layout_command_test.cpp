@@ -60,6 +60,20 @@ TEST_F(DevfabLayoutCommand, BadArgumentsAreOneLineAndWriteNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A symmetric layout of a surface that is not its own mirror image could not be within
+// emax of it: the cone (apex up, along z) is refused with --symmetry z, its mirror image
+// 0.18 of the diagonal away, and laid out with --symmetry x, a plane it is symmetric about.
+TEST_F(DevfabLayoutCommand, SymmetryOfAnAsymmetricSurfaceIsRefused) {
+  const std::string mesh = generated("cone");
+  const std::string out = path("out");
+  const Result refused = run({"layout", mesh, "--emax", "0.02", "--out", out, "--symmetry", "z"});
+  expect_one_line_error(refused, 2, "--symmetry z: the surface is not mirror-symmetric about z = ");
+  EXPECT_NE(refused.err.find("without --symmetry"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(out));
+  const Result laid = run({"layout", mesh, "--emax", "0.02", "--out", out, "--symmetry", "x", "--quiet"});
+  EXPECT_EQ(laid.status, 0) << laid.err;
+}
+
 TEST_F(DevfabLayoutCommand, CapReachedIsStatusThreeAndWritesNothing) {
   const std::string mesh = generated("torus");
   const std::string out = path("out");
