@@ -23,6 +23,19 @@ namespace {
 
 using Row = std::vector<std::pair<Eigen::Index, double>>;
 
+// The row of the graph Laplacian at vertex i with the given neighbour weights.
+template <class Neighbours>
+Row laplacian_row(Eigen::Index i, const Neighbours& neighbours) {
+  Row row;
+  double diagonal = 0.0;
+  for (const auto& [j, w] : neighbours) {
+    row.emplace_back(j, -w);
+    diagonal += w;
+  }
+  row.emplace_back(i, diagonal);
+  return row;
+}
+
 Eigen::RowVectorXd values(std::initializer_list<double> list) {
   Eigen::RowVectorXd row(static_cast<Eigen::Index>(list.size()));
   Eigen::Index k = 0;
@@ -106,14 +119,7 @@ TEST(LeastSquaresTest, LaplacianSmoothingReproducesLinearFunctions) {
       problem.fix(i, linear(grid.positions[i].head<2>()));
       continue;
     }
-    Row row;
-    double diagonal = 0.0;
-    for (const auto& [j, w] : weights[i]) {
-      row.emplace_back(j, -w);
-      diagonal += w;
-    }
-    row.emplace_back(i, diagonal);
-    problem.add_row(row, Eigen::RowVector3d::Zero());
+    problem.add_row(laplacian_row(i, weights[i]), Eigen::RowVector3d::Zero());
   }
   const Eigen::MatrixXd x = problem.solve();
   double largest_error = 0.0;
@@ -139,14 +145,7 @@ TEST(LeastSquaresTest, SolverOptionsChooseTheOrdering) {
     options.ordering = ordering;
     fabcore::LeastSquares problem(count, 1, options);
     for (Eigen::Index i = 0; i < count; ++i) {
-      Row row;
-      double diagonal = 0.0;
-      for (const auto& [j, w] : weights[i]) {
-        row.emplace_back(j, -w);
-        diagonal += w;
-      }
-      row.emplace_back(i, diagonal);
-      problem.add_row(row, values({grid.boundary[i] ? 1.0 : 0.0}));
+      problem.add_row(laplacian_row(i, weights[i]), values({grid.boundary[i] ? 1.0 : 0.0}));
       problem.add_row({{i, 1.0}}, values({grid.positions[i].x()}), 1e-3);
     }
     const Eigen::MatrixXd x = problem.solve();
