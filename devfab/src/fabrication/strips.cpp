@@ -418,11 +418,13 @@ StripSet build_strips(const LayoutEvaluation& layout, const StripOptions& option
     // a corner of the patch's sides: an arc split where it crosses a mirror plane), so that
     // no strip edge runs across two arcs and the seam labels on its two sides agree.
     const std::size_t length = model.boundary.size();
+    std::vector<Index> boundary_arc(length);  // of the edge from boundary[k] to the next
+    for (std::size_t k = 0; k < length; ++k)
+      boundary_arc[k] = arc_of(span_of(locations[p][model.boundary[k]], locations[p][model.boundary[(k + 1) % length]]));
     for (std::size_t k = 0; k < length; ++k) {
-      const Index u = model.boundary[(k + length - 1) % length], v = model.boundary[k], w = model.boundary[(k + 1) % length];
-      if (locations[p][v].a == none) continue;
-      if (arc_of(span_of(locations[p][u], locations[p][v])) != arc_of(span_of(locations[p][v], locations[p][w]))) {
-        registry.add(locations[p][v]);
+      const Location& at = locations[p][model.boundary[k]];
+      if (at.a != none && boundary_arc[(k + length - 1) % length] != boundary_arc[k]) {
+        registry.add(at);
         ++added;
       }
     }
